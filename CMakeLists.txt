@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.16)
+project(omni_robot VERSION 0.1.0 LANGUAGES CXX)
+
+# Debian's catkin needs the system interpreter (the pyenv python3 on PATH has
+# no catkin_pkg).
+if(NOT PYTHON_EXECUTABLE)
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for catkin")
+endif()
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(catkin REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+catkin_package(
+  INCLUDE_DIRS omni_core/include omni_io/include
+  CFG_EXTRAS
+)
+
+# ---------------------------------------------------------------------------
+# omni_core: header-only, Eigen only. An INTERFACE target installed and
+# exported so that plain CMake projects can find_package(omni_core).
+# ---------------------------------------------------------------------------
+add_library(omni_core INTERFACE)
+add_library(omni_core::omni_core ALIAS omni_core)
+target_include_directories(omni_core INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/omni_core/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(omni_core INTERFACE Eigen3::Eigen)
+target_compile_features(omni_core INTERFACE cxx_std_17)
+
+include(CMakePackageConfigHelpers)
+set(OMNI_CORE_CMAKE_DIR lib/cmake/omni_core)
+install(TARGETS omni_core EXPORT omni_coreTargets)
+install(DIRECTORY omni_core/include/omni_core DESTINATION include)
+install(EXPORT omni_coreTargets NAMESPACE omni_core:: DESTINATION ${OMNI_CORE_CMAKE_DIR})
+configure_package_config_file(omni_core/cmake/omni_coreConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/omni_coreConfig.cmake
+  INSTALL_DESTINATION ${OMNI_CORE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/omni_coreConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/omni_coreConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/omni_coreConfigVersion.cmake
+        DESTINATION ${OMNI_CORE_CMAKE_DIR})
+
+# ---------------------------------------------------------------------------
+# omni_io: the robot I/O interface (header-only, no ROS).
+# ---------------------------------------------------------------------------
+add_library(omni_io INTERFACE)
+target_include_directories(omni_io INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/omni_io/include>
+  $<INSTALL_INTERFACE:include>)
+install(DIRECTORY omni_io/include/omni_io DESTINATION include)
+
+# Later components (simulator, CLI, ROS driver) add their own directories.
+foreach(component omni_sim omni_cli omni_ros)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
+
+# ---------------------------------------------------------------------------
+# Benchmarks (Google Benchmark). Built always, run by `make bench`.
+# ---------------------------------------------------------------------------
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(omni_bench bench/omni_bench.cpp)
+  target_link_libraries(omni_bench PRIVATE omni_core benchmark::benchmark)
+  target_compile_options(omni_bench PRIVATE -O3)
+  install(TARGETS omni_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+else()
+  message(WARNING "Google Benchmark not found: omni_bench is not built (apt-get install libbenchmark-dev)")
+endif()
+
+add_executable(omni_kinematics_demo omni_cli/kinematics_demo.cpp)
+target_link_libraries(omni_kinematics_demo PRIVATE omni_core)
+install(TARGETS omni_kinematics_demo RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>omni_robot</name>
+  <version>0.1.0</version>
+  <description>
+    Software stack for a four-wheel omni-directional warehouse robot (after
+    Sofwan et al., 2019): a header-only Eigen core (kinematics, odometry,
+    heading fusion, PID, position control), a Bullet simulation and a serial
+    link behind one I/O interface, a roscpp driver and the `omni` command.
+  </description>
+  <maintainer email="maintainers@omni-robot.example.org">omni_robot maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+
+  <test_depend>gtest</test_depend>
+  <test_depend>benchmark</test_depend>
+
+  <export>
+    <build_type>catkin</build_type>
+  </export>
+</package>

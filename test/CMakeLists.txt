@@ -1,0 +1,22 @@
+# Core unit tests: every test/core/test_*.cpp is one gtest executable.
+file(GLOB OMNI_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp)
+foreach(source ${OMNI_CORE_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  catkin_add_gtest(core_${name} ${source})
+  target_link_libraries(core_${name} omni_core)
+  target_include_directories(core_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
+
+# A plain CMake project that find_package()s omni_core from the install tree.
+add_test(NAME omni_core_install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DINSTALL_PREFIX=${CMAKE_INSTALL_PREFIX}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_build
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+
+foreach(subdir sim cli ros)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${subdir}/CMakeLists.txt)
+    add_subdirectory(${subdir})
+  endif()
+endforeach()
