@@ -3,7 +3,7 @@ file(GLOB OMNI_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c
 foreach(source ${OMNI_CORE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   catkin_add_gtest(core_${name} ${source})
-  target_link_libraries(core_${name} omni_core)
+  target_link_libraries(core_${name} omni_core GTest::gtest_main)
   target_include_directories(core_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 
