@@ -16,7 +16,8 @@ add_test(NAME omni_core_install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 
 foreach(subdir sim cli ros)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${subdir}/CMakeLists.txt)
+  string(TOUPPER omni_${subdir} component_upper)
+  if(OMNI_BUILD_${component_upper} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${subdir}/CMakeLists.txt)
     add_subdirectory(${subdir})
   endif()
 endforeach()

@@ -36,7 +36,7 @@ struct BodyDelta {
 };
 
 /// Below this |dyaw| the exact-arc coefficients use their Taylor series
-/// (sin(t)/t and (1-cos t)/t lose digits to cancellation near 0).
+/// (avoids 0/0; the series' truncation error is below 1e-17 there).
 inline constexpr double kSmallAngleRad = 1e-4;
 
 /// Coefficients of the SE(2) left Jacobian V(t) = [[a, -b], [b, a]] with
@@ -49,7 +49,10 @@ inline void arcCoefficients(double dyaw_rad, double& a, double& b) {
     b = t * (0.5 - t2 / 24.0);       // error O(t^5)
   } else {
     a = std::sin(t) / t;
-    b = (1.0 - std::cos(t)) / t;
+    // 1 - cos t = 2 sin^2(t/2): no cancellation for small t (the naive form
+    // loses ~8 digits at t = 1e-4).
+    const double h = std::sin(0.5 * t);
+    b = 2.0 * h * h / t;
   }
 }
 
