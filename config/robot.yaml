@@ -60,11 +60,13 @@ wheel_pid:                    # omni::Pid, ideal form, output in volts, one loop
   # Gains from the Ziegler-Nichols ultimate-gain procedure run on this
   # simulated motor (robot on the floor, spinning in place, set point 100 rpm
   # as in the paper; P-only gain raised until sustained oscillation):
-  #   Ku = KU_PLACEHOLDER V/(rad/s), Pu = PU_PLACEHOLDER s (omni_sim_tune, test sim_test_tuning)
+  #   Ku = 7.60 V/(rad/s), Pu = 0.0153 s (omni_sim_tune, test sim_test_tuning)
   # Classic ZN PID: Kp = 0.6 Ku, Ti = Pu/2, Td = Pu/8.
-  kp_v_per_rad_s: 3.0         # [V per rad/s of speed error]
-  ti_s: 0.02                  # integral time [s]
-  td_s: 0.003                 # derivative time [s]
+  #   -> Kp = 4.56 V/(rad/s), Ti = 7.6 ms, Td = 1.9 ms (paper: Kp 5, Ti 2.8, Td 0.6,
+  #      units unstated; see docs/simulator.md for the comparison).
+  kp_v_per_rad_s: 4.56        # [V per rad/s of speed error]
+  ti_s: 0.0076                # integral time [s]
+  td_s: 0.0019                # derivative time [s]
   derivative_filter_tau_s: 0.001  # low-pass on the measurement for the D term [s]
   speed_window_s: 0.01        # speed estimate = encoder count difference over this window [s]
 
