@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "omni_core/pid.hpp"
+#include "omni_core/ziegler_nichols.hpp"
 #include "omni_sim/sim_config.hpp"
 
 namespace omni {
@@ -54,9 +55,10 @@ struct UltimateGain {
 UltimateGain findUltimateGain(const SimConfig& config, double setpoint_rad_s, double kp_low,
                               double kp_high, int iterations);
 
-/// Classic ZN PID rules (ideal form): Kp = 0.6 Ku, Ti = Pu / 2, Td = Pu / 8.
+/// Classic ZN PID rules (ideal form, omni_core ziegler_nichols.hpp):
+/// Kp = 0.6 Ku, Ti = Pu / 2, Td = Pu / 8.
 inline PidIdealGains zieglerNicholsPid(const UltimateGain& u) {
-  return PidIdealGains{0.6 * u.ku_v_per_rad_s, 0.5 * u.pu_s, 0.125 * u.pu_s};
+  return zieglerNichols(ZieglerNicholsRule::kClassicPid, u.ku_v_per_rad_s, u.pu_s);
 }
 
 }  // namespace sim
