@@ -42,6 +42,14 @@ class PositionController {
   /// be and how fast that point moves; `estimate` is the odometry pose.
   Twist2 update(const Pose2& reference, const WorldVelocity& feed_forward, const Pose2& estimate,
                 double dt_s) {
+    return update(reference, feed_forward, estimate, std::cos(estimate.yaw_rad),
+                  std::sin(estimate.yaw_rad), dt_s);
+  }
+
+  /// The same, with cos/sin of estimate.yaw_rad supplied by the caller (the
+  /// PoseEstimator computes them anyway; saves a sin/cos per step).
+  Twist2 update(const Pose2& reference, const WorldVelocity& feed_forward, const Pose2& estimate,
+                double cos_yaw, double sin_yaw, double dt_s) {
     if (!initialized_) {
       unwrapped_yaw_ = estimate.yaw_rad;
       last_yaw_ = estimate.yaw_rad;
@@ -56,9 +64,7 @@ class PositionController {
     const double yaw_setpoint = unwrapped_yaw_ + angleDifference(reference.yaw_rad, estimate.yaw_rad);
     const double uw = feed_forward.wz_rad_s + yaw_.update(yaw_setpoint, unwrapped_yaw_, dt_s);
 
-    Twist2 body;
-    worldToBody(estimate.yaw_rad, ux, uy, body.vx_m_s, body.vy_m_s);
-    body.wz_rad_s = uw;
+    const Twist2 body{cos_yaw * ux + sin_yaw * uy, -sin_yaw * ux + cos_yaw * uy, uw};
     return limiter_.limit(body, dt_s);
   }
 

@@ -35,9 +35,11 @@ struct BodyDelta {
   double dyaw_rad = 0.0;  ///< heading change, CCW positive [rad]
 };
 
-/// Below this |dyaw| the exact-arc coefficients use their Taylor series
-/// (avoids 0/0; the series' truncation error is below 1e-17 there).
-inline constexpr double kSmallAngleRad = 1e-4;
+/// Below this |dyaw| the exact-arc coefficients are evaluated from their
+/// Taylor series. A 10 ms control step turns far less than this, so the
+/// common case costs no sin/cos; the truncation error there is below
+/// t^10/39916800 (2.5e-18 at t = 0.1), i.e. within 1 ulp.
+inline constexpr double kSmallAngleRad = 0.1;
 
 /// Coefficients of the SE(2) left Jacobian V(t) = [[a, -b], [b, a]] with
 /// a = sin(t)/t, b = (1 - cos t)/t, with an explicit small-angle branch.
@@ -45,14 +47,28 @@ inline void arcCoefficients(double dyaw_rad, double& a, double& b) {
   const double t = dyaw_rad;
   if (std::abs(t) < kSmallAngleRad) {
     const double t2 = t * t;
-    a = 1.0 - t2 / 6.0;              // error O(t^4) < 1e-17
-    b = t * (0.5 - t2 / 24.0);       // error O(t^5)
+    // Horner form of 1 - t^2/3! + t^4/5! - t^6/7! + t^8/9! and
+    // t (1/2! - t^2/4! + t^4/6! - t^6/8! + t^8/10!).
+    a = 1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0))));
+    b = t * (0.5 + t2 * (-1.0 / 24.0 + t2 * (1.0 / 720.0 + t2 * (-1.0 / 40320.0 + t2 * (1.0 / 3628800.0)))));
   } else {
     a = std::sin(t) / t;
-    // 1 - cos t = 2 sin^2(t/2): no cancellation for small t (the naive form
-    // loses ~8 digits at t = 1e-4).
+    // 1 - cos t = 2 sin^2(t/2): no cancellation for small t.
     const double h = std::sin(0.5 * t);
     b = 2.0 * h * h / t;
+  }
+}
+
+/// sin and cos of t; for |t| < kSmallAngleRad from their Taylor series (no
+/// libm call; truncation below t^10/10! = 2.8e-17 at t = 0.1).
+inline void sinCos(double t, double& sin_t, double& cos_t) {
+  if (std::abs(t) < kSmallAngleRad) {
+    const double t2 = t * t;
+    sin_t = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0)))));
+    cos_t = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 + t2 * (-1.0 / 3628800.0)))));
+  } else {
+    sin_t = std::sin(t);
+    cos_t = std::cos(t);
   }
 }
 
