@@ -136,7 +136,11 @@ class Pid {
         break;
       }
       case AntiWindup::kBackCalculation:
-        integral_ += integral_step + (output - unsaturated) * dt_s / cfg_.tracking_time_s;
+        // Without integral action there is no integrator to unwind; tracking
+        // would turn the saturation excess into a permanent output offset.
+        if (ki_ != 0.0) {
+          integral_ += integral_step + (output - unsaturated) * dt_s / cfg_.tracking_time_s;
+        }
         break;
     }
     last_output_ = output;
