@@ -181,7 +181,12 @@ class Reader {
     used_.insert(key);
     const YAML::Node n = node_[key];
     if (!n) {
-      throw std::runtime_error("omni_sim: config key '" + full(key) + "' is missing" + at(node_));
+      const YAML::Mark m = node_.Mark();
+      throw std::runtime_error("omni_sim: config key '" + full(key) + "' is missing (file " + file_ +
+                               (m.line >= 0 ? ", in the mapping starting at line " +
+                                                  std::to_string(m.line + 1)
+                                            : std::string()) +
+                               ")");
     }
     if (lines_ != nullptr) (*lines_)[full(key)] = n.Mark().line;
     return n;
