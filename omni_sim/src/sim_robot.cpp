@@ -302,6 +302,7 @@ struct SimRobot::Impl {
       wheels[i] = std::make_unique<btRigidBody>(wci);
       wheels[i]->setUserIndex(i);
       wheels[i]->setActivationState(DISABLE_DEACTIVATION);
+      wheels[i]->setFlags(0);  // isotropic inertia: the gyroscopic term is zero, skip it
       world->addRigidBody(wheels[i].get());
       hinges[i] = std::make_unique<btHingeConstraint>(*chassis, *wheels[i], wheel_pos[i],
                                                       btVector3(0, 0, 0), axle[i], axle[i]);
