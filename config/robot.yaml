@@ -60,7 +60,7 @@ wheel_pid:                    # omni::Pid, ideal form, output in volts, one loop
   # Gains from the Ziegler-Nichols ultimate-gain procedure run on this
   # simulated motor (robot on the floor, spinning in place, set point 100 rpm
   # as in the paper; P-only gain raised until sustained oscillation):
-  #   Ku = 7.60 V/(rad/s), Pu = 0.0153 s (omni_sim_tune, test sim_test_tuning)
+  #   Ku = 7.60 V/(rad/s), Pu = 0.0153 s (omni_sim_tune; re-checked by test sim_test_motor)
   # Classic ZN PID: Kp = 0.6 Ku, Ti = Pu/2, Td = Pu/8.
   #   -> Kp = 4.56 V/(rad/s), Ti = 7.6 ms, Td = 1.9 ms (paper: Kp 5, Ti 2.8, Td 0.6,
   #      units unstated; see docs/simulator.md for the comparison).
