@@ -109,7 +109,11 @@ class ComplementaryHeadingFilter {
       yaw_rad_ = wrapToPi(predicted);
       return yaw_rad_;
     }
-    const double gain = 1.0 - alpha(dt_s);  // = dt / (tau + dt), in [0, 1)
+    if (dt_s != cached_dt_s_) {  // loops run at a fixed dt: divide once
+      cached_dt_s_ = dt_s;
+      cached_gain_ = dt_s / (cfg_.tau_s + dt_s);  // = 1 - alpha, in [0, 1)
+    }
+    const double gain = cached_gain_;
     yaw_rad_ = wrapToPi(predicted + gain * angleDifference(*absolute_yaw_rad, predicted));
     return yaw_rad_;
   }
@@ -129,6 +133,8 @@ class ComplementaryHeadingFilter {
   std::size_t rejectedInputs() const { return rejected_inputs_; }
 
  private:
+  double cached_dt_s_ = 0.0;
+  double cached_gain_ = 0.0;
   ComplementaryHeadingConfig cfg_;
   double yaw_rad_ = 0.0;
   std::size_t rejected_inputs_ = 0;

@@ -96,29 +96,39 @@ class Pid {
     const PidParallelGains p = toParallel(cfg_.gains);
     ki_ = p.ki;
     kd_ = p.kd;
+    inv_tracking_time_ = cfg_.tracking_time_s > 0.0 ? 1.0 / cfg_.tracking_time_s : 0.0;
   }
 
   /// One control step. Returns the saturated output. dt_s <= 0 or non-finite
-  /// input leaves the state untouched and returns the last output.
+  /// input (or a set point and measurement whose difference overflows) leaves
+  /// the state untouched and returns the last output.
   double update(double setpoint, double measurement, double dt_s) {
-    if (!(dt_s > 0.0) || !std::isfinite(dt_s) || !std::isfinite(setpoint) ||
-        !std::isfinite(measurement)) {
+    const double error = setpoint - measurement;
+    // One finiteness test covers both inputs: NaN or inf in either makes the
+    // difference non-finite.
+    if (!(dt_s > 0.0 && dt_s < std::numeric_limits<double>::infinity()) || !std::isfinite(error)) {
       ++rejected_updates_;
       return last_output_;
     }
-    const double error = setpoint - measurement;
 
-    // Derivative on the filtered measurement (backward Euler low-pass).
+    // Derivative on the filtered measurement (backward Euler low-pass). The
+    // dt-dependent coefficients are cached: control loops run at a fixed dt.
     double derivative = 0.0;
-    if (initialized_) {
-      const double alpha = cfg_.derivative_filter_tau_s / (cfg_.derivative_filter_tau_s + dt_s);
-      const double filtered = alpha * filtered_measurement_ + (1.0 - alpha) * measurement;
-      derivative = (filtered - filtered_measurement_) / dt_s;
-      filtered_measurement_ = filtered;
-    } else {
-      filtered_measurement_ = measurement;
-      initialized_ = true;
+    if (kd_ != 0.0) {
+      if (initialized_) {
+        if (dt_s != cached_dt_s_) {
+          cached_dt_s_ = dt_s;
+          alpha_ = cfg_.derivative_filter_tau_s / (cfg_.derivative_filter_tau_s + dt_s);
+          inv_dt_ = 1.0 / dt_s;
+        }
+        const double filtered = alpha_ * filtered_measurement_ + (1.0 - alpha_) * measurement;
+        derivative = (filtered - filtered_measurement_) * inv_dt_;
+        filtered_measurement_ = filtered;
+      } else {
+        filtered_measurement_ = measurement;
+      }
     }
+    initialized_ = true;
 
     const double unsaturated = cfg_.gains.kp * error + integral_ - kd_ * derivative;
     const double output = std::clamp(unsaturated, cfg_.output_min, cfg_.output_max);
@@ -139,7 +149,7 @@ class Pid {
         // Without integral action there is no integrator to unwind; tracking
         // would turn the saturation excess into a permanent output offset.
         if (ki_ != 0.0) {
-          integral_ += integral_step + (output - unsaturated) * dt_s / cfg_.tracking_time_s;
+          integral_ += integral_step + (output - unsaturated) * dt_s * inv_tracking_time_;
         }
         break;
     }
@@ -173,6 +183,10 @@ class Pid {
   PidConfig cfg_;
   double ki_ = 0.0;
   double kd_ = 0.0;
+  double inv_tracking_time_ = 0.0;
+  double cached_dt_s_ = 0.0;  // dt of the cached coefficients below
+  double alpha_ = 0.0;
+  double inv_dt_ = 0.0;
   double integral_ = 0.0;
   double filtered_measurement_ = 0.0;
   bool initialized_ = false;

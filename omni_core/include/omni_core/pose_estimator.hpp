@@ -7,7 +7,8 @@
 /// Per step:
 ///   1. follower count increments -> body increment xi (exact 3x3 solve);
 ///   2. heading increment: xi.dyaw (followers), (gz - bias) dt (gyro), or a
-///      weighted mean of both;
+///      weighted mean of both; at standstill (no follower counts) the gyro
+///      only updates its bias estimate (zero-rate update);
 ///   3. heading = ComplementaryHeadingFilter(increment, absolute yaw);
 ///   4. position += R(yaw_before) * V(xi.dyaw) * (xi.dx, xi.dy): the exact
 ///      arc of the step, started at the fused heading.
@@ -88,7 +89,9 @@ class PoseEstimator {
     const bool have_gyro = std::isfinite(gyro_z_rad_s) && dt_s > 0.0 && std::isfinite(dt_s);
     if (have_gyro) {
       gyro_bias_.update(gyro_z_rad_s, stationary, dt_s);
-      if (cfg_.gyro_weight > 0.0) {
+      // At standstill (followers see no motion) the gyro only feeds the bias
+      // estimate: a zero-rate update, so its bias cannot drift the heading.
+      if (cfg_.gyro_weight > 0.0 && !stationary) {
         const double gyro_dyaw = gyro_bias_.corrected(gyro_z_rad_s) * dt_s;
         dyaw = (1.0 - cfg_.gyro_weight) * xi.dyaw_rad + cfg_.gyro_weight * gyro_dyaw;
       }
@@ -96,26 +99,40 @@ class PoseEstimator {
 
     const double yaw_before = heading_.yaw_rad();
     const double yaw_after = heading_.step(dyaw, dt_s, absolute_yaw_rad);
-    // One libm sin/cos per step: the heading the arc starts at is the new
-    // heading turned back by the (small) step change, R(before) = R(after) R(-turn).
-    const double c1 = std::cos(yaw_after);
-    const double s1 = std::sin(yaw_after);
-    double s_turn = 0.0;
-    double c_turn = 1.0;
-    sinCos(angleDifference(yaw_after, yaw_before), s_turn, c_turn);
-    const double c0 = c1 * c_turn + s1 * s_turn;
-    const double s0 = s1 * c_turn - c1 * s_turn;
+    // The arc starts at the fused heading before the step, whose cos/sin are
+    // kept from the previous step. The new cos/sin come from rotating them by
+    // the (small) step turn with the Taylor series and one Newton
+    // renormalisation: no libm call in a normal step. They are re-synchronised
+    // with libm after a large turn and every kResyncSteps steps, so rounding
+    // cannot accumulate (drift < 1e-13 rad between syncs).
+    const double c0 = cos_yaw_;
+    const double s0 = sin_yaw_;
+    const double turn = angleDifference(yaw_after, yaw_before);
+    if (std::abs(turn) < kSmallAngleRad && steps_since_sync_ < kResyncSteps) {
+      double s_turn = 0.0;
+      double c_turn = 1.0;
+      sinCos(turn, s_turn, c_turn);
+      const double c1 = c0 * c_turn - s0 * s_turn;
+      const double s1 = s0 * c_turn + c0 * s_turn;
+      const double k = 0.5 * (3.0 - (c1 * c1 + s1 * s1));
+      cos_yaw_ = k * c1;
+      sin_yaw_ = k * s1;
+      ++steps_since_sync_;
+    } else {
+      syncTrig(yaw_after);
+    }
     const Pose2 arc = expBodyDelta(xi);
     pose_ = Pose2{pose_.x_m + c0 * arc.x_m - s0 * arc.y_m, pose_.y_m + s0 * arc.x_m + c0 * arc.y_m,
                   yaw_after};
 
     PoseEstimate out;
     out.pose = pose_;
-    out.cos_yaw = c1;
-    out.sin_yaw = s1;
+    out.cos_yaw = cos_yaw_;
+    out.sin_yaw = sin_yaw_;
     out.stationary = stationary;
     if (dt_s > 0.0 && std::isfinite(dt_s)) {
-      out.twist = Twist2{xi.dx_m / dt_s, xi.dy_m / dt_s, dyaw / dt_s};
+      const double inv_dt = 1.0 / dt_s;
+      out.twist = Twist2{xi.dx_m * inv_dt, xi.dy_m * inv_dt, dyaw * inv_dt};
     }
     return out;
   }
@@ -125,6 +142,7 @@ class PoseEstimator {
   void reset(const Pose2& pose) {
     pose_ = Pose2{pose.x_m, pose.y_m, wrapToPi(pose.yaw_rad)};
     heading_.reset(pose_.yaw_rad);
+    syncTrig(pose_.yaw_rad);
     for (auto& t : trackers_) t.reset();
   }
 
@@ -133,12 +151,23 @@ class PoseEstimator {
   const FollowerOdometry& odometry() const { return odometry_; }
 
  private:
+  static constexpr int kResyncSteps = 1000;
+
+  void syncTrig(double yaw_rad) {
+    cos_yaw_ = std::cos(yaw_rad);
+    sin_yaw_ = std::sin(yaw_rad);
+    steps_since_sync_ = 0;
+  }
+
   PoseEstimatorConfig cfg_;
   FollowerOdometry odometry_;
   std::array<EncoderTracker, 3> trackers_;
   ComplementaryHeadingFilter heading_;
   GyroBiasEstimator gyro_bias_;
   Pose2 pose_{};
+  double cos_yaw_ = 1.0;  // cos/sin of pose_.yaw_rad
+  double sin_yaw_ = 0.0;
+  int steps_since_sync_ = 0;
 };
 
 }  // namespace omni
