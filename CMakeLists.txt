@@ -60,13 +60,16 @@ install(DIRECTORY omni_io/include/omni_io DESTINATION include)
 
 # Later components (simulator, CLI, ROS driver) add their own directories.
 # Each can be switched off for a core-only build (-DOMNI_BUILD_OMNI_SIM=OFF, ...).
-foreach(component omni_sim omni_cli omni_ros)
+foreach(component omni_sim omni_host omni_cli omni_ros)
   string(TOUPPER ${component} component_upper)
   option(OMNI_BUILD_${component_upper} "Build ${component}" ON)
   if(OMNI_BUILD_${component_upper} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+# Configuration files (robot model, noise profiles, control, waypoints).
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------
 # Benchmarks (Google Benchmark). Built always, run by `make bench`.

@@ -1,0 +1,84 @@
+/// @file base_controller.hpp
+/// @brief The host side of the robot, shared by the `omni` command and the
+///        ROS driver: sensor samples in, odometry out; body twists in, wheel
+///        set points out. Plain structs, dt in seconds, no ROS.
+///
+/// Two estimators run side by side on the same samples: the project's
+/// PoseEstimator (exact follower odometry + calibrated gyro heading) and the
+/// paper's literal eq. (12)-(19) with the compass yaw (PaperOdometry). Which
+/// one drives the robot is the caller's choice; both are always reported.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "omni_core/encoder.hpp"
+#include "omni_core/imu_attitude.hpp"
+#include "omni_core/kinematics.hpp"
+#include "omni_core/limits.hpp"
+#include "omni_core/paper_odometry.hpp"
+#include "omni_core/pose_estimator.hpp"
+#include "omni_host/host_config.hpp"
+#include "omni_io/robot_io.hpp"
+
+namespace omni {
+namespace host {
+
+/// What the host knows after one sample.
+struct BaseState {
+  double stamp_s = 0.0;            ///< sample time [s]
+  double dt_s = 0.0;               ///< time since the previous sample [s]
+  PoseEstimate estimate{};         ///< the project's estimator (odom frame)
+  Pose2 paper_pose{};              ///< the paper's eq. (12)-(19) (odom frame)
+  double compass_yaw_rad = 0.0;    ///< tilt-compensated compass yaw relative to the start [rad]
+  std::array<double, kNumWheels> wheel_angle_rad{};        ///< accumulated wheel angles [rad]
+  std::array<double, kNumWheels> wheel_speed_rad_s{};      ///< measured wheel speeds [rad/s]
+  std::array<double, kNumFollowers> follower_angle_rad{};  ///< accumulated follower angles [rad]
+  ImuReading imu{};                ///< last IMU reading
+  bool imu_valid = false;
+  std::uint64_t samples = 0;       ///< samples processed since reset
+};
+
+class BaseController {
+ public:
+  BaseController(const HostConfig& config, const RobotInfo& info);
+
+  /// Processes one sample. The first sample after reset() only initialises
+  /// the encoder trackers.
+  const BaseState& update(const SensorSample& sample);
+
+  /// Body twist command -> wheel set points [rad/s]: per-axis limits (with
+  /// acceleration limits over dt_s), IK, saturation keeping the direction.
+  /// Non-finite commands give zero wheel speeds.
+  std::array<double, kNumWheels> command(const Twist2& body_twist, double dt_s);
+
+  /// Immediate stop: zero set points and a limiter reset (no ramp).
+  std::array<double, kNumWheels> stop();
+
+  /// Starts both estimators at `pose` (odom frame) and forgets encoder readings.
+  void reset(const Pose2& pose);
+
+  const BaseState& state() const { return state_; }
+  const OmniKinematics<kNumWheels>& kinematics() const { return kinematics_; }
+  const HostConfig& config() const { return cfg_; }
+  const Twist2& lastCommand() const { return limiter_.last(); }
+
+ private:
+  HostConfig cfg_;
+  RobotInfo info_;
+  OmniKinematics<kNumWheels> kinematics_;
+  TwistLimiter limiter_;
+  PoseEstimator estimator_;
+  PaperOdometry paper_;
+  TiltCompensatedCompass compass_;
+  std::array<EncoderTracker, kNumWheels> motor_trackers_;
+  std::array<EncoderTracker, kNumFollowers> follower_trackers_;
+  BaseState state_{};
+  bool have_stamp_ = false;
+  bool have_compass_offset_ = false;
+  double compass_offset_rad_ = 0.0;
+  Pose2 start_{};
+};
+
+}  // namespace host
+}  // namespace omni

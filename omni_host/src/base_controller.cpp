@@ -1,0 +1,133 @@
+#include "omni_host/base_controller.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "omni_core/presets.hpp"
+
+namespace omni {
+namespace host {
+
+namespace {
+
+PaperOdometryConfig paperConfig(const HostConfig& c) {
+  PaperOdometryConfig p;
+  for (int k = 0; k < 3; ++k) {
+    p.wheel_diameter_m[k] = c.followers[k].wheel_diameter_m;
+    p.counts_per_rev[k] = c.followers[k].counts_per_rev;
+  }
+  // d_enc of eq. (15): the distance of encoders 2 and 3 from the centre.
+  p.encoder_distance_m = 0.5 * (c.followers[1].position_m.norm() + c.followers[2].position_m.norm());
+  p.wrap_safe_blend = false;  // eq. (17) as printed
+  return p;
+}
+
+std::array<EncoderTracker, 4> motorTrackers(double counts_per_rev, int bits) {
+  const EncoderTracker t(counts_per_rev, bits, "motor_encoder");
+  return {t, t, t, t};
+}
+
+std::array<EncoderTracker, 3> followerTrackers(double counts_per_rev, int bits) {
+  const EncoderTracker t(counts_per_rev, bits, "follower");
+  return {t, t, t};
+}
+
+}  // namespace
+
+BaseController::BaseController(const HostConfig& config, const RobotInfo& info)
+    : cfg_(config),
+      info_(info),
+      kinematics_(presets::paperXBase(config.wheel_radius_m, config.wheel_distance_m)),
+      limiter_(config.limits),
+      estimator_(config.estimator),
+      paper_(paperConfig(config)),
+      compass_(MagnetometerConfig{}),
+      motor_trackers_(motorTrackers(config.motor_counts_per_wheel_rev, info.motor_counter_bits)),
+      follower_trackers_(followerTrackers(config.followers[0].counts_per_rev,
+                                          info.follower_counter_bits)) {
+  if (info.follower_counter_bits != config.follower_counter_bits) {
+    throw std::runtime_error("omni: robot reports " + std::to_string(info.follower_counter_bits) +
+                             "-bit follower counters but " + config.robot_file +
+                             " says followers.counter_bits = " +
+                             std::to_string(config.follower_counter_bits));
+  }
+  if (info.motor_counter_bits != config.motor_counter_bits) {
+    throw std::runtime_error("omni: robot reports " + std::to_string(info.motor_counter_bits) +
+                             "-bit motor counters but " + config.robot_file +
+                             " says motor.counter_bits = " + std::to_string(config.motor_counter_bits));
+  }
+}
+
+const BaseState& BaseController::update(const SensorSample& sample) {
+  BaseState& s = state_;
+  s.dt_s = have_stamp_ ? sample.stamp_s - s.stamp_s : 0.0;
+  s.stamp_s = sample.stamp_s;
+  const bool first = !have_stamp_;
+  have_stamp_ = true;
+
+  for (int i = 0; i < kNumWheels; ++i) {
+    s.wheel_angle_rad[i] += motor_trackers_[i].countsToRad(motor_trackers_[i].update(sample.motor_counts[i]));
+    s.wheel_speed_rad_s[i] = sample.wheel_speed_rad_s[i];
+  }
+  std::array<std::int64_t, kNumFollowers> follower_deltas{};
+  for (int k = 0; k < kNumFollowers; ++k) {
+    follower_deltas[k] = follower_trackers_[k].update(sample.follower_counts[k]);
+    s.follower_angle_rad[k] += follower_trackers_[k].countsToRad(follower_deltas[k]);
+  }
+
+  double gyro_z = std::numeric_limits<double>::quiet_NaN();
+  std::optional<double> absolute_yaw;
+  if (sample.imu_valid) {
+    s.imu = sample.imu;
+    s.imu_valid = true;
+    gyro_z = sample.imu.gyro_rad_s[2];
+    const Eigen::Vector3d mag(sample.imu.mag_tesla[0], sample.imu.mag_tesla[1], sample.imu.mag_tesla[2]);
+    const Eigen::Vector3d acc(sample.imu.accel_m_s2[0], sample.imu.accel_m_s2[1], sample.imu.accel_m_s2[2]);
+    const CompassHeading h = compass_.heading(mag, acc);
+    if (h.valid) {
+      if (!have_compass_offset_) {
+        compass_offset_rad_ = h.yaw_rad - start_.yaw_rad;
+        have_compass_offset_ = true;
+      }
+      s.compass_yaw_rad = wrapToPi(h.yaw_rad - compass_offset_rad_);
+      if (cfg_.use_magnetometer) absolute_yaw = s.compass_yaw_rad;
+    }
+  }
+
+  const double dt = first ? 0.0 : s.dt_s;
+  s.estimate = estimator_.update(sample.follower_counts, dt > 0.0 ? gyro_z : std::numeric_limits<double>::quiet_NaN(),
+                                 absolute_yaw, dt);
+  // Paper's estimator: eq. (13)-(19) with the compass yaw as the "IMU yaw".
+  s.paper_pose = paper_.update(follower_deltas, wrapToPi(s.compass_yaw_rad - start_.yaw_rad));
+  ++s.samples;
+  return s;
+}
+
+std::array<double, kNumWheels> BaseController::command(const Twist2& body_twist, double dt_s) {
+  const Twist2 limited = limiter_.limit(body_twist, dt_s);
+  WheelVector<kNumWheels> w = kinematics_.inverse(limited);
+  saturateWheelSpeeds<kNumWheels>(w, cfg_.max_wheel_speed_rad_s);
+  return {w[0], w[1], w[2], w[3]};
+}
+
+std::array<double, kNumWheels> BaseController::stop() {
+  limiter_.reset();
+  return {0.0, 0.0, 0.0, 0.0};
+}
+
+void BaseController::reset(const Pose2& pose) {
+  start_ = pose;
+  estimator_.reset(pose);
+  paper_.reset(pose);
+  limiter_.reset();
+  for (auto& t : motor_trackers_) t.reset();
+  for (auto& t : follower_trackers_) t.reset();
+  have_stamp_ = false;
+  have_compass_offset_ = false;
+  state_ = BaseState{};
+  state_.estimate.pose = pose;
+  state_.paper_pose = pose;
+}
+
+}  // namespace host
+}  // namespace omni
