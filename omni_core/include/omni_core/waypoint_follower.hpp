@@ -79,23 +79,31 @@ class WaypointFollower {
       : cfg_(validated(config)), controller_(config.controller) {}
 
   /// Plans the route from `start`. Throws std::invalid_argument if there are
-  /// no waypoints, too many, or a non-finite coordinate.
+  /// no waypoints, too many, or a non-finite coordinate (of a waypoint or of
+  /// start_pose); the follower is then left unchanged.
   void start(const Pose2& start_pose, const Waypoint* waypoints, int count) {
     if (count <= 0) failParameter("waypoints", "is empty: a route needs at least one waypoint");
     if (count > MaxWaypoints) {
       failParameter("waypoints", "has " + std::to_string(count) + " entries; at most " +
                                      std::to_string(MaxWaypoints) + " are supported");
     }
-    num_primitives_ = 0;
-    num_waypoints_ = count;
-    Pose2 at = start_pose;
+    // Validate everything before touching any state, so that a rejected
+    // route leaves the follower as it was (no half-planned route).
+    requireFinite("start_pose.x", start_pose.x_m);
+    requireFinite("start_pose.y", start_pose.y_m);
+    requireFinite("start_pose.yaw", start_pose.yaw_rad);
     for (int i = 0; i < count; ++i) {
       const Waypoint& w = waypoints[i];
       requireFinite("waypoints[" + std::to_string(i) + "].x", w.x_m);
       requireFinite("waypoints[" + std::to_string(i) + "].y", w.y_m);
       if (w.has_yaw) requireFinite("waypoints[" + std::to_string(i) + "].heading", w.yaw_rad);
+    }
+    num_primitives_ = 0;
+    num_waypoints_ = count;
+    Pose2 at = start_pose;
+    for (int i = 0; i < count; ++i) {
       reached_[i] = false;
-      at = plan(at, w, i);
+      at = plan(at, waypoints[i], i);
     }
     current_ = 0;
     t_in_primitive_ = 0.0;
@@ -136,6 +144,7 @@ class WaypointFollower {
       }
     }
     out.done = current_ >= num_primitives_;
+    if (out.done) out.waypoint_index = -1;  // as documented: -1 when done
     return out;
   }
 
