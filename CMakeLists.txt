@@ -84,9 +84,6 @@ else()
   message(WARNING "Google Benchmark not found: omni_bench is not built (apt-get install libbenchmark-dev)")
 endif()
 
-add_executable(omni_kinematics_demo omni_cli/kinematics_demo.cpp)
-target_link_libraries(omni_kinematics_demo PRIVATE omni_core)
-install(TARGETS omni_kinematics_demo RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   add_subdirectory(test)

@@ -58,7 +58,7 @@ BaseController::BaseController(const HostConfig& config, const RobotInfo& info)
   }
 }
 
-const BaseState& BaseController::update(const SensorSample& sample) {
+const BaseState& BaseController::update(const SensorSample& sample, bool held_still) {
   BaseState& s = state_;
   s.dt_s = have_stamp_ ? sample.stamp_s - s.stamp_s : 0.0;
   s.stamp_s = sample.stamp_s;
@@ -96,7 +96,7 @@ const BaseState& BaseController::update(const SensorSample& sample) {
 
   const double dt = first ? 0.0 : s.dt_s;
   s.estimate = estimator_.update(sample.follower_counts, dt > 0.0 ? gyro_z : std::numeric_limits<double>::quiet_NaN(),
-                                 absolute_yaw, dt);
+                                 absolute_yaw, dt, held_still);
   // Paper's estimator: eq. (13)-(19) with the compass yaw as the "IMU yaw".
   s.paper_pose = paper_.update(follower_deltas, wrapToPi(s.compass_yaw_rad - start_.yaw_rad));
   ++s.samples;

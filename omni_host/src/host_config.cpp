@@ -32,10 +32,10 @@ void loadGeometry(const std::string& file, HostConfig& c) {
     const YAML::Node dir = yamlChild(file, f, p, "rolling_direction");
     if (!pos.IsSequence() || pos.size() != 2) yamlFail(file, pos, p + ".position_m", "expected [x, y]");
     if (!dir.IsSequence() || dir.size() != 2) yamlFail(file, dir, p + ".rolling_direction", "expected [x, y]");
-    c.followers[k].position_m = {yamlNumber(file, pos[0], p + ".position_m[0]"),
-                                 yamlNumber(file, pos[1], p + ".position_m[1]")};
-    c.followers[k].rolling_direction = {yamlNumber(file, dir[0], p + ".rolling_direction[0]"),
-                                        yamlNumber(file, dir[1], p + ".rolling_direction[1]")};
+    c.followers[k].position_m = {yamlNumberAt(file, pos[0], p + ".position_m[0]"),
+                                 yamlNumberAt(file, pos[1], p + ".position_m[1]")};
+    c.followers[k].rolling_direction = {yamlNumberAt(file, dir[0], p + ".rolling_direction[0]"),
+                                        yamlNumberAt(file, dir[1], p + ".rolling_direction[1]")};
     c.followers[k].wheel_diameter_m = yamlNumber(file, f, p, "wheel_diameter_m");
     c.followers[k].counts_per_rev = yamlNumber(file, f, p, "counts_per_rev");
   }

@@ -74,15 +74,20 @@ class PoseEstimator {
 
   /// One step. follower_raw: raw counter readings; gyro_z_rad_s: z rate or NaN
   /// if none this step; absolute_yaw_rad: e.g. the compass heading expressed
-  /// in the odom frame, or nullopt; dt_s: time since the previous update.
+  /// in the odom frame, or nullopt; dt_s: time since the previous update;
+  /// known_stationary: the caller knows the robot is held still (e.g. a
+  /// standstill calibration with the wheels commanded to zero), so follower
+  /// jitter of a count or two does not stop the gyro-bias estimate.
   PoseEstimate update(const std::array<std::uint32_t, 3>& follower_raw, double gyro_z_rad_s,
-                      std::optional<double> absolute_yaw_rad, double dt_s) {
+                      std::optional<double> absolute_yaw_rad, double dt_s,
+                      bool known_stationary = false) {
     std::array<std::int64_t, 3> counts{};
     bool stationary = true;
     for (int k = 0; k < 3; ++k) {
       counts[k] = trackers_[k].update(follower_raw[k]);
       if (std::llabs(counts[k]) > cfg_.stationary_max_counts) stationary = false;
     }
+    stationary = stationary || known_stationary;
     const BodyDelta xi = odometry_.deltaFromCounts(counts);
 
     double dyaw = xi.dyaw_rad;

@@ -44,8 +44,13 @@ class BaseController {
   BaseController(const HostConfig& config, const RobotInfo& info);
 
   /// Processes one sample. The first sample after reset() only initialises
-  /// the encoder trackers.
-  const BaseState& update(const SensorSample& sample);
+  /// the encoder trackers. held_still: the caller holds the robot still (a
+  /// standstill calibration); the estimator then learns the gyro bias even
+  /// if the followers jitter by a count.
+  const BaseState& update(const SensorSample& sample, bool held_still = false);
+
+  /// Whether the gyro bias estimate is valid (after enough standstill).
+  bool gyroBiasValid() const { return estimator_.gyroBias().valid; }
 
   /// Body twist command -> wheel set points [rad/s]: per-axis limits (with
   /// acceleration limits over dt_s), IK, saturation keeping the direction.

@@ -68,9 +68,9 @@ inline void yamlOnlyKeys(const std::string& file, const YAML::Node& map, const s
   }
 }
 
-/// A finite number (".inf" accepted only if allow_inf).
-inline double yamlNumber(const std::string& file, const YAML::Node& node, const std::string& path,
-                         bool allow_inf = false) {
+/// A finite number (".inf" accepted only if allow_inf); `path` names it in errors.
+inline double yamlNumberAt(const std::string& file, const YAML::Node& node, const std::string& path,
+                           bool allow_inf = false) {
   double v = 0.0;
   if (!node.IsScalar()) yamlFail(file, node, path, "expected a number");
   try {
@@ -84,8 +84,8 @@ inline double yamlNumber(const std::string& file, const YAML::Node& node, const 
 
 inline double yamlNumber(const std::string& file, const YAML::Node& parent, const std::string& prefix,
                          const std::string& key, bool allow_inf = false) {
-  return yamlNumber(file, yamlChild(file, parent, prefix, key), prefix.empty() ? key : prefix + "." + key,
-                    allow_inf);
+  return yamlNumberAt(file, yamlChild(file, parent, prefix, key),
+                      prefix.empty() ? key : prefix + "." + key, allow_inf);
 }
 
 inline bool yamlBool(const std::string& file, const YAML::Node& parent, const std::string& prefix,

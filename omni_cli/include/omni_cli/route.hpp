@@ -1,0 +1,68 @@
+/// @file route.hpp
+/// @brief Waypoint files (YAML): parsing with FILE:LINE:COL errors, and the
+///        placement of a route's frame in the arena.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omni_core/se2.hpp"
+#include "omni_core/waypoint_follower.hpp"
+
+namespace omni {
+namespace cli {
+
+/// A position in the file (1-based), for messages.
+struct FileMark {
+  int line = 0;
+  int column = 0;
+};
+
+/// A route as read from a file, converted to metres and radians.
+struct Route {
+  std::string file;
+  std::string name;               ///< `name`, or the file's stem
+  std::string units = "cm";       ///< as written: cm | m
+  MotionMode mode = MotionMode::kTrajectory;
+  std::string mode_name = "trajectory";
+  Pose2 start{};                  ///< route frame [m, rad]
+  std::optional<double> position_tolerance_m;   ///< `tolerance.position`
+  std::optional<double> heading_tolerance_rad;  ///< `tolerance.heading` (degrees in the file)
+  std::optional<double> max_speed_m_s;          ///< `max_speed` (file units per second)
+  std::vector<Waypoint> waypoints;              ///< route frame [m, rad]
+  std::vector<FileMark> waypoint_marks;         ///< where each waypoint is in the file
+};
+
+/// Error in a waypoint file: what() is "FILE:LINE:COL: what was expected".
+class RouteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses a waypoint file. Throws RouteError on YAML syntax errors, unknown
+/// keys, missing or non-numeric fields, NaN/inf, a bad unit or mode, and an
+/// empty or too long waypoint list.
+Route loadRoute(const std::string& path);
+
+/// The reference polyline the robot should follow, in the route frame:
+/// start, then the corners each mode passes through (drive_forward adds the
+/// corner (x_i, y_{i-1}) before each waypoint).
+std::vector<Pose2> referencePolyline(const Route& route);
+
+/// Where the route frame sits in the simulator's world (a translation; the
+/// route's axes are the arena's axes).
+struct Placement {
+  double offset_x_m = 0.0;  ///< world = route + offset
+  double offset_y_m = 0.0;
+};
+
+/// Centres the bounding box of the reference polyline, grown by the robot's
+/// footprint radius (it may turn anywhere), in the arena of half sizes
+/// half_x_m, half_y_m. Throws RouteError naming the first waypoint that does
+/// not fit (a route larger than the arena).
+Placement placeRoute(const Route& route, double half_x_m, double half_y_m,
+                     double footprint_radius_m);
+
+}  // namespace cli
+}  // namespace omni

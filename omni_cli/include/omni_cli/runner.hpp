@@ -1,0 +1,75 @@
+/// @file runner.hpp
+/// @brief Executes one route on a backend and measures how well it was
+///        followed. Errors are taken against the simulator's ground truth,
+///        never against the robot's own estimate.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "omni_cli/route.hpp"
+#include "omni_host/backend.hpp"
+#include "omni_host/host_config.hpp"
+#include "omni_io/robot_io.hpp"
+#include "omni_sim/sim_config.hpp"
+
+namespace omni {
+namespace cli {
+
+struct RunOptions {
+  host::HostConfig host{};
+  host::BackendOptions backend{};
+  bool paper_estimator = false;  ///< drive with the paper's eq. (13)-(19) instead of ours
+  bool record = false;           ///< keep the time series (for --out)
+  double settle_after_s = 0.5;   ///< hold time after the last waypoint before measuring [s]
+};
+
+/// One row of the recorded time series (route frame, metres, radians).
+struct RunRow {
+  double t_s = 0.0;
+  Pose2 reference{};
+  Pose2 truth{};
+  Pose2 estimate{};        ///< the estimator that drives the robot
+  Pose2 other_estimate{};  ///< the other estimator, on the same samples
+  std::array<double, kNumWheels> setpoint_rad_s{};
+  std::array<double, kNumWheels> wheel_speed_rad_s{};
+};
+
+struct RunResult {
+  std::string file, name, mode, noise, estimator, backend;
+  std::uint64_t seed = 0;
+  bool has_truth = false;   ///< false on hardware: errors then use the estimate
+  bool reached = false;     ///< every waypoint reached within tolerance
+  int waypoints = 0;
+  int waypoints_reached = 0;
+  Pose2 target{};           ///< final waypoint (route frame)
+  Pose2 final_truth{};
+  Pose2 final_estimate{};
+  double final_position_error_m = 0.0;
+  double final_heading_error_deg = 0.0;
+  double max_cross_track_error_m = 0.0;
+  double rms_cross_track_error_m = 0.0;
+  double max_abs_error_x_m = 0.0;
+  double max_abs_error_y_m = 0.0;
+  double odometry_drift_m = 0.0;          ///< |estimate - truth| at the end, driving estimator
+  double odometry_drift_heading_deg = 0.0;
+  double other_odometry_drift_m = 0.0;    ///< same for the estimator not driving
+  double distance_travelled_m = 0.0;      ///< length of the true path
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  LinkStatus link{};
+  std::vector<RunRow> rows;
+};
+
+/// Radius of the circle about base_link that holds the chassis (the robot
+/// may turn anywhere on the route) [m].
+double footprintRadiusM(const sim::SimConfig& config);
+
+/// Runs `route`. Throws RouteError if it does not fit the arena and
+/// std::runtime_error if the backend fails.
+RunResult runRoute(const Route& route, const RunOptions& options);
+
+}  // namespace cli
+}  // namespace omni

@@ -1,0 +1,103 @@
+// Minimal command-line parsing for the `omni` subcommands: --flag, --key VALUE,
+// positional arguments (numbers such as -0.2 count as positional). Errors
+// throw UsageError, which main() turns into exit code 2.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace omni {
+namespace cli {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  /// flags: options without a value; options: with a value.
+  Args(int argc, char** argv, int first, const std::set<std::string>& flags,
+       const std::set<std::string>& options) {
+    for (int i = first; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a.size() > 2 && a.rfind("--", 0) == 0) {
+        std::string key = a.substr(2), value;
+        const auto eq = key.find('=');
+        const bool inline_value = eq != std::string::npos;
+        if (inline_value) {
+          value = key.substr(eq + 1);
+          key = key.substr(0, eq);
+        }
+        if (flags.count(key)) {
+          if (inline_value) throw UsageError("option --" + key + " takes no value");
+          flags_.insert(key);
+        } else if (options.count(key)) {
+          if (!inline_value) {
+            if (i + 1 >= argc) throw UsageError("option --" + key + " needs a value");
+            value = argv[++i];
+          }
+          values_[key] = value;
+        } else {
+          throw UsageError("unknown option " + a);
+        }
+      } else if (a == "-h") {
+        flags_.insert("help");
+      } else {
+        positional_.push_back(a);
+      }
+    }
+  }
+
+  bool flag(const std::string& k) const { return flags_.count(k) > 0; }
+  bool has(const std::string& k) const { return values_.count(k) > 0; }
+  std::string value(const std::string& k, const std::string& def) const {
+    const auto it = values_.find(k);
+    return it == values_.end() ? def : it->second;
+  }
+  const std::vector<std::string>& positional() const { return positional_; }
+
+  static double number(const std::string& what, const std::string& text) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      throw UsageError(what + ": expected a number, got '" + text + "'");
+    }
+    if (used != text.size() || !std::isfinite(v)) {
+      throw UsageError(what + ": expected a finite number, got '" + text + "'");
+    }
+    return v;
+  }
+
+  static std::uint64_t count(const std::string& what, const std::string& text, std::uint64_t min,
+                             std::uint64_t max) {
+    std::size_t used = 0;
+    unsigned long long v = 0;
+    try {
+      if (!text.empty() && text[0] == '-') throw std::invalid_argument("negative");
+      v = std::stoull(text, &used);
+    } catch (const std::exception&) {
+      throw UsageError(what + ": expected a whole number, got '" + text + "'");
+    }
+    if (used != text.size() || v < min || v > max) {
+      throw UsageError(what + ": expected a whole number in [" + std::to_string(min) + ", " +
+                       std::to_string(max) + "], got '" + text + "'");
+    }
+    return v;
+  }
+
+ private:
+  std::set<std::string> flags_;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+};
+
+}  // namespace cli
+}  // namespace omni

@@ -1,0 +1,198 @@
+// The `omni` command: waypoint runs in the simulator (or on the robot), the
+// paper's tests, kinematics, the motor table and the Ziegler-Nichols tuning.
+// Exit codes: 0 success, 1 runtime failure, 2 bad input (usage or file),
+// 3 a run completed but some waypoint was not reached.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "omni_cli/report.hpp"
+#include "omni_cli/route.hpp"
+#include "omni_cli/runner.hpp"
+#include "omni_host/host_config.hpp"
+
+namespace omni {
+namespace cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: omni <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  run FILE...         execute waypoint files and report how well they were followed\n"
+    "  ik VX VY WZ         inverse kinematics: body twist (m/s, m/s, rad/s) -> wheel speeds\n"
+    "  fk W1 W2 W3 W4      forward kinematics: wheel speeds (rad/s) -> body twist\n"
+    "  motor-test          the paper's Table II on the simulated motors\n"
+    "  tune                Ziegler-Nichols tuning of the simulated motor (and relay feedback)\n"
+    "  mcu-emulator        the master microcontroller emulator on a pseudo-terminal\n"
+    "\n"
+    "'omni <command> --help' describes each command. Exit codes: 0 success,\n"
+    "1 runtime failure, 2 bad input, 3 a waypoint was not reached.\n";
+
+constexpr const char* kRunUsage =
+    "usage: omni run FILE... [options]\n"
+    "\n"
+    "Executes waypoint files (YAML; see config/waypoints/*.yaml) and reports, against\n"
+    "the simulator's ground truth, whether every waypoint was reached, the final\n"
+    "position and heading error, the cross-track error to the reference polyline,\n"
+    "the odometry drift, distance and time, beside the paper's published numbers.\n"
+    "\n"
+    "options:\n"
+    "  --backend sim|serial   robot I/O backend (default sim)\n"
+    "  --port DEV             serial device (with --backend serial)\n"
+    "  --baud N               serial line rate (default 115200)\n"
+    "  --config FILE          robot parameters (default <config>/robot.yaml)\n"
+    "  --control FILE         control parameters (default <config>/control.yaml)\n"
+    "  --noise PROFILE        ideal | realistic | paper-like | FILE (default realistic)\n"
+    "  --seed N               seed of every random source (default 1)\n"
+    "  --trials N             Monte Carlo over seeds N, N+1, ... (default 1)\n"
+    "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
+    "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg\n"
+    "  --json                 print one JSON object per file (an array for several)\n"
+    "  --quiet                no progress bar\n"
+    "\n"
+    "<config> is $OMNI_ROBOT_CONFIG_DIR, else the installed share/omni_robot/config.\n";
+
+std::string configPath(const Args& a, const char* key, const char* file) {
+  if (a.has(key)) return a.value(key, "");
+  return (std::filesystem::path(host::defaultConfigDir()) / file).string();
+}
+
+host::HostConfig hostConfig(const Args& a) {
+  try {
+    return host::loadHostConfig(configPath(a, "config", "robot.yaml"),
+                                configPath(a, "control", "control.yaml"));
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void progress(bool show, int done, int total) {
+  if (!show) return;
+  const int width = 30;
+  const int filled = total > 0 ? width * done / total : width;
+  std::fprintf(stderr, "\r[%.*s%*s] %d/%d runs", filled, "##############################",
+               width - filled, "", done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+int cmdRun(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
+               {"backend", "port", "baud", "config", "control", "noise", "seed", "trials", "out"});
+  if (a.flag("help")) {
+    std::cout << kRunUsage;
+    return 0;
+  }
+  if (a.positional().empty()) throw UsageError("run: no waypoint file given (see omni run --help)");
+
+  RunOptions opt;
+  opt.host = hostConfig(a);
+  opt.paper_estimator = a.flag("paper-estimator");
+  opt.backend.kind = a.value("backend", "sim");
+  if (opt.backend.kind != "sim" && opt.backend.kind != "serial") {
+    throw UsageError("--backend: expected sim or serial, got '" + opt.backend.kind + "'");
+  }
+  opt.backend.robot_yaml = opt.host.robot_file;
+  opt.backend.noise = a.value("noise", "realistic");
+  opt.backend.port = a.value("port", "");
+  if (opt.backend.kind == "serial" && opt.backend.port.empty()) {
+    throw UsageError("--backend serial needs --port DEV");
+  }
+  opt.backend.baud = static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
+  const std::uint64_t seed = Args::count("--seed", a.value("seed", "1"), 0, UINT64_MAX / 2);
+  const int trials = static_cast<int>(Args::count("--trials", a.value("trials", "1"), 1, 100000));
+  const std::string out_dir = a.value("out", "");
+  opt.record = !out_dir.empty();
+
+  // Parse and place every file before running anything: a bad file writes nothing.
+  std::vector<Route> routes;
+  for (const std::string& f : a.positional()) {
+    try {
+      routes.push_back(loadRoute(f));
+    } catch (const RouteError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  if (opt.backend.kind == "sim") {
+    try {
+      checkRoutesFit(routes, opt.backend);
+    } catch (const RouteError& e) {
+      throw UsageError(e.what());
+    }
+  }
+
+  const bool bar = !a.flag("quiet") && isatty(STDERR_FILENO) && trials > 1;
+  std::vector<FileResults> results;
+  int done = 0;
+  const int total = trials * static_cast<int>(routes.size());
+  for (const Route& r : routes) {
+    FileResults fr;
+    for (int t = 0; t < trials; ++t) {
+      opt.backend.seed = seed + static_cast<std::uint64_t>(t);
+      fr.trials.push_back(runRoute(r, opt));
+      progress(bar, ++done, total);
+    }
+    results.push_back(std::move(fr));
+  }
+
+  if (a.flag("json")) {
+    printJson(std::cout, results);
+  } else {
+    printReport(std::cout, results);
+  }
+  if (!out_dir.empty()) {
+    for (const FileResults& fr : results) {
+      for (const std::string& f : writeArtefacts(out_dir, fr)) {
+        if (!a.flag("json")) std::cout << "  wrote " << f << "\n";
+      }
+    }
+  }
+  for (const FileResults& fr : results) {
+    for (const RunResult& r : fr.trials) {
+      if (!r.reached) return 3;
+    }
+  }
+  return 0;
+}
+
+int dispatch(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (cmd == "run") return cmdRun(argc, argv);
+  if (cmd == "ik") return cmdIk(argc, argv);
+  if (cmd == "fk") return cmdFk(argc, argv);
+  if (cmd == "motor-test") return cmdMotorTest(argc, argv);
+  if (cmd == "tune") return cmdTune(argc, argv);
+  if (cmd == "mcu-emulator") return cmdMcuEmulator(argc, argv);
+  throw UsageError("unknown command '" + cmd + "' (see omni --help)");
+}
+
+}  // namespace
+}  // namespace cli
+}  // namespace omni
+
+int main(int argc, char** argv) {
+  try {
+    return omni::cli::dispatch(argc, argv);
+  } catch (const omni::cli::UsageError& e) {
+    std::cerr << "omni: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "omni: " << e.what() << "\n";
+    return 1;
+  }
+}
