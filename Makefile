@@ -23,7 +23,7 @@ build: deps
 	@colcon build $(COLCON_BUILD_ARGS)
 
 demo: build
-	@$(BIN)/omni_kinematics_demo
+	@$(BIN)/omni run install/omni_robot/share/omni_robot/config/waypoints/square.yaml --out out/demo
 
 test: build
 	@scripts/run_tests.sh

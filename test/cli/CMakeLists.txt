@@ -1,0 +1,10 @@
+# Tests of the omni command: waypoint files, metrics, end-to-end runs.
+foreach(name test_route test_metrics test_runs)
+  catkin_add_gtest(cli_${name} ${name}.cpp)
+  target_link_libraries(cli_${name} omni_cli_lib GTest::gtest_main)
+  target_compile_definitions(cli_${name} PRIVATE
+    OMNI_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    OMNI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    OMNI_CLI_EXE="$<TARGET_FILE:omni>")
+endforeach()
+add_dependencies(cli_test_runs omni)

@@ -1,0 +1,123 @@
+// Waypoint files: the paper's four tests, units, and every kind of bad file
+// exiting with FILE:LINE:COL.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <string>
+
+#include "omni_cli/route.hpp"
+#include "omni_core/angles.hpp"
+
+using namespace omni;
+using namespace omni::cli;
+
+namespace {
+const std::string kConfig = OMNI_TEST_CONFIG_DIR;
+const std::string kData = OMNI_TEST_DATA_DIR;
+
+std::string errorOf(const std::string& file) {
+  try {
+    loadRoute(file);
+  } catch (const RouteError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+/// Asserts "FILE:LINE:COL: ..." with the expected line and a phrase.
+void expectError(const std::string& name, int line, const std::string& phrase) {
+  const std::string file = kData + "/" + name;
+  const std::string msg = errorOf(file);
+  SCOPED_TRACE(msg);
+  const std::regex re("^" + std::regex_replace(file, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+                      R"(:(\d+):(\d+): .+)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(msg, m, re)) << "not FILE:LINE:COL: " << msg;
+  EXPECT_EQ(std::stoi(m[1]), line);
+  EXPECT_NE(msg.find(phrase), std::string::npos) << "missing '" << phrase << "'";
+}
+}  // namespace
+
+TEST(PaperRoutes, SquareHasThePapersCoordinates) {
+  const Route r = loadRoute(kConfig + "/waypoints/square.yaml");
+  EXPECT_EQ(r.name, "paper-square");
+  EXPECT_EQ(r.mode, MotionMode::kTrajectory);
+  ASSERT_EQ(r.waypoints.size(), 4u);
+  const double xs[] = {1.2, 1.2, 0.0, 0.0}, ys[] = {0.0, -1.2, -1.2, 0.0};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_DOUBLE_EQ(r.waypoints[i].x_m, xs[i]);
+    EXPECT_DOUBLE_EQ(r.waypoints[i].y_m, ys[i]);
+    EXPECT_FALSE(r.waypoints[i].has_yaw);
+  }
+}
+
+TEST(PaperRoutes, TriangleCentredTurnDriveForward) {
+  const Route t = loadRoute(kConfig + "/waypoints/triangle.yaml");
+  ASSERT_EQ(t.waypoints.size(), 3u);
+  EXPECT_DOUBLE_EQ(t.waypoints[1].x_m, 0.6);
+  EXPECT_DOUBLE_EQ(t.waypoints[1].y_m, 0.6);
+  const Route c = loadRoute(kConfig + "/waypoints/centered_turn.yaml");
+  EXPECT_EQ(c.mode, MotionMode::kCenteredTurn);
+  EXPECT_DOUBLE_EQ(c.waypoints[0].x_m, 1.0);
+  // The reference of a centred turn ends facing the waypoint: 45 deg.
+  EXPECT_NEAR(radToDeg(referencePolyline(c).back().yaw_rad), 45.0, 1e-12);
+  const Route d = loadRoute(kConfig + "/waypoints/drive_forward.yaml");
+  EXPECT_EQ(d.mode, MotionMode::kDriveForward);
+  const auto poly = referencePolyline(d);  // start, corner (1.25, 0), (1.25, 1.0)
+  ASSERT_EQ(poly.size(), 3u);
+  EXPECT_DOUBLE_EQ(poly[1].x_m, 1.25);
+  EXPECT_DOUBLE_EQ(poly[1].y_m, 0.0);
+  EXPECT_DOUBLE_EQ(poly[2].y_m, 1.0);
+}
+
+TEST(RouteFile, MetresHeadingsToleranceAndSpeed) {
+  const Route r = loadRoute(kData + "/metres.yaml");
+  EXPECT_EQ(r.name, "metres");
+  EXPECT_DOUBLE_EQ(r.start.x_m, 0.1);
+  EXPECT_NEAR(r.start.yaw_rad, kPi / 2.0, 1e-15);
+  EXPECT_DOUBLE_EQ(*r.position_tolerance_m, 0.004);
+  EXPECT_NEAR(*r.heading_tolerance_rad, degToRad(0.4), 1e-15);
+  EXPECT_DOUBLE_EQ(*r.max_speed_m_s, 0.25);
+  EXPECT_TRUE(r.waypoints[0].has_yaw);
+  EXPECT_NEAR(std::abs(r.waypoints[0].yaw_rad), kPi, 1e-12);
+  EXPECT_FALSE(r.waypoints[1].has_yaw);
+}
+
+TEST(RouteFile, BadFilesNameLineAndColumn) {
+  expectError("syntax.yaml", 4, "YAML syntax error");
+  expectError("unknown_key.yaml", 4, "unknown key 'yy'");
+  expectError("missing_y.yaml", 2, "missing 'y'");
+  expectError("not_a_number.yaml", 2, "expected a number, got 'ten'");
+  expectError("nan.yaml", 2, "finite");
+  expectError("inf.yaml", 2, "finite");
+  expectError("empty.yaml", 2, "empty");
+  expectError("bad_units.yaml", 1, "expected cm or m");
+  expectError("bad_mode.yaml", 1, "expected trajectory, centered_turn or drive_forward");
+}
+
+TEST(RouteFile, MissingFile) {
+  const std::string msg = errorOf(kData + "/does_not_exist.yaml");
+  EXPECT_NE(msg.find("does_not_exist.yaml:1:1: cannot open"), std::string::npos) << msg;
+}
+
+TEST(Placement, PaperSquareIsCentredInTheArena) {
+  // Square spans x 0..1.2, y -1.2..0: its centre (0.6, -0.6) goes to the origin.
+  const Route r = loadRoute(kConfig + "/waypoints/square.yaml");
+  const Placement p = placeRoute(r, 1.2, 1.2, 0.3);
+  EXPECT_DOUBLE_EQ(p.offset_x_m, -0.6);
+  EXPECT_DOUBLE_EQ(p.offset_y_m, 0.6);
+}
+
+TEST(Placement, RouteLargerThanTheArenaNamesTheWaypoint) {
+  // 0 .. 3 m route centred in a 2.4 m arena: waypoint 1 lands at x = 1.5 m, past the 0.9 m
+  // the 0.3 m footprint leaves.
+  const Route r = loadRoute(kData + "/outside_arena.yaml");
+  try {
+    placeRoute(r, 1.2, 1.2, 0.3);
+    FAIL() << "no throw";
+  } catch (const RouteError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("outside_arena.yaml:4:5: waypoints[1]"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("lies outside the arena"), std::string::npos) << msg;
+  }
+}
