@@ -14,6 +14,9 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Installed executables live in lib/omni_robot/ and find the package's shared
+# libraries in lib/ without LD_LIBRARY_PATH.
+set(CMAKE_INSTALL_RPATH "\$ORIGIN/..;\$ORIGIN")
 
 find_package(catkin REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -60,7 +63,7 @@ install(DIRECTORY omni_io/include/omni_io DESTINATION include)
 
 # Later components (simulator, CLI, ROS driver) add their own directories.
 # Each can be switched off for a core-only build (-DOMNI_BUILD_OMNI_SIM=OFF, ...).
-foreach(component omni_sim omni_host omni_cli omni_ros)
+foreach(component omni_sim omni_serial omni_host omni_cli omni_ros)
   string(TOUPPER ${component} component_upper)
   option(OMNI_BUILD_${component_upper} "Build ${component}" ON)
   if(OMNI_BUILD_${component_upper} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)

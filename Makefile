@@ -7,9 +7,8 @@ export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 export PYTHONNOUSERSITE := 1
 
 BUILD_TYPE ?= Release
-COLCON_BUILD_ARGS := --base-paths . \
-  --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
-  --event-handlers console_direct+
+COLCON_BUILD_ARGS := --base-paths . --event-handlers console_direct- \
+  --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
 BIN := install/omni_robot/lib/omni_robot
 
 .PHONY: all deps build demo test bench clean
@@ -19,8 +18,9 @@ all: build
 deps:
 	@scripts/install_deps.sh
 
+# Quiet build; on failure the end of the build log is shown.
 build: deps
-	@colcon build $(COLCON_BUILD_ARGS)
+	@colcon build $(COLCON_BUILD_ARGS) || { tail -n 80 log/latest_build/omni_robot/stdout_stderr.log; exit 1; }
 
 demo: build
 	@$(BIN)/omni run install/omni_robot/share/omni_robot/config/waypoints/square.yaml --out out/demo
