@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "omni_serial/serial_robot.hpp"
 #include "omni_sim/sim_config.hpp"
 #include "omni_sim/sim_robot.hpp"
 
@@ -18,7 +19,13 @@ std::unique_ptr<RobotIO> openBackend(const BackendOptions& o, sim::SimRobot** si
     return robot;
   }
   if (o.kind == "serial") {
-    throw std::runtime_error("omni: backend 'serial' is not available in this build yet");
+    // The master microcontroller (or `omni mcu-emulator`) on a serial port:
+    // omni_serial/serial_robot.hpp, docs/serial_protocol.md.
+    if (o.port.empty()) throw std::runtime_error("omni: backend 'serial' needs a port (--port DEV, ~serial/port)");
+    serial::SerialOptions so;
+    so.port = o.port;
+    so.baud = o.baud;
+    return std::make_unique<serial::SerialRobot>(so);
   }
   throw std::runtime_error("omni: unknown backend '" + o.kind + "' (expected sim or serial)");
 }

@@ -1,0 +1,60 @@
+/// @file mcu_emulator.hpp
+/// @brief The master microcontroller, emulated on a pseudo-terminal: speaks
+///        the protocol of docs/serial_protocol.md, forwards set points to the
+///        Bullet simulator (omni::sim::SimRobot, which runs the four wheel PID
+///        loops at 1 kHz and the encoders and IMU) and streams its samples as
+///        telemetry, with its own set-point watchdog, an emulated UART line
+///        rate, and fault injection.
+///
+/// `omni mcu-emulator [flags]` and the standalone `omni_mcu_emulator` both call
+/// runMcuEmulatorCli(). The first line on stdout is the pty path (flushed).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace omni {
+namespace serial {
+
+struct EmulatorOptions {
+  std::string robot_yaml;          ///< robot.yaml (default: the package's config/robot.yaml)
+  std::string noise = "realistic"; ///< noise profile or file
+  std::uint64_t seed = 1;
+  double start_x_m = 0.0, start_y_m = 0.0, start_yaw_rad = 0.0;  ///< world pose at boot
+  int baud = 115200;               ///< emulated line rate, both directions' budget; 0 = unlimited
+  double speed = 1.0;              ///< time scale: MCU/plant seconds per wall second
+  int period_ms = 0;               ///< telemetry period; 0 = robot.yaml simulation.sample_period_s
+  int watchdog_ms = 250;           ///< stop the motors when no set point for this long (MCU time)
+  double drop_rate = 0.0;          ///< fraction of bytes dropped
+  double corrupt_rate = 0.0;       ///< fraction of bytes with one bit flipped
+  std::string fault_dir = "both";  ///< where drop/corrupt apply: tx (MCU->host), rx, both
+  double silence_at_s = -1.0;      ///< plant time at which the MCU stops transmitting
+  int silence_ms = 0;              ///< for this long
+  bool silence_rx = false;         ///< also ignore received bytes while silent
+  double reset_at_s = -1.0;        ///< plant time of an emulated MCU reset
+  double unplug_at_s = -1.0;       ///< plant time at which the pty is closed (device disappears)
+  int unplug_ms = 0;               ///< and re-created after this long
+  std::string link;                ///< symlink kept pointing at the current pty (for reconnects)
+  std::string truth_out;           ///< ground-truth trace file (evaluation only)
+  double duration_s = 0.0;         ///< exit after this plant time; 0 = until SIGINT/SIGTERM
+  bool verbose = false;            ///< events on stderr
+};
+
+/// Parses flags (argv[0] is the command name). Returns 0 and fills `out`, 1
+/// after printing --help (caller exits 0), or 2 after printing an error.
+int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& out);
+
+/// Runs the emulator until `stop` becomes true, duration_s elapses or a
+/// fatal error. `on_ready(pty_path)` is called once the pty exists. Returns a
+/// process exit code. Throws std::runtime_error on a bad configuration.
+int runMcuEmulator(const EmulatorOptions& options, const std::atomic<bool>& stop,
+                   const std::function<void(const std::string&)>& on_ready);
+
+/// The `omni mcu-emulator` entry point: flags, SIGINT/SIGTERM handling, pty
+/// path on stdout. Exit 0 ok, 2 bad input, 1 runtime failure.
+int runMcuEmulatorCli(int argc, char** argv);
+
+}  // namespace serial
+}  // namespace omni
