@@ -45,7 +45,7 @@ constexpr const char* kUsage =
     "  --baud N            emulated UART rate, limits telemetry bytes/s; 0 = unlimited (default 115200)\n"
     "  --speed X           time scale, plant seconds per wall second (default 1)\n"
     "  --period-ms N       telemetry period (default robot.yaml sample_period_s)\n"
-    "  --watchdog-ms N     stop the motors after N ms without a set point (default 250)\n"
+    "  --watchdog-ms N     stop the motors after N ms without a set point (default 500)\n"
     "  --drop F            drop a fraction F of bytes (0..1)\n"
     "  --corrupt F         flip one bit in a fraction F of bytes (0..1)\n"
     "  --fault-dir D       drop/corrupt direction: tx (MCU->host), rx, both (default both)\n"
@@ -236,9 +236,10 @@ class Emulator {
     watchdog_stopped_ = false;
     tx_seq_ = 0;
     rx_ok_ = rx_crc_ = rx_framing_ = watchdog_trips_ = tx_overflows_ = 0;
-    counter_target_pending_ = true;  // counters read 0 at boot
-    motor_target_ = {};
-    follower_target_ = {};
+    // Counters read 0 at boot and count from there.
+    for (int i = 0; i < 4; ++i) motor_off_[i] = 0u - last_plant_motor_[i];
+    for (int k = 0; k < 3; ++k) follower_off_[k] = 0u - last_plant_follower_[k];
+    counter_target_pending_ = false;
     txq_.clear();
     parser_.reset();
     last_status_tick_ = 0;
@@ -249,7 +250,8 @@ class Emulator {
 
   void tick() {
     ++mcu_tick_;
-    plant_t_ += period_s_;
+    ++plant_tick_;
+    plant_t_ = static_cast<double>(plant_tick_) * period_s_;
     schedule();
     // Set-point watchdog (MCU time).
     const double since_sp = (mcu_tick_ - last_sp_tick_) * period_s_;
@@ -268,6 +270,8 @@ class Emulator {
     robot_->setWheelSpeeds(sp);
     SensorSample s;
     robot_->waitForSample(s, 1.0);
+    for (int i = 0; i < 4; ++i) last_plant_motor_[i] = s.motor_counts[i];
+    for (int k = 0; k < 3; ++k) last_plant_follower_[k] = s.follower_counts[k];
     if (counter_target_pending_) {
       for (int i = 0; i < 4; ++i) motor_off_[i] = motor_target_[i] - s.motor_counts[i];
       for (int k = 0; k < 3; ++k) follower_off_[k] = follower_target_[k] - s.follower_counts[k];
@@ -309,7 +313,9 @@ class Emulator {
   }
 
   void schedule() {
-    auto crossed = [&](double at) { return at >= 0.0 && plant_t_ - period_s_ < at && plant_t_ >= at - 1e-9; };
+    auto crossed = [&](double at) {
+      return at >= 0.0 && plant_tick_ == static_cast<std::uint64_t>(std::max<long long>(1, std::llround(at / period_s_)));
+    };
     if (crossed(o_.silence_at_s) && o_.silence_ms > 0) {
       silent_until_ = plant_t_ + o_.silence_ms * 1e-3;
       txq_.clear();
@@ -554,10 +560,13 @@ class Emulator {
   std::uint16_t rx_ok_ = 0, rx_crc_ = 0, rx_framing_ = 0, watchdog_trips_ = 0, tx_overflows_ = 0;
   std::array<std::uint32_t, 4> motor_off_{}, motor_target_{}, last_motor_{};
   std::array<std::uint32_t, 3> follower_off_{}, follower_target_{}, last_follower_{};
-  bool counter_target_pending_ = true;
+  bool counter_target_pending_ = false;
+  std::array<std::uint32_t, 4> last_plant_motor_{};
+  std::array<std::uint32_t, 3> last_plant_follower_{};
   std::array<std::array<std::int16_t, 3>, 3> imu_raw_{};
 
   // Emulator-wide (survive resets)
+  std::uint64_t plant_tick_ = 0;
   double plant_t_ = 0.0, last_truth_t_ = -1.0;
   double silent_until_ = -1.0;
   bool silent_ = false, unplugged_ = false;

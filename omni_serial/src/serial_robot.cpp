@@ -422,16 +422,15 @@ struct SerialRobot::Impl {
 
     std::uint32_t steps = 1;
     if (rebase_pending && have_stamp) {
-      // Continue from the last delivered values: no jump in counters, stamp
-      // or sequence; the wall-clock gap stands in for the MCU time lost.
-      const double gap_s = std::max(secondsSince(last_sample_wall, now), period_us * 1e-6);
-      steps = static_cast<std::uint32_t>(std::lround(gap_s / (period_us * 1e-6)));
-      if (steps < 1) steps = 1;
-      for (int i = 0; i < kNumWheels; ++i) motor_offset[i] = (last_motor[i] - tm.motor_counts[i]) & motor_mask;
-      for (int k = 0; k < kNumFollowers; ++k)
-        follower_offset[k] = (last_follower[k] - tm.follower_counts[k]) & follower_mask;
-      stamp_offset_us = last_stamp_us + static_cast<std::int64_t>(steps) * period_us -
-                        static_cast<std::int64_t>(mcu_time_us);
+      // The MCU restarted its counters and clock at 0 at boot. Continue from
+      // the last delivered values, taking the boot to be one period after the
+      // last sample received: counters, stamp and sequence go on without a
+      // jump; only motion between that sample and the boot is lost.
+      for (int i = 0; i < kNumWheels; ++i) motor_offset[i] = last_motor[i];
+      for (int k = 0; k < kNumFollowers; ++k) follower_offset[k] = last_follower[k];
+      stamp_offset_us = last_stamp_us + period_us;
+      const std::int64_t d = static_cast<std::int64_t>(mcu_time_us) + stamp_offset_us - last_stamp_us;
+      steps = static_cast<std::uint32_t>(std::max<std::int64_t>(1, (d + period_us / 2) / period_us));
       rebase_pending = false;
     } else if (rebase_pending) {
       rebase_pending = false;

@@ -26,7 +26,7 @@ struct EmulatorOptions {
   int baud = 115200;               ///< emulated line rate, both directions' budget; 0 = unlimited
   double speed = 1.0;              ///< time scale: MCU/plant seconds per wall second
   int period_ms = 0;               ///< telemetry period; 0 = robot.yaml simulation.sample_period_s
-  int watchdog_ms = 250;           ///< stop the motors when no set point for this long (MCU time)
+  int watchdog_ms = 500;           ///< stop the motors when no set point for this long (MCU time); > the host's stale timeout
   double drop_rate = 0.0;          ///< fraction of bytes dropped
   double corrupt_rate = 0.0;       ///< fraction of bytes with one bit flipped
   std::string fault_dir = "both";  ///< where drop/corrupt apply: tx (MCU->host), rx, both

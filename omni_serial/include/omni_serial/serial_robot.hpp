@@ -37,7 +37,7 @@ struct SerialOptions {
   std::string port;                  ///< device path (a symlink is re-resolved at every reopen)
   int baud = 115200;                 ///< a standard termios rate
   double connect_timeout_s = 3.0;    ///< constructor: open + handshake within this time, else throw
-  double stale_timeout_s = 0.25;     ///< no valid telemetry this long -> fault + stop
+  double stale_timeout_s = 0.2;      ///< no valid telemetry this long -> fault + stop (keep < the MCU watchdog)
   double heartbeat_period_s = 0.1;   ///< heartbeat (RTT measurement, link keep-alive)
   double hello_retry_s = 0.1;        ///< first handshake retry interval (doubles up to reconnect_max_s)
   double reconnect_min_s = 0.05;     ///< first reopen delay after the device disappears
