@@ -24,3 +24,9 @@ install(TARGETS omni_serial omni_mcu_emulator
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/omni_serial DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+
+# Telemetry rate, loss and set-point latency through a pty (docs/serial_protocol.md).
+add_executable(omni_serial_bench bench/serial_bench.cpp)
+target_link_libraries(omni_serial_bench PRIVATE omni_serial)
+target_compile_definitions(omni_serial_bench PRIVATE OMNI_MCU_EMULATOR_PATH="$<TARGET_FILE:omni_mcu_emulator>")
+add_dependencies(omni_serial_bench omni_mcu_emulator)
