@@ -185,7 +185,10 @@ class Emulator {
       if (now >= next_tick) {
         tick();
         next_tick += tick_wall;
-        if (now - next_tick > std::chrono::milliseconds(200)) next_tick = now;  // overloaded: slip, no burst
+        // Descheduled (a loaded machine): slip the schedule instead of catching
+        // up in a burst the emulated UART could not carry. MCU time is
+        // tick-based, so the host sees a late sample, not a gap.
+        if (now - next_tick > 2 * tick_wall) next_tick = now;
         if (o_.duration_s > 0.0 && plant_t_ >= o_.duration_s - 1e-9) break;
         continue;
       }
