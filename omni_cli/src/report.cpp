@@ -115,6 +115,8 @@ void objectBody(std::ostream& o, const RunResult& r, const std::string& indent,
   kv("distance_travelled_m", jsonNumber(r.distance_travelled_m));
   kv("sim_time_s", jsonNumber(r.sim_time_s));
   kv("wall_time_s", jsonNumber(r.wall_time_s));
+  kv("samples_received", std::to_string(r.link.samples_received));
+  kv("link_fault", r.link.fault ? "true" : "false");
   kv("samples_lost", std::to_string(r.link.samples_lost), more_follows);
 }
 
@@ -159,6 +161,11 @@ void printReport(std::ostream& o, const std::vector<FileResults>& files) {
         << " of " << r.waypoints << ")\n";
     }
     if (!r.has_truth) o << "  (no ground truth on this backend: errors are against the robot's own estimate)\n";
+    if (r.backend != "sim" || r.link.samples_lost > 0 || r.link.fault) {
+      o << "  link: " << r.link.samples_received << " samples received, " << r.link.samples_lost
+        << " lost" << (r.link.fault ? ", FAULT" : "")
+        << (r.link.message.empty() ? std::string() : "; " + r.link.message) << "\n";
+    }
     const std::optional<PaperFigures> p = paperFiguresFor(r);
     auto paperCm = [&](const std::optional<double>& v) { return v ? cm(*v, 2) : std::string("-"); };
     o << "                                   " << (many ? "   mean    worst" : "   this run") << "    paper\n";

@@ -35,7 +35,7 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   res.file = route.file;
   res.name = route.name;
   res.mode = route.mode_name;
-  res.noise = opt.backend.kind == "sim" ? opt.backend.noise : "hardware";
+  res.noise = opt.backend.kind == "sim" ? opt.backend.noise : "n/a (not simulated here)";
   res.seed = opt.backend.seed;
   res.backend = opt.backend.kind;
   res.estimator = opt.paper_estimator ? "paper" : "omni";
