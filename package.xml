@@ -15,6 +15,23 @@
 
   <depend>eigen</depend>
 
+  <!-- omni_ros (the ROS 1 driver) -->
+  <depend>roscpp</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>tf2_ros</depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>urdf</test_depend>
+
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
 

@@ -1,0 +1,84 @@
+/// @file driver_params.hpp
+/// @brief The ROS parameters of omni_driver (documented with units in
+///        config/driver.yaml and docs/ros.md), read once at start-up and
+///        validated. Every failure is a ParameterError whose message names the
+///        parameter, the value it had and the allowed range.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ros {
+class NodeHandle;
+}
+
+namespace omni {
+namespace ros_driver {
+
+/// A bad ROS parameter: what() is "parameter '~name' = VALUE: REASON".
+class ParameterError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct DriverParams {
+  // Backend and configuration files
+  std::string backend = "sim";    ///< ~backend: "sim" or "serial"
+  std::string robot_config;       ///< ~robot_config: robot.yaml path ("" = package default)
+  std::string control_config;     ///< ~control_config: control.yaml path ("" = package default)
+
+  // Frames
+  std::string odom_frame = "odom";      ///< ~odom_frame
+  std::string base_frame = "base_link"; ///< ~base_frame
+  std::string imu_frame = "imu_link";   ///< ~imu_frame
+  std::string world_frame = "world";    ///< ~world_frame (simulation only: ground truth, arena)
+  bool publish_tf = true;               ///< ~publish_tf: odom -> base_link on /tf
+
+  // Safety and timing
+  double cmd_vel_timeout_s = 0.25;      ///< ~cmd_vel_timeout [s], 0 disables, [0, 10]
+  double sample_timeout_s = 0.5;        ///< ~sample_timeout [s], (0, 10]
+  double sample_wait_margin_s = 0.001;  ///< ~sample_wait_margin [s], [0, 0.005]
+
+  // Covariances (diagonals; REP-103 order x, y, z, roll, pitch, yaw)
+  std::array<double, 6> pose_covariance_diagonal{1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3};    ///< ~pose_covariance_diagonal [m^2, rad^2]
+  std::array<double, 6> twist_covariance_diagonal{1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3};   ///< ~twist_covariance_diagonal [(m/s)^2, (rad/s)^2]
+  double imu_orientation_stddev_rad = 0.01;        ///< ~imu/orientation_stddev [rad]
+  double imu_angular_velocity_stddev_rad_s = 1.75e-3;  ///< ~imu/angular_velocity_stddev [rad/s]
+  double imu_linear_acceleration_stddev_m_s2 = 2.94e-2; ///< ~imu/linear_acceleration_stddev [m/s^2]
+  double imu_magnetic_field_stddev_t = 6.0e-7;     ///< ~imu/magnetic_field_stddev [T]
+
+  // Simulation backend
+  std::string sim_noise = "realistic";     ///< ~sim/noise: profile name or YAML path
+  int sim_seed = 1;                        ///< ~sim/seed, [0, 2^31)
+  std::array<double, 3> sim_initial_pose{0.0, 0.0, 0.0};  ///< ~sim/initial_pose [x m, y m, yaw rad] in world
+  bool sim_publish_clock = false;          ///< /use_sim_time (global): publish /clock from the simulation
+
+  // Serial backend
+  std::string serial_port = "/dev/ttyUSB0";  ///< ~serial/port
+  int serial_baud = 115200;                  ///< ~serial/baud [baud], one of the standard rates
+};
+
+/// Range checks (pure; used by readDriverParams and by the unit tests).
+/// Each throws ParameterError naming `name`, `value` and the range.
+void requireRange(const std::string& name, double value, double lo, double hi);
+void requireOneOf(const std::string& name, const std::string& value,
+                  std::initializer_list<const char*> allowed);
+void requireFrameId(const std::string& name, const std::string& value);
+/// Validates a whole parameter set (after reading or when built in code).
+void validate(const DriverParams& p);
+
+/// Reads every parameter from the private node handle `pnh` (unset ones keep
+/// their defaults; a set parameter of the wrong type is an error), then
+/// validate(). Throws ParameterError.
+DriverParams readDriverParams(const ros::NodeHandle& pnh);
+
+/// The private parameter names the driver reads (relative to ~), for the
+/// start-up warning about unknown (misspelt) parameters.
+std::vector<std::string> knownParameterNames();
+
+}  // namespace ros_driver
+}  // namespace omni

@@ -1,0 +1,162 @@
+#include "omni_ros/driver_params.hpp"
+
+#include <ros/node_handle.h>
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace omni {
+namespace ros_driver {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& name, const std::string& value, const std::string& why) {
+  throw ParameterError("parameter '~" + name + "' = " + value + ": " + why);
+}
+
+// Typed reads: an unset parameter keeps `out`; a set one of the wrong type fails.
+void readString(const ros::NodeHandle& pnh, const std::string& name, std::string& out) {
+  if (!pnh.hasParam(name)) return;
+  if (!pnh.getParam(name, out)) fail(name, "(not a string)", "expected a string");
+}
+
+void readBool(const ros::NodeHandle& pnh, const std::string& name, bool& out) {
+  if (!pnh.hasParam(name)) return;
+  if (!pnh.getParam(name, out)) fail(name, "(not a bool)", "expected true or false");
+}
+
+void readDouble(const ros::NodeHandle& pnh, const std::string& name, double& out) {
+  if (!pnh.hasParam(name)) return;
+  if (!pnh.getParam(name, out)) fail(name, "(not a number)", "expected a number");
+}
+
+void readInt(const ros::NodeHandle& pnh, const std::string& name, int& out) {
+  if (!pnh.hasParam(name)) return;
+  if (!pnh.getParam(name, out)) fail(name, "(not an integer)", "expected an integer");
+}
+
+template <std::size_t N>
+void readArray(const ros::NodeHandle& pnh, const std::string& name, std::array<double, N>& out) {
+  if (!pnh.hasParam(name)) return;
+  std::vector<double> v;
+  if (!pnh.getParam(name, v)) fail(name, "(not a list of numbers)", "expected a list of " + std::to_string(N) + " numbers");
+  if (v.size() != N) {
+    fail(name, "a list of " + std::to_string(v.size()), "expected exactly " + std::to_string(N) + " numbers");
+  }
+  for (std::size_t i = 0; i < N; ++i) out[i] = v[i];
+}
+
+}  // namespace
+
+void requireRange(const std::string& name, double value, double lo, double hi) {
+  if (!std::isfinite(value) || value < lo || value > hi) {
+    fail(name, fmt(value), "allowed range [" + fmt(lo) + ", " + fmt(hi) + "]");
+  }
+}
+
+void requireOneOf(const std::string& name, const std::string& value,
+                  std::initializer_list<const char*> allowed) {
+  std::string list;
+  for (const char* a : allowed) {
+    if (value == a) return;
+    list += std::string(list.empty() ? "" : ", ") + a;
+  }
+  fail(name, "'" + value + "'", "allowed values: " + list);
+}
+
+void requireFrameId(const std::string& name, const std::string& value) {
+  if (value.empty()) fail(name, "''", "a frame id must not be empty");
+  if (value.front() == '/') fail(name, "'" + value + "'", "tf2 frame ids must not start with '/'");
+  for (char c : value) {
+    if (c == ' ' || c == '\t' || c == '\n') fail(name, "'" + value + "'", "a frame id must not contain whitespace");
+  }
+}
+
+void validate(const DriverParams& p) {
+  requireOneOf("backend", p.backend, {"sim", "serial"});
+  requireFrameId("odom_frame", p.odom_frame);
+  requireFrameId("base_frame", p.base_frame);
+  requireFrameId("imu_frame", p.imu_frame);
+  requireFrameId("world_frame", p.world_frame);
+  if (p.odom_frame == p.base_frame) fail("base_frame", "'" + p.base_frame + "'", "must differ from ~odom_frame");
+  if (p.world_frame == p.odom_frame) fail("world_frame", "'" + p.world_frame + "'", "must differ from ~odom_frame");
+  requireRange("cmd_vel_timeout", p.cmd_vel_timeout_s, 0.0, 10.0);
+  requireRange("sample_timeout", p.sample_timeout_s, 0.01, 10.0);
+  requireRange("sample_wait_margin", p.sample_wait_margin_s, 0.0, 0.005);
+  for (int i = 0; i < 6; ++i) {
+    requireRange("pose_covariance_diagonal[" + std::to_string(i) + "]", p.pose_covariance_diagonal[i], 0.0, 1e9);
+    requireRange("twist_covariance_diagonal[" + std::to_string(i) + "]", p.twist_covariance_diagonal[i], 0.0, 1e9);
+  }
+  requireRange("imu/orientation_stddev", p.imu_orientation_stddev_rad, 0.0, 3.2);
+  requireRange("imu/angular_velocity_stddev", p.imu_angular_velocity_stddev_rad_s, 0.0, 10.0);
+  requireRange("imu/linear_acceleration_stddev", p.imu_linear_acceleration_stddev_m_s2, 0.0, 100.0);
+  requireRange("imu/magnetic_field_stddev", p.imu_magnetic_field_stddev_t, 0.0, 1e-3);
+  if (p.sim_noise.empty()) fail("sim/noise", "''", "expected a profile name (ideal, realistic, paper-like) or a YAML path");
+  requireRange("sim/seed", p.sim_seed, 0, 2147483647.0);
+  requireRange("sim/initial_pose[0]", p.sim_initial_pose[0], -100.0, 100.0);
+  requireRange("sim/initial_pose[1]", p.sim_initial_pose[1], -100.0, 100.0);
+  requireRange("sim/initial_pose[2]", p.sim_initial_pose[2], -M_PI, M_PI);
+  if (p.backend == "serial") {
+    if (p.serial_port.empty()) fail("serial/port", "''", "expected a device path such as /dev/ttyUSB0");
+    bool standard = false;
+    for (int b : {9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 921600, 1000000, 2000000}) {
+      standard = standard || p.serial_baud == b;
+    }
+    if (!standard) {
+      fail("serial/baud", std::to_string(p.serial_baud),
+           "allowed values: 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 921600, 1000000, 2000000");
+    }
+  }
+}
+
+DriverParams readDriverParams(const ros::NodeHandle& pnh) {
+  DriverParams p;
+  readString(pnh, "backend", p.backend);
+  readString(pnh, "robot_config", p.robot_config);
+  readString(pnh, "control_config", p.control_config);
+  readString(pnh, "odom_frame", p.odom_frame);
+  readString(pnh, "base_frame", p.base_frame);
+  readString(pnh, "imu_frame", p.imu_frame);
+  readString(pnh, "world_frame", p.world_frame);
+  readBool(pnh, "publish_tf", p.publish_tf);
+  readDouble(pnh, "cmd_vel_timeout", p.cmd_vel_timeout_s);
+  readDouble(pnh, "sample_timeout", p.sample_timeout_s);
+  readDouble(pnh, "sample_wait_margin", p.sample_wait_margin_s);
+  readArray(pnh, "pose_covariance_diagonal", p.pose_covariance_diagonal);
+  readArray(pnh, "twist_covariance_diagonal", p.twist_covariance_diagonal);
+  readDouble(pnh, "imu/orientation_stddev", p.imu_orientation_stddev_rad);
+  readDouble(pnh, "imu/angular_velocity_stddev", p.imu_angular_velocity_stddev_rad_s);
+  readDouble(pnh, "imu/linear_acceleration_stddev", p.imu_linear_acceleration_stddev_m_s2);
+  readDouble(pnh, "imu/magnetic_field_stddev", p.imu_magnetic_field_stddev_t);
+  readString(pnh, "sim/noise", p.sim_noise);
+  readInt(pnh, "sim/seed", p.sim_seed);
+  readArray(pnh, "sim/initial_pose", p.sim_initial_pose);
+  readString(pnh, "serial/port", p.serial_port);
+  readInt(pnh, "serial/baud", p.serial_baud);
+  ros::NodeHandle global;
+  global.param("/use_sim_time", p.sim_publish_clock, false);
+  if (p.sim_publish_clock && p.backend != "sim") {
+    fail("backend", "'" + p.backend + "'", "/use_sim_time is set but only the sim backend can publish /clock");
+  }
+  validate(p);
+  return p;
+}
+
+std::vector<std::string> knownParameterNames() {
+  return {"backend", "robot_config", "control_config", "odom_frame", "base_frame", "imu_frame",
+          "world_frame", "publish_tf", "cmd_vel_timeout", "sample_timeout", "sample_wait_margin",
+          "pose_covariance_diagonal", "twist_covariance_diagonal", "imu/orientation_stddev",
+          "imu/angular_velocity_stddev", "imu/linear_acceleration_stddev", "imu/magnetic_field_stddev",
+          "sim/noise", "sim/seed", "sim/initial_pose", "serial/port", "serial/baud",
+          "diagnostic_period"};
+}
+
+}  // namespace ros_driver
+}  // namespace omni

@@ -1,0 +1,26 @@
+// omni_driver: thin main. All behaviour is in OmniDriver (omni_driver.cpp).
+#include <ros/ros.h>
+
+#include <exception>
+#include <iostream>
+
+#include "omni_ros/driver_params.hpp"
+#include "omni_ros/omni_driver.hpp"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "omni_driver");
+  try {
+    omni::ros_driver::OmniDriver driver(ros::NodeHandle(), ros::NodeHandle("~"));
+    driver.run();
+  } catch (const omni::ros_driver::ParameterError& e) {
+    // stderr directly as well: the process exits before rosconsole/rosout flush.
+    std::cerr << "[FATAL] omni_driver: " << e.what() << std::endl;
+    ROS_FATAL("omni_driver: %s", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "[FATAL] omni_driver: " << e.what() << std::endl;
+    ROS_FATAL("omni_driver: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

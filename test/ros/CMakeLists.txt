@@ -1,0 +1,24 @@
+# ROS driver tests (issue 5). Pure gtests (no master) and rostests (rostest
+# starts its own master). The rostests run the driver in simulation, paced
+# to real time; together they take about a minute.
+find_package(catkin REQUIRED COMPONENTS roscpp rostest tf2_ros urdf
+  geometry_msgs nav_msgs sensor_msgs std_srvs)
+
+catkin_add_gtest(ros_test_conversions test_conversions.cpp)
+target_link_libraries(ros_test_conversions omni_ros_edge GTest::gtest_main)
+
+catkin_add_gtest(ros_test_urdf_matches_config test_urdf_matches_config.cpp)
+target_include_directories(ros_test_urdf_matches_config SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(ros_test_urdf_matches_config omni_ros_edge omni_sim ${catkin_LIBRARIES} GTest::gtest_main)
+target_compile_definitions(ros_test_urdf_matches_config PRIVATE
+  OMNI_URDF_FILE="${PROJECT_SOURCE_DIR}/urdf/omni_robot.urdf"
+  OMNI_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+foreach(t driver_sim bad_param two_robots)
+  add_rostest_gtest(ros_test_${t} ${t}.test test_${t}.cpp)
+  target_include_directories(ros_test_${t} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_include_directories(ros_test_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(ros_test_${t} ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(ros_test_${t} omni_driver)
+endforeach()
+target_compile_definitions(ros_test_bad_param PRIVATE OMNI_DRIVER_EXECUTABLE="$<TARGET_FILE:omni_driver>")

@@ -1,0 +1,91 @@
+// rostest (bad_param.test): a bad parameter makes omni_driver exit with a
+// fatal message naming the parameter, its value and the allowed range.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;
+};
+
+/// Runs the driver as node `name` (its private parameters already set) and
+/// returns its exit code and output. The driver exits at once on a bad
+/// parameter; `timeout 60` guards against a driver that would keep running.
+Result runDriver(const std::string& name) {
+  const std::string cmd = std::string("timeout 60 ") + OMNI_DRIVER_EXECUTABLE + " __name:=" + name + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 512> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) r.output += buf.data();
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+void expectContains(const std::string& s, const std::string& what) {
+  EXPECT_NE(s.find(what), std::string::npos) << "'" << what << "' not in:\n" << s;
+}
+
+}  // namespace
+
+TEST(BadParameter, NegativeWatchdogTimeout) {
+  ros::param::set("/bad_timeout/cmd_vel_timeout", -1.0);
+  const Result r = runDriver("bad_timeout");
+  EXPECT_EQ(r.exit_code, 2);
+  expectContains(r.output, "FATAL");
+  expectContains(r.output, "'~cmd_vel_timeout' = -1");
+  expectContains(r.output, "[0, 10]");
+}
+
+TEST(BadParameter, UnknownBackend) {
+  ros::param::set("/bad_backend/backend", std::string("usb"));
+  const Result r = runDriver("bad_backend");
+  EXPECT_EQ(r.exit_code, 2);
+  expectContains(r.output, "'~backend' = 'usb'");
+  expectContains(r.output, "sim, serial");
+}
+
+TEST(BadParameter, WrongType) {
+  ros::param::set("/bad_type/publish_tf", std::string("maybe"));
+  const Result r = runDriver("bad_type");
+  EXPECT_EQ(r.exit_code, 2);
+  expectContains(r.output, "'~publish_tf'");
+  expectContains(r.output, "expected true or false");
+}
+
+TEST(BadParameter, FrameWithLeadingSlash) {
+  ros::param::set("/bad_frame/odom_frame", std::string("/odom"));
+  const Result r = runDriver("bad_frame");
+  EXPECT_EQ(r.exit_code, 2);
+  expectContains(r.output, "'~odom_frame' = '/odom'");
+}
+
+TEST(BadParameter, InitialPoseOutsideTheArena) {
+  ros::param::set("/bad_pose/sim/initial_pose", std::vector<double>{5.0, 0.0, 0.0});
+  const Result r = runDriver("bad_pose");
+  EXPECT_EQ(r.exit_code, 2);
+  expectContains(r.output, "'~sim/initial_pose'");
+  expectContains(r.output, "inside the arena");
+}
+
+TEST(BadParameter, MissingConfigFile) {
+  ros::param::set("/bad_file/robot_config", std::string("/nonexistent/robot.yaml"));
+  const Result r = runDriver("bad_file");
+  EXPECT_EQ(r.exit_code, 1);
+  expectContains(r.output, "/nonexistent/robot.yaml");
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_bad_param");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}

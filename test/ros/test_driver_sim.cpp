@@ -1,0 +1,268 @@
+// rostest: omni_driver in simulation (driver_sim.test). Velocity tracking,
+// tf, watchdog, goal, emergency stop, non-finite commands, odometry reset.
+// Timeouts are generous and nothing asserts wall-clock performance.
+#include <geometry_msgs/PoseStamped.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Path.h>
+#include <sensor_msgs/Imu.h>
+#include <std_srvs/Empty.h>
+#include <std_srvs/SetBool.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <limits>
+#include <memory>
+
+#include "ros_test_util.hpp"
+
+using namespace omni_test;
+
+namespace {
+
+struct Fixture {
+  ros::NodeHandle nh;
+  OdomRecorder odom{nh, "odom"};
+  OdomRecorder truth{nh, "ground_truth/odom"};
+  ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+  ros::Publisher goal = nh.advertise<geometry_msgs::PoseStamped>("move_base_simple/goal", 1);
+  ros::Publisher path = nh.advertise<nav_msgs::Path>("waypoints", 1);
+  std::mutex mu;
+  sensor_msgs::JointState setpoints, joints;
+  ros::WallTime last_nonzero_setpoint;
+  sensor_msgs::Imu imu;
+  bool have_imu = false;
+  ros::Subscriber sp_sub = nh.subscribe<sensor_msgs::JointState>(
+      "omni_driver/wheel_setpoints", 200, [this](const sensor_msgs::JointState::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        setpoints = *m;
+        for (double v : m->velocity) {
+          if (v != 0.0) last_nonzero_setpoint = ros::WallTime::now();
+        }
+      });
+  ros::Subscriber js_sub = nh.subscribe<sensor_msgs::JointState>(
+      "joint_states", 10, [this](const sensor_msgs::JointState::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        joints = *m;
+      });
+  ros::Subscriber imu_sub = nh.subscribe<sensor_msgs::Imu>("imu/data", 10, [this](const sensor_msgs::Imu::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu);
+    imu = *m;
+    have_imu = true;
+  });
+  tf2_ros::Buffer tf_buffer;
+  tf2_ros::TransformListener tf_listener{tf_buffer};
+
+  void stopAndSettle(double s = 0.8) {
+    drive(cmd, 0.0, 0.0, 0.0, 0.1);
+    ros::WallDuration(s).sleep();
+  }
+  nav_msgs::Odometry lastOdom() {
+    nav_msgs::Odometry o;
+    odom.last(o);
+    return o;
+  }
+  bool allSetpointsZero() {
+    std::lock_guard<std::mutex> l(mu);
+    for (double v : setpoints.velocity) {
+      if (v != 0.0) return false;
+    }
+    return true;
+  }
+};
+
+Fixture* f = nullptr;
+
+}  // namespace
+
+TEST(DriverSim, PublishesAndFinishesCalibration) {
+  ASSERT_TRUE(waitFor([] { return f->odom.count() > 0; }, 60.0)) << "no odom from omni_driver";
+  waitForSubscribers(f->cmd);
+  waitForSubscribers(f->goal);
+  // The driver learns the gyro bias for estimator.calibration_time_s (2 s of
+  // samples) and ignores commands meanwhile: wait for 3 s of samples.
+  ASSERT_TRUE(waitFor([] { return f->odom.count() > 300; }, 60.0));
+  nav_msgs::Odometry o = f->lastOdom();
+  EXPECT_EQ(o.header.frame_id, "odom");
+  EXPECT_EQ(o.child_frame_id, "base_link");
+  EXPECT_GT(o.pose.covariance[0], 0.0);
+  EXPECT_GT(o.twist.covariance[35], 0.0);
+}
+
+TEST(DriverSim, ForwardStrafeSpinTrackWithinFivePercent) {
+  struct Case { double vx, vy, wz; const char* name; };
+  const Case cases[] = {{0.3, 0.0, 0.0, "forward"},  {-0.3, 0.0, 0.0, "backward"}, {0.0, 0.3, 0.0, "strafe left"},
+                        {0.0, -0.3, 0.0, "strafe right"}, {0.0, 0.0, 1.0, "spin CCW"}, {0.0, 0.0, -1.0, "spin CW"}};
+  for (const Case& c : cases) {
+    drive(f->cmd, c.vx, c.vy, c.wz, 0.8);  // ramp (1.5 m/s^2, 6 rad/s^2) and settle
+    const ros::WallTime t0 = ros::WallTime::now();
+    drive(f->cmd, c.vx, c.vy, c.wz, 0.8);
+    double vx, vy, wz;
+    const auto window = f->odom.since(t0);
+    ASSERT_GT(window.size(), 20u) << c.name;
+    meanTwist(window, vx, vy, wz);
+    const double mag = std::max({std::abs(c.vx), std::abs(c.vy), std::abs(c.wz)});
+    EXPECT_NEAR(vx, c.vx, 0.05 * mag) << c.name;
+    EXPECT_NEAR(vy, c.vy, 0.05 * mag) << c.name;
+    EXPECT_NEAR(wz, c.wz, 0.05 * mag) << c.name;
+    f->stopAndSettle(0.5);
+  }
+}
+
+TEST(DriverSim, TfHasOdomBaseAndWheelFrames) {
+  const char* frames[] = {"wheel_1_link", "wheel_2_link", "wheel_3_link", "wheel_4_link", "follower_1_link",
+                          "follower_2_link", "follower_3_link", "imu_link"};
+  std::string err;
+  EXPECT_TRUE(f->tf_buffer.canTransform("odom", "base_link", ros::Time(0), ros::Duration(20.0), &err)) << err;
+  for (const char* fr : frames) {
+    EXPECT_TRUE(f->tf_buffer.canTransform("base_link", fr, ros::Time(0), ros::Duration(20.0), &err)) << fr << err;
+  }
+  EXPECT_TRUE(f->tf_buffer.canTransform("world", "odom", ros::Time(0), ros::Duration(20.0), &err)) << err;
+  // joint_states names = the URDF's joints
+  std::lock_guard<std::mutex> l(f->mu);
+  ASSERT_EQ(f->joints.name.size(), 7u);
+  EXPECT_EQ(f->joints.name[0], "wheel_1_joint");
+  EXPECT_EQ(f->joints.name[6], "follower_3_joint");
+  EXPECT_EQ(f->joints.velocity.size(), 7u);
+}
+
+TEST(DriverSim, ImuIsRep145) {
+  ASSERT_TRUE(waitFor([] { std::lock_guard<std::mutex> l(f->mu); return f->have_imu; }, 10.0));
+  std::lock_guard<std::mutex> l(f->mu);
+  EXPECT_EQ(f->imu.header.frame_id, "imu_link");
+  EXPECT_NEAR(f->imu.linear_acceleration.z, 9.81, 1.0);  // at rest: +g on z
+  EXPECT_GT(f->imu.angular_velocity_covariance[0], 0.0);
+}
+
+TEST(DriverSim, WatchdogStopsTheWheels) {
+  // cmd_vel_timeout is 0.5 s in driver_sim.test.
+  drive(f->cmd, 0.3, 0.0, 0.0, 1.0);
+  const ros::WallTime t_last = ros::WallTime::now();
+  ASSERT_FALSE(f->allSetpointsZero());
+  // The set points go to zero once the timeout has passed (generous bound).
+  ASSERT_TRUE(waitFor([] { return f->allSetpointsZero(); }, 5.0)) << "watchdog did not stop the wheels";
+  double last_nonzero;
+  {
+    std::lock_guard<std::mutex> l(f->mu);
+    last_nonzero = (f->last_nonzero_setpoint - t_last).toSec();
+  }
+  EXPECT_GE(last_nonzero, 0.3) << "stopped before the timeout";
+  // ... and the robot comes to rest.
+  EXPECT_TRUE(waitFor([] {
+    const auto o = f->lastOdom();
+    return std::abs(o.twist.twist.linear.x) < 0.01;
+  }, 5.0));
+  f->stopAndSettle(0.3);
+}
+
+TEST(DriverSim, GoalIsReachedWithinTolerance) {
+  const nav_msgs::Odometry start = f->lastOdom();
+  geometry_msgs::PoseStamped g;
+  g.header.frame_id = "odom";
+  g.pose.position.x = start.pose.pose.position.x + 0.3;
+  g.pose.position.y = start.pose.pose.position.y - 0.2;
+  const double yaw = 0.5;
+  g.pose.orientation.z = std::sin(yaw / 2);
+  g.pose.orientation.w = std::cos(yaw / 2);
+  f->goal.publish(g);
+  // Route tolerance (control.yaml): 5 mm, 0.5 deg. Test bound: 1 cm, 1 deg, at rest.
+  const bool reached = waitFor([&] {
+    const auto o = f->lastOdom();
+    return std::hypot(o.pose.pose.position.x - g.pose.position.x, o.pose.pose.position.y - g.pose.position.y) < 0.01 &&
+           std::abs(yawOf(o) - yaw) < 0.0175 && std::abs(o.twist.twist.linear.x) < 0.01 &&
+           std::abs(o.twist.twist.linear.y) < 0.01;
+  }, 60.0);
+  const auto o = f->lastOdom();
+  EXPECT_TRUE(reached) << "at " << o.pose.pose.position.x << ", " << o.pose.pose.position.y << ", yaw " << yawOf(o);
+  // The simulated robot is really there (world -> odom is the start pose, identity here).
+  nav_msgs::Odometry t;
+  ASSERT_TRUE(f->truth.last(t));
+  EXPECT_NEAR(t.pose.pose.position.x, g.pose.position.x, 0.05);
+  EXPECT_NEAR(t.pose.pose.position.y, g.pose.position.y, 0.05);
+  // A goal in another frame is rejected: nothing moves.
+  g.header.frame_id = "map";
+  g.pose.position.x += 0.5;
+  f->goal.publish(g);
+  ros::WallDuration(1.0).sleep();
+  EXPECT_LT(std::abs(f->lastOdom().twist.twist.linear.x), 0.01);
+}
+
+TEST(DriverSim, WaypointPathIsFollowed) {
+  const nav_msgs::Odometry start = f->lastOdom();
+  nav_msgs::Path p;
+  p.header.frame_id = "odom";
+  const double x0 = start.pose.pose.position.x, y0 = start.pose.pose.position.y;
+  const double pts[2][2] = {{x0 - 0.2, y0}, {x0 - 0.2, y0 + 0.2}};
+  for (const auto& q : pts) {
+    geometry_msgs::PoseStamped ps;
+    ps.header.frame_id = "odom";
+    ps.pose.position.x = q[0];
+    ps.pose.position.y = q[1];  // orientation all zeros: keep the heading
+    p.poses.push_back(ps);
+  }
+  f->path.publish(p);
+  EXPECT_TRUE(waitFor([&] {
+    const auto o = f->lastOdom();
+    return std::hypot(o.pose.pose.position.x - pts[1][0], o.pose.pose.position.y - pts[1][1]) < 0.01 &&
+           std::abs(o.twist.twist.linear.y) < 0.01;
+  }, 60.0));
+}
+
+TEST(DriverSim, EmergencyStopHolds) {
+  ros::ServiceClient estop = f->nh.serviceClient<std_srvs::SetBool>("omni_driver/emergency_stop");
+  ASSERT_TRUE(estop.waitForExistence(ros::Duration(30.0)));
+  std_srvs::SetBool srv;
+  srv.request.data = true;
+  ASSERT_TRUE(estop.call(srv));
+  EXPECT_TRUE(srv.response.success);
+  const ros::WallTime t0 = ros::WallTime::now();
+  drive(f->cmd, 0.3, 0.0, 0.5, 1.5);
+  for (const auto& o : f->odom.since(t0)) {
+    EXPECT_LT(std::abs(o.msg.twist.twist.linear.x), 0.02);
+    EXPECT_LT(std::abs(o.msg.twist.twist.angular.z), 0.05);
+  }
+  EXPECT_TRUE(f->allSetpointsZero());
+  srv.request.data = false;
+  ASSERT_TRUE(estop.call(srv));
+  // Commands work again after the release.
+  drive(f->cmd, 0.2, 0.0, 0.0, 1.0);
+  EXPECT_GT(f->lastOdom().twist.twist.linear.x, 0.15);
+  drive(f->cmd, -0.2, 0.0, 0.0, 1.0);
+  f->stopAndSettle();
+}
+
+TEST(DriverSim, NonFiniteCommandsAreRejected) {
+  geometry_msgs::Twist t;
+  t.linear.x = std::numeric_limits<double>::quiet_NaN();
+  t.angular.z = 0.2;
+  const ros::WallTime t0 = ros::WallTime::now();
+  const ros::WallTime end = t0 + ros::WallDuration(1.0);
+  while (ros::WallTime::now() < end) {
+    f->cmd.publish(t);
+    ros::WallDuration(0.02).sleep();
+  }
+  EXPECT_TRUE(f->allSetpointsZero());
+  EXPECT_LT(std::abs(f->lastOdom().twist.twist.angular.z), 0.05);
+}
+
+TEST(DriverSim, ResetOdometry) {
+  ros::ServiceClient reset = f->nh.serviceClient<std_srvs::Empty>("omni_driver/reset_odometry");
+  ASSERT_TRUE(reset.waitForExistence(ros::Duration(30.0)));
+  std_srvs::Empty srv;
+  ASSERT_TRUE(reset.call(srv));
+  ros::WallDuration(0.5).sleep();
+  const auto o = f->lastOdom();
+  EXPECT_NEAR(o.pose.pose.position.x, 0.0, 0.005);
+  EXPECT_NEAR(o.pose.pose.position.y, 0.0, 0.005);
+  EXPECT_NEAR(yawOf(o), 0.0, 0.01);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_driver_sim");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  f = new Fixture;
+  const int rc = RUN_ALL_TESTS();
+  spinner.stop();
+  delete f;
+  return rc;
+}
