@@ -308,7 +308,8 @@ void OmniDriver::run() {
   spinner.start();
   SensorSample sample;
   host::BaseState state;
-  Clock::time_point wake = Clock::now();
+  Clock::time_point grid = Clock::now();
+  Clock::time_point wake = grid;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     last_send_ = Clock::now();
@@ -397,8 +398,12 @@ void OmniDriver::run() {
     const double loop_s = seconds(Clock::now() - t_sample);
     max_loop_s_ = std::max(max_loop_s_, loop_s);
     updater_.update();
-    // Next wake-up: one period after this sample, less the margin.
-    wake = t_sample + period - margin;
+    // Next wake-up: the next point of a fixed grid (one period apart, so the
+    // loop cannot drift behind the backend's own schedule), less the margin;
+    // re-anchored after a stall of more than a period.
+    grid += period;
+    if (grid < t_sample - period) grid = t_sample;
+    wake = grid - margin;
     (void)have_sample;
   }
   spinner.stop();

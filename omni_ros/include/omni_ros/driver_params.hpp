@@ -41,7 +41,7 @@ struct DriverParams {
   // Safety and timing
   double cmd_vel_timeout_s = 0.25;      ///< ~cmd_vel_timeout [s], 0 disables, [0, 10]
   double sample_timeout_s = 0.5;        ///< ~sample_timeout [s], (0, 10]
-  double sample_wait_margin_s = 0.001;  ///< ~sample_wait_margin [s], [0, 0.005]
+  double sample_wait_margin_s = 0.0002; ///< ~sample_wait_margin [s], [0, 0.005]
 
   // Covariances (diagonals; REP-103 order x, y, z, roll, pitch, yaw)
   std::array<double, 6> pose_covariance_diagonal{1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3};    ///< ~pose_covariance_diagonal [m^2, rad^2]
