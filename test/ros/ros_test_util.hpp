@@ -26,11 +26,22 @@ class OdomRecorder {
   OdomRecorder(ros::NodeHandle& nh, const std::string& topic)
       : sub_(nh.subscribe(topic, 200, &OdomRecorder::cb, this, ros::TransportHints().tcpNoDelay())) {}
 
+  /// Samples received since wall time t.
   std::vector<OdomSample> since(const ros::WallTime& t) const {
     std::lock_guard<std::mutex> l(mu_);
     std::vector<OdomSample> out;
     for (const auto& s : samples_) {
       if (s.received >= t) out.push_back(s);
+    }
+    return out;
+  }
+  /// Samples whose header stamp (the driver's clock) lies in [from, to]: a
+  /// delivery delay in this process does not move a sample into the wrong window.
+  std::vector<OdomSample> stamped(const ros::Time& from, const ros::Time& to) const {
+    std::lock_guard<std::mutex> l(mu_);
+    std::vector<OdomSample> out;
+    for (const auto& s : samples_) {
+      if (s.msg.header.stamp >= from && s.msg.header.stamp <= to) out.push_back(s);
     }
     return out;
   }
