@@ -6,6 +6,11 @@ project(omni_robot VERSION 0.1.0 LANGUAGES CXX)
 if(NOT PYTHON_EXECUTABLE)
   set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for catkin")
 endif()
+# ament's CMake helpers (pulled in by pluginlib for rviz/robot_state_publisher)
+# use FindPython3: point it at the same interpreter.
+if(NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE} CACHE FILEPATH "Python 3 for ament/catkin helpers")
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

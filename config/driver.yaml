@@ -17,7 +17,7 @@ publish_tf: true           # publish odom -> base_frame on /tf (false when an EK
 # Safety and timing
 cmd_vel_timeout: 0.25      # [s] cmd_vel watchdog: no cmd_vel for this long stops the wheels; 0 disables; [0, 10]
 sample_timeout: 0.5        # [s] longest wait for one sensor sample before a warning; [0.01, 10]
-sample_wait_margin: 0.0002 # [s] the loop wakes this long before a sample is due and only then locks the backend
+sample_wait_margin: 0.0002 # [s] simulation: the loop steps the simulator this long before a sample is due on the wall clock
                            #     (bounds how long a cmd_vel callback can wait for it); [0, 0.005]
 
 # Covariances published with odom (diagonal, order x, y, z, roll, pitch, yaw).

@@ -51,7 +51,10 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   options.robot_yaml = robot_yaml;
   options.noise = params_.sim_noise;
   options.seed = static_cast<std::uint64_t>(params_.sim_seed);
-  options.realtime = true;  // the simulator is paced to the wall clock
+  // The driver paces the simulator itself (run(): it sleeps outside its
+  // mutex, then steps one sample period), so the simulator's own pacing,
+  // which would sleep inside the mutex and starve the cmd_vel callbacks, is off.
+  options.realtime = false;
   options.port = params_.serial_port;
   options.baud = params_.serial_baud;
   io_ = host::openBackend(options, &sim_);
@@ -65,7 +68,7 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
                            ", " + std::to_string(a.half_x_m) + "], y in [" + std::to_string(-a.half_y_m) +
                            ", " + std::to_string(a.half_y_m) + "]");
     }
-    sim_->setPacing(true);
+    sim_->setPacing(false);
     sim_->resetPose(initial);
   }
   period_s_ = io_->info().sample_period_s;
@@ -320,9 +323,17 @@ void OmniDriver::run() {
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
   bool have_sample = false;
   while (ros::ok()) {
-    // Sleep without the mutex until shortly before the next sample is due.
-    std::this_thread::sleep_until(wake);
     bool got = false;
+    if (sim_ != nullptr) {
+      // Simulation: sleep without the mutex until the next sample is due on
+      // the wall clock, then step the (unpaced) simulator under the mutex;
+      // a step of one sample period takes about 0.1 ms.
+      std::this_thread::sleep_until(wake);
+    } else {
+      // Hardware: the backend is thread-safe and blocks until telemetry
+      // arrives; wait for it without the mutex so callbacks are never held up.
+      got = io_->waitForSample(sample, params_.sample_timeout_s);
+    }
     bool reset_anchor = false;
     Pose2 truth_pose{};
     Twist2 truth_twist{};
@@ -331,7 +342,7 @@ void OmniDriver::run() {
     Clock::time_point t_sample;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      got = io_->waitForSample(sample, params_.sample_timeout_s);
+      if (sim_ != nullptr) got = io_->waitForSample(sample, params_.sample_timeout_s);
       t_sample = Clock::now();
       link_ = io_->status();
       if (got) {
