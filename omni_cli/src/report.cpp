@@ -117,6 +117,12 @@ void objectBody(std::ostream& o, const RunResult& r, const std::string& indent,
   kv("wall_time_s", jsonNumber(r.wall_time_s));
   kv("samples_received", std::to_string(r.link.samples_received));
   kv("link_fault", r.link.fault ? "true" : "false");
+  std::string counters = "{";
+  for (int i = 0; i < r.link.num_counters; ++i) {
+    counters += std::string(i ? ", " : "") + jsonString(r.link.counters[i].name) + ": " +
+                std::to_string(r.link.counters[i].value);
+  }
+  kv("link_counters", counters + "}");
   kv("samples_lost", std::to_string(r.link.samples_lost), more_follows);
 }
 
@@ -165,6 +171,13 @@ void printReport(std::ostream& o, const std::vector<FileResults>& files) {
       o << "  link: " << r.link.samples_received << " samples received, " << r.link.samples_lost
         << " lost" << (r.link.fault ? ", FAULT" : "")
         << (r.link.message.empty() ? std::string() : "; " + r.link.message) << "\n";
+      if (r.link.num_counters > 0) {
+        o << "  link counters:";
+        for (int i = 0; i < r.link.num_counters; ++i) {
+          o << (i % 4 == 0 ? "\n    " : ", ") << r.link.counters[i].name << " " << r.link.counters[i].value;
+        }
+        o << "\n";
+      }
     }
     const std::optional<PaperFigures> p = paperFiguresFor(r);
     auto paperCm = [&](const std::optional<double>& v) { return v ? cm(*v, 2) : std::string("-"); };

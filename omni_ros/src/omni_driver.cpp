@@ -470,6 +470,7 @@ void OmniDriver::diagLink(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("samples received", link.samples_received);
   stat.add("samples lost", link.samples_lost);
   stat.add("sample timeouts", timeouts);
+  for (int i = 0; i < link.num_counters; ++i) stat.add(link.counters[i].name, link.counters[i].value);
 }
 
 void OmniDriver::diagLoop(diagnostic_updater::DiagnosticStatusWrapper& stat) {

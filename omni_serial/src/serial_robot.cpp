@@ -655,6 +655,21 @@ LinkStatus SerialRobot::status() const {
   s.message = d.st.message;
   s.samples_received = d.st.samples_received;
   s.samples_lost = d.st.samples_lost;
+  const ParserCounters pc = d.parser.counters();
+  s.addCounter("frames_ok", pc.frames_ok);
+  s.addCounter("crc_errors", pc.crc_errors);
+  s.addCounter("cobs_errors", pc.cobs_errors);
+  s.addCounter("oversize_frames", pc.oversize);
+  s.addCounter("unknown_type_frames", pc.unknown_type);
+  s.addCounter("bad_size_frames", pc.bad_size);
+  s.addCounter("frames_lost", d.st.frames_lost);
+  s.addCounter("queue_overruns", d.st.queue_overruns);
+  s.addCounter("tx_dropped", d.st.tx_dropped);
+  s.addCounter("setpoints_overridden", d.st.setpoints_overridden);
+  s.addCounter("stale_events", d.st.stale_events);
+  s.addCounter("device_losses", d.st.device_losses);
+  s.addCounter("reconnects", d.st.reconnects);
+  s.addCounter("mcu_resets", d.st.mcu_resets);
   return s;
 }
 

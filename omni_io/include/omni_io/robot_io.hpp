@@ -51,13 +51,29 @@ struct RobotInfo {
   double follower_counts_per_rev = 0.0; ///< counts per follower wheel revolution
 };
 
+/// One backend-specific counter (e.g. the serial parser's CRC errors).
+struct LinkCounter {
+  const char* name = "";     ///< static string, snake_case
+  std::uint64_t value = 0;
+};
+
 /// Health of the link, for reports and /diagnostics.
 struct LinkStatus {
+  static constexpr int kMaxCounters = 16;
+
   bool connected = true;
   bool fault = false;          ///< stale telemetry, watchdog or microcontroller fault
   std::string message;         ///< human-readable state, empty when all is well
   std::uint64_t samples_received = 0;
   std::uint64_t samples_lost = 0;
+  /// Backend-specific counters, the first num_counters entries are valid.
+  std::array<LinkCounter, kMaxCounters> counters{};
+  int num_counters = 0;
+
+  /// Appends a counter (ignored once kMaxCounters are set).
+  void addCounter(const char* name, std::uint64_t value) {
+    if (num_counters < kMaxCounters) counters[num_counters++] = LinkCounter{name, value};
+  }
 };
 
 /// The robot's I/O. Implementations: omni::sim::SimRobot, the serial backend.
