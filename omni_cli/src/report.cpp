@@ -274,8 +274,9 @@ std::vector<std::string> writeArtefacts(const std::string& dir, const FileResult
     c << "t_s,ref_x_m,ref_y_m,ref_heading_deg,true_x_m,true_y_m,true_heading_deg,est_x_m,est_y_m,"
          "est_heading_deg,other_est_x_m,other_est_y_m,other_est_heading_deg,"
          "setpoint1_rad_s,setpoint2_rad_s,setpoint3_rad_s,setpoint4_rad_s,"
-         "speed1_rad_s,speed2_rad_s,speed3_rad_s,speed4_rad_s,cross_track_m\n";
-    // (the cross-track column is recomputed here so the CSV stands alone)
+         "speed1_rad_s,speed2_rad_s,speed3_rad_s,speed4_rad_s,tracking_error_m\n";
+    // tracking_error_m: |true position - the moving reference point| (the
+    // report's cross-track error is to the nearest point of the polyline).
     c << std::setprecision(7);
     for (const RunRow& row : r.rows) {
       c << row.t_s << ',' << row.reference.x_m << ',' << row.reference.y_m << ','
