@@ -6,6 +6,8 @@
 // 315 deg (wheel 1 FR, 2 RR, 3 RL, 4 FL).
 #include <gtest/gtest.h>
 
+#include "core/test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,15 +37,7 @@ const OmniKinematics<4>& paperBase() {
   return k;
 }
 
-template <typename F>
-void expectInvalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning " << needle;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using omni_test::expectInvalid;
 
 // ---------------------------------------------------------------------------
 // saturateWheelSpeeds

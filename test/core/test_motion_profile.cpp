@@ -7,6 +7,8 @@
 // peak a * t_a. Total = 2 t_a + cruise.
 #include <gtest/gtest.h>
 
+#include "core/test_util.hpp"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -24,15 +26,7 @@ using omni::TrapezoidalProfile;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-template <typename F>
-void expectInvalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning " << needle;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using omni_test::expectInvalid;
 
 void expectState(const ProfileState& s, double pos, double vel, double tol, const char* what) {
   EXPECT_NEAR(s.position, pos, tol) << what;

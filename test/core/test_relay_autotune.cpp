@@ -10,6 +10,8 @@
 // controller, which is what the real loop has too.
 #include <gtest/gtest.h>
 
+#include "core/test_util.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -156,15 +158,7 @@ RelayAutotuneConfig relayConfig(double d = 1.0, double h = 0.0, int transient_cy
 // measure the sampling error skip 3 cycles, leaving < 0.01%.
 constexpr int kSettled = 3;
 
-template <typename F>
-void expectInvalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning " << needle;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using omni_test::expectInvalid;
 
 // ---------------------------------------------------------------------------
 // RelayAutotuner on synthetic signals (hand-derived numbers)

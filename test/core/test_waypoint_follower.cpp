@@ -9,6 +9,8 @@
 // 0.3 m/s, so what is left is the follower's own behaviour.
 #include <gtest/gtest.h>
 
+#include "core/test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -148,15 +150,7 @@ double maxDistanceFromPolyline(const RunLog& r, const Pose2& start, const std::v
   return worst;
 }
 
-template <typename F>
-void expectInvalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning " << needle;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using omni_test::expectInvalid;
 
 WaypointFollowerConfig config(MotionMode mode) {
   WaypointFollowerConfig c;

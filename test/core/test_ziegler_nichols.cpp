@@ -2,6 +2,8 @@
 // the sample-period conversion and parameter validation.
 #include <gtest/gtest.h>
 
+#include "core/test_util.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -31,16 +33,7 @@ void expectGains(const PidIdealGains& g, double kp, double ti_s, double td_s) {
   EXPECT_NEAR(g.td_s, td_s, kTol);
 }
 
-// Expects std::invalid_argument whose message contains `needle`.
-template <typename F>
-void expectInvalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning " << needle;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using omni_test::expectInvalid;
 
 TEST(ZieglerNichols, PRuleHalfKuNoIntegralNoDerivative) {
   // Kp = 0.5 * 10 = 5.
