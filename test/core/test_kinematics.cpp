@@ -58,12 +58,12 @@ TEST(PaperIk, StrafeLeftHalfMetrePerSecond) {
 }
 
 TEST(PaperIk, SpinInPlaceUsesLeverDNotR) {
-  // The paper prints R*theta (READING_NOTES 1); the lever is d: w = d wz / R = 4.8.
+  // The paper prints R*theta (docs/departures.md, eq. (1)); the lever is d: w = d wz / R = 4.8.
   expectWheels(paper().inverse({0.0, 0.0, 1.0}), 4.8, 4.8, 4.8, 4.8);
 }
 
-TEST(PaperIk, MixedTwistMatchesReadingNotesCheck) {
-  // READING_NOTES: R = d = 1, (0.3, -0.2, 0.5) -> (0.5707, 0.8536, 0.4293, 0.1464).
+TEST(PaperIk, MixedTwistMatchesHandDerivedCheck) {
+  // Hand check (docs/conventions.md): R = d = 1, (0.3, -0.2, 0.5) -> (0.5707, 0.8536, 0.4293, 0.1464).
   const OmniKinematics<4> unit(presets::paperXBase(1.0, 1.0));
   // Row i: sin(a_i)*0.3 + cos(a_i)*(-0.2) + 0.5 = 0.5 + s*(+-0.3 -+ 0.2).
   expectWheels(unit.inverse({0.3, -0.2, 0.5}), 0.5 + 0.1 * kS, 0.5 + 0.5 * kS, 0.5 - 0.1 * kS,

@@ -11,7 +11,7 @@
 /// [u_kx, u_ky, p_kx u_ky - p_ky u_kx]; A^-1 is computed once. This replaces
 /// the paper's eq. (13)-(15), which take x from encoder 1 alone and y from
 /// encoder 2 alone and so count the rotation seen by an off-centre encoder as
-/// translation (READING_NOTES point 3). s_k uses the wheel circumference
+/// translation (docs/departures.md, eq. (13)-(15)). s_k uses the wheel circumference
 /// pi * D (eq. (12) corrected: the paper prints R_enc * pi).
 ///
 /// Strictly, s_k integrates u_k . v(t) over the step in the body frame; for a

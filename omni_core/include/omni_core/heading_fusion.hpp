@@ -23,7 +23,7 @@ inline constexpr double kPaperBlendWeight = 0.5;
 /// Eq. (17) exactly as printed: 0.5 * rotary + 0.5 * imu, arithmetic.
 ///
 /// Kept only so the paper's estimator can be reproduced. It is wrong near
-/// +-180 deg (READING_NOTES point 4): 179 deg and -179 deg give 0 deg instead
+/// +-180 deg (docs/departures.md, eq. (17)): 179 deg and -179 deg give 0 deg instead
 /// of 180 deg, because the arithmetic mean of two angles is not their mean on
 /// the circle. Use paperBlendWrapSafe or ComplementaryHeadingFilter instead.
 inline double paperBlendLiteral(double rotary_yaw_rad, double imu_yaw_rad) {
@@ -49,7 +49,7 @@ struct ComplementaryHeadingConfig {
 };
 
 /// First-order complementary heading filter on the circle (replaces the fixed
-/// 0.5/0.5 blend of eq. (17), READING_NOTES point 4).
+/// 0.5/0.5 blend of eq. (17), docs/departures.md).
 ///
 /// Why: the integrated rate (encoder heading eq. (15)-(16), or the gyro) is
 /// smooth and precise short-term but drifts; the absolute heading

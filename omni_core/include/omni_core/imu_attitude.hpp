@@ -149,7 +149,7 @@ inline Eigen::Vector2d horizontalFieldFlu(const Eigen::Vector3d& mag_flu, double
 /// the ENU angle of magnetic north. Hence yaw = beta - atan2(hy, hx), i.e.
 ///   yaw_enu = pi/2 - D + atan2(mz sin(roll) - my cos(roll), hx).
 /// This function returns that with D = 0. Under the FLU->FRD mapping the
-/// atan2 here is exactly minus eq. (11) (corrected, READING_NOTES point 6),
+/// atan2 here is exactly minus eq. (11) (corrected, docs/departures.md, eq. (11)),
 /// as yaw_enu = pi/2 - yaw_ned requires.
 inline double magneticYawFlu(const Eigen::Vector3d& mag_flu, double roll_rad, double pitch_rad) {
   const Eigen::Vector2d h = horizontalFieldFlu(mag_flu, roll_rad, pitch_rad);
@@ -303,7 +303,7 @@ inline double pitchNedAsPrinted(const Eigen::Vector3d& accel_frd) {
   return std::atan2(-accel_frd.x(), std::hypot(accel_frd.y(), accel_frd.z()));
 }
 
-/// Eq. (11) with READING_NOTES point 6 applied (the printed left-hand side
+/// Eq. (11) as corrected in docs/departures.md (the printed left-hand side
 /// reuses phi; it is the yaw psi):
 ///   psi = atan2(-my cos(roll) + mz sin(roll),
 ///               mx cos(pitch) + my sin(pitch) sin(roll) + mz sin(pitch) cos(roll)).

@@ -5,7 +5,7 @@
 /// wheel_geometry.hpp) and its precomputed left pseudo-inverse
 /// J+ = (J^T J)^-1 J^T, so forward() is one 3 x N product. For the paper's
 /// 4-wheel X base, J is the matrix of eq. (4)/(5) with the rotation lever
-/// corrected from R to d (READING_NOTES point 1).
+/// corrected from R to d (docs/departures.md, eq. (1), (3)-(5)).
 ///
 /// Wheel speeds are in rad/s, positive in each wheel's rolling direction.
 #pragma once

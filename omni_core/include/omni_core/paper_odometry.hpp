@@ -14,7 +14,7 @@
 /// Eq. (18)-(19) rotate by -psi, i.e. they take psi clockwise-positive. Our
 /// yaw is counter-clockwise positive (REP-103), so psi_paper = -yaw and the
 /// rotation becomes the usual body-to-world one. What stays literal, and is
-/// wrong (READING_NOTES points 3-5): totals are rotated by the current
+/// wrong (docs/departures.md, eq. (13)-(19)): totals are rotated by the current
 /// heading instead of integrating each increment at its own heading; x and y
 /// ignore the rotation an off-centre encoder sees; the blend is arithmetic.
 /// The encoder roles follow presets::paperFollowerLayout (1 along +x, 2 along

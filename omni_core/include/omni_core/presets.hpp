@@ -30,7 +30,7 @@ inline WheelGeometry tangentialWheel(double beta_rad, double distance_m, double 
 /// The paper's X base, eq. (5) with the lever corrected from R to d:
 ///   w_i = (sin(a_i) vx + cos(a_i) vy + d wz) / R,  a = 45, 135, 225, 315 deg.
 /// With vx, vy in REP-103 axes this is reproduced by wheel i at position angle
-/// beta_i = -a_i (READING_NOTES, Frames): wheel 1 front-right, 2 rear-right,
+/// beta_i = -a_i (docs/conventions.md, wheel order; docs/departures.md, eq. (5)): wheel 1 front-right, 2 rear-right,
 /// 3 rear-left, 4 front-left, each rolling along the CCW tangent.
 inline std::array<WheelGeometry, 4> paperXBase(double wheel_radius_m, double wheel_distance_m) {
   requirePositive("wheel_radius_m", wheel_radius_m);
