@@ -66,6 +66,15 @@ target_include_directories(omni_io INTERFACE
   $<INSTALL_INTERFACE:include>)
 install(DIRECTORY omni_io/include/omni_io DESTINATION include)
 
+# ---------------------------------------------------------------------------
+# omni_protocol: the host <-> microcontroller protocol (no dependencies), and
+# the firmware core with its simulated board, built for the host (the STM32
+# build is firmware/CMakeLists.txt, a separate arm-none-eabi project).
+# ---------------------------------------------------------------------------
+add_subdirectory(omni_protocol)
+add_subdirectory(firmware/core)
+add_subdirectory(firmware/sim)
+
 # Later components (simulator, CLI, ROS driver) add their own directories.
 # Each can be switched off for a core-only build (-DOMNI_BUILD_OMNI_SIM=OFF, ...).
 foreach(component omni_sim omni_serial omni_host omni_cli omni_ros)

@@ -1,4 +1,4 @@
-// libFuzzer target for the frame parser (omni_serial/parser.hpp): arbitrary
+// libFuzzer target for the frame parser (omni_protocol/parser.hpp): arbitrary
 // byte streams, fed in chunks whose sizes come from the input itself. Checks
 // the parser's own invariants on top of ASan/UBSan: every frame it passes on
 // has a known type, the exact payload size for it, re-encodes to a valid frame,
@@ -8,10 +8,10 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "omni_serial/parser.hpp"
-#include "omni_serial/protocol.hpp"
+#include "omni_protocol/parser.hpp"
+#include "omni_protocol/protocol.hpp"
 
-using namespace omni::serial;
+using namespace omni::protocol;
 
 namespace {
 

@@ -11,15 +11,15 @@ SRC=$HERE/..
 CXX=${CXX_FUZZ:-clang++}
 mkdir -p "$OUT/corpus"
 "$CXX" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -I"$SRC/omni_serial/include" \
-  "$HERE/fuzz_frame_parser.cpp" "$SRC/omni_serial/src/parser.cpp" "$SRC/omni_serial/src/protocol.cpp" \
+  -I"$SRC/omni_protocol/include" \
+  "$HERE/fuzz_frame_parser.cpp" "$SRC/omni_protocol/src/parser.cpp" "$SRC/omni_protocol/src/protocol.cpp" \
   -o "$OUT/fuzz_frame_parser"
 # Seed corpus: valid frames of every type, made by the protocol code itself.
 cat > "$OUT/make_seeds.cpp" <<'CPP'
 #include <cstdio>
 #include <string>
-#include "omni_serial/protocol.hpp"
-using namespace omni::serial;
+#include "omni_protocol/protocol.hpp"
+using namespace omni::protocol;
 template <class M> void seed(const char* dir, const char* name, const M& m) {
   WireFrame w; encodeMessage(m, 1, w);
   std::FILE* f = std::fopen((std::string(dir) + "/" + name).c_str(), "wb");
@@ -31,7 +31,7 @@ int main(int, char** argv) {
   seed(argv[1], "status", StatusMsg{}); seed(argv[1], "echo", HeartbeatEchoMsg{}); seed(argv[1], "ack", AckMsg{});
 }
 CPP
-"$CXX" -std=c++17 -O1 -I"$SRC/omni_serial/include" "$OUT/make_seeds.cpp" "$SRC/omni_serial/src/protocol.cpp" \
+"$CXX" -std=c++17 -O1 -I"$SRC/omni_protocol/include" "$OUT/make_seeds.cpp" "$SRC/omni_protocol/src/protocol.cpp" \
   -o "$OUT/make_seeds"
 "$OUT/make_seeds" "$OUT/corpus"
 cd "$OUT"

@@ -1,4 +1,6 @@
-# omni_sim: Bullet physics simulation of the robot behind omni::RobotIO.
+# omni_sim: Bullet physics simulation of the robot behind omni::RobotIO: the
+# plant with the robot's firmware core on the simulated board (Sitl), and the
+# microcontroller emulator on a pty (the same firmware behind a UART).
 # No ROS dependency (links neither roscpp nor any catkin library).
 find_package(Bullet REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/bullet)
 find_package(yaml-cpp REQUIRED)
@@ -17,19 +19,27 @@ set(OMNI_SIM_BULLET_LIBRARIES BulletDynamics BulletCollision LinearMath)
 
 add_library(omni_sim
   src/sim_config.cpp
+  src/plant.cpp
+  src/sitl.cpp
   src/sim_robot.cpp
-  src/tuning.cpp)
+  src/tuning.cpp
+  src/mcu_emulator.cpp)
 target_include_directories(omni_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_include_directories(omni_sim SYSTEM PRIVATE ${OMNI_SIM_BULLET_INCLUDE_DIRS})
 target_link_directories(omni_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
+find_package(Threads REQUIRED)
 target_link_libraries(omni_sim
-  PUBLIC omni_core omni_io
-  PRIVATE yaml-cpp ${OMNI_SIM_BULLET_LIBRARIES})
+  PUBLIC omni_core omni_io omni_fw_sim
+  PRIVATE yaml-cpp ${OMNI_SIM_BULLET_LIBRARIES} Threads::Threads util)
 target_compile_definitions(omni_sim PUBLIC
   OMNI_SIM_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 set_target_properties(omni_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The master microcontroller on a pty (docs/serial_protocol.md, "The emulator").
+add_executable(omni_mcu_emulator src/emulator_main.cpp)
+target_link_libraries(omni_mcu_emulator PRIVATE omni_sim)
 
 add_executable(omni_sim_bench bench/sim_bench.cpp)
 target_link_libraries(omni_sim_bench PRIVATE omni_sim)
@@ -37,7 +47,7 @@ target_link_libraries(omni_sim_bench PRIVATE omni_sim)
 add_executable(omni_sim_tune tools/sim_tune.cpp)
 target_link_libraries(omni_sim_tune PRIVATE omni_sim)
 
-install(TARGETS omni_sim omni_sim_bench omni_sim_tune
+install(TARGETS omni_sim omni_sim_bench omni_sim_tune omni_mcu_emulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -20,8 +20,8 @@
 #include "omni_sim/sim_robot.hpp"
 #include "omni_sim/tuning.hpp"
 
-#if __has_include("omni_serial/mcu_emulator.hpp")
-#include "omni_serial/mcu_emulator.hpp"
+#if __has_include("omni_sim/mcu_emulator.hpp")
+#include "omni_sim/mcu_emulator.hpp"
 #define OMNI_HAVE_MCU_EMULATOR 1
 #endif
 
@@ -146,11 +146,15 @@ int cmdMotorTest(int argc, char** argv) {
     std::array<double, 4> sum{};
     for (int run = 0; run < runs; ++run) {
       sim::SimRobot robot(cfg, seed + static_cast<std::uint64_t>(run));
-      robot.setWheelSpeeds({sp, sp, sp, sp});
       SensorSample s;
       const int settle = static_cast<int>(std::ceil(1.0 / robot.info().sample_period_s));
-      for (int i = 0; i < settle; ++i) robot.waitForSample(s, 1.0);
+      // The set point every sample, as a host sends it (the firmware's watchdog).
+      for (int i = 0; i < settle; ++i) {
+        robot.setWheelSpeeds({sp, sp, sp, sp});
+        robot.waitForSample(s, 1.0);
+      }
       for (int i = 0; i < samples; ++i) {
+        robot.setWheelSpeeds({sp, sp, sp, sp});
         robot.waitForSample(s, 1.0);
         for (int m = 0; m < 4; ++m) sum[m] += s.wheel_speed_rad_s[m];
       }
@@ -272,7 +276,7 @@ int cmdTune(int argc, char** argv) {
 
 int cmdMcuEmulator(int argc, char** argv) {
 #ifdef OMNI_HAVE_MCU_EMULATOR
-  return serial::runMcuEmulatorCli(argc - 1, argv + 1);
+  return sim::runMcuEmulatorCli(argc - 1, argv + 1);
 #else
   (void)argc;
   (void)argv;

@@ -13,13 +13,6 @@
 namespace omni {
 namespace cli {
 
-double footprintRadiusM(const sim::SimConfig& c) {
-  const double hx = 0.5 * c.chassis.length_m;
-  const double hy = 0.5 * c.chassis.width_m;
-  const double cut = c.chassis.corner_cut_m;
-  return std::max(std::hypot(hx, hy - cut), std::hypot(hx - cut, hy));
-}
-
 namespace {
 
 Pose2 finalTarget(const Route& route) {

@@ -1,6 +1,6 @@
 /// @file sim_bench.cpp
 /// @brief omni_sim_bench: real-time factor and per-step cost of the full
-///        simulated robot (Bullet step, four motor models and PID loops,
+///        simulated robot (Bullet step, four motor models, the firmware core's PID loops,
 ///        encoders, IMU) at the configured physics rate, and resident memory
 ///        over a long run.
 ///
@@ -68,10 +68,10 @@ int main(int argc, char** argv) {
     for (int m = 0; m < minutes; ++m) {
       const auto t0 = std::chrono::steady_clock::now();
       for (int n = 0; n < samples_per_minute; ++n) {
-        if (n % 250 == 0) {  // a new leg every 2.5 s; the legs cancel out
-          const auto w = kin.inverse(route[(n / 250) % 4]);
-          robot.setWheelSpeeds({w(0), w(1), w(2), w(3)});
-        }
+        // A new leg every 2.5 s (the legs cancel out); the set point every
+        // sample, as a host sends it (the firmware's watchdog).
+        const auto w = kin.inverse(route[(n / 250) % 4]);
+        robot.setWheelSpeeds({w(0), w(1), w(2), w(3)});
         robot.waitForSample(s, 1.0);
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

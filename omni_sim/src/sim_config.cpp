@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -441,6 +442,13 @@ SimConfig loadSimConfig(const std::string& robot_yaml, const std::string& noise_
     return s + ")";
   });
   return c;
+}
+
+double footprintRadiusM(const SimConfig& c) {
+  const double hx = 0.5 * c.chassis.length_m;
+  const double hy = 0.5 * c.chassis.width_m;
+  const double cut = c.chassis.corner_cut_m;
+  return std::max(std::hypot(hx, hy - cut), std::hypot(hx - cut, hy));
 }
 
 }  // namespace sim

@@ -18,11 +18,12 @@ std::vector<double> pOnlyResponse(const SimConfig& config, double kp_v_per_rad_s
   c.wheel_pid.ti_s = std::numeric_limits<double>::infinity();
   c.wheel_pid.td_s = 0.0;
   SimRobot robot(c, 0);
-  robot.setWheelSpeeds({setpoint_rad_s, setpoint_rad_s, setpoint_rad_s, setpoint_rad_s});
   const int n = static_cast<int>(std::lround(duration_s * c.simulation.physics_rate_hz));
   std::vector<double> trace;
   trace.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
+    // Every step, as a host refreshes its set points (the firmware's watchdog).
+    robot.setWheelSpeeds({setpoint_rad_s, setpoint_rad_s, setpoint_rad_s, setpoint_rad_s});
     robot.stepPhysics();
     trace.push_back(robot.groundTruth().wheel_speed_rad_s[0]);
   }

@@ -33,14 +33,15 @@ inline Twist2 scale(const Twist2& t, double s) {
   return Twist2{t.vx_m_s * s, t.vy_m_s * s, t.wz_rad_s * s};
 }
 
-/// Commands `twist` for `seconds` (whole samples); returns the last sample.
+/// Commands `twist` for `seconds` (whole samples), every sample as a host
+/// does (the firmware's 500 ms watchdog stops wheels left without set points).
 template <typename OnSample>
 void drive(SimRobot& robot, const OmniKinematics<4>& k, const Twist2& twist, double seconds,
            OnSample&& on_sample) {
   const int n = static_cast<int>(std::lround(seconds / robot.info().sample_period_s));
-  robot.setWheelSpeeds(wheelsFor(k, twist));
   SensorSample s;
   for (int i = 0; i < n; ++i) {
+    robot.setWheelSpeeds(wheelsFor(k, twist));
     robot.waitForSample(s, 1.0);
     on_sample(s);
   }

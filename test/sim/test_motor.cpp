@@ -54,6 +54,7 @@ TEST(SimMotor, StepTo150RpmSettlesWithin1RpmWithZieglerNicholsGains) {
   std::array<double, 4> mean_true{};
   int n_mean = 0;
   for (int k = 1; k <= n; ++k) {
+    robot.setWheelSpeeds({sp, sp, sp, sp});  // as a host does, for the firmware's watchdog
     robot.stepPhysics();
     const GroundTruth g = robot.groundTruth();
     peak = std::max(peak, g.wheel_speed_rad_s[0]);
@@ -76,6 +77,7 @@ TEST(SimMotor, StepTo150RpmSettlesWithin1RpmWithZieglerNicholsGains) {
   std::array<double, 4> mean_meas{};
   SensorSample s;
   for (int j = 0; j < 100; ++j) {
+    robot.setWheelSpeeds({sp, sp, sp, sp});
     robot.waitForSample(s, 1.0);
     for (int i = 0; i < 4; ++i) mean_meas[i] += s.wheel_speed_rad_s[i] / 100.0;
   }
@@ -90,10 +92,13 @@ TEST(SimMotor, SetPoints110To200RpmHeldOnAverageWithinHalfAnRpm) {
   SensorSample s;
   for (double rpm = 110.0; rpm <= 200.0 + 1e-9; rpm += 10.0) {
     const double sp = rpmToRadPerSec(rpm);
-    robot.setWheelSpeeds({sp, sp, sp, sp});
-    for (int j = 0; j < 50; ++j) robot.waitForSample(s, 1.0);  // 0.5 s to settle
+    for (int j = 0; j < 50; ++j) {  // 0.5 s to settle
+      robot.setWheelSpeeds({sp, sp, sp, sp});
+      robot.waitForSample(s, 1.0);
+    }
     std::array<double, 4> mean{};
     for (int j = 0; j < 100; ++j) {
+      robot.setWheelSpeeds({sp, sp, sp, sp});
       robot.waitForSample(s, 1.0);
       for (int i = 0; i < 4; ++i) mean[i] += s.wheel_speed_rad_s[i] / 100.0;
     }

@@ -225,7 +225,7 @@ TEST(SimSensors, StepLoopDoesNotAllocate) {
     auto minute = [&]() {
       const long before = g_allocations.load();
       for (int n = 0; n < 6000; ++n) {
-        if (n % 500 == 0) robot.setWheelSpeeds(wheelsFor(k, (n / 500) % 2 ? t2 : t1));
+        robot.setWheelSpeeds(wheelsFor(k, (n / 500) % 2 ? t2 : t1));
         robot.waitForSample(s, 1.0);
       }
       return g_allocations.load() - before;

@@ -64,8 +64,8 @@ struct RunResult {
 };
 
 /// Radius of the circle about base_link that holds the chassis (the robot
-/// may turn anywhere on the route) [m].
-double footprintRadiusM(const sim::SimConfig& config);
+/// may turn anywhere on the route) [m]; omni_sim's, shared with the emulator.
+using sim::footprintRadiusM;
 
 /// Runs `route`. Throws RouteError if it does not fit the arena and
 /// std::runtime_error if the backend fails.

@@ -146,5 +146,9 @@ SimConfig loadSimConfig(const std::string& robot_yaml, const std::string& noise_
 /// Throws std::runtime_error naming the key.
 void validateSimConfig(const SimConfig& config);
 
+/// Radius of the circle around base_link that holds the octagonal chassis
+/// (its farthest corner), i.e. how far the robot reaches whatever its yaw [m].
+double footprintRadiusM(const SimConfig& config);
+
 }  // namespace sim
 }  // namespace omni

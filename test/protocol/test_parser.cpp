@@ -5,10 +5,10 @@
 #include <random>
 #include <vector>
 
-#include "omni_serial/parser.hpp"
-#include "omni_serial/protocol.hpp"
+#include "omni_protocol/parser.hpp"
+#include "omni_protocol/protocol.hpp"
 
-using namespace omni::serial;
+using namespace omni::protocol;
 
 namespace {
 

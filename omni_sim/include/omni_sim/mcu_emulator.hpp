@@ -1,10 +1,11 @@
 /// @file mcu_emulator.hpp
-/// @brief The master microcontroller, emulated on a pseudo-terminal: speaks
-///        the protocol of docs/serial_protocol.md, forwards set points to the
-///        Bullet simulator (omni::sim::SimRobot, which runs the four wheel PID
-///        loops at 1 kHz and the encoders and IMU) and streams its samples as
-///        telemetry, with its own set-point watchdog, an emulated UART line
-///        rate, and fault injection.
+/// @brief The master microcontroller, emulated on a pseudo-terminal: the
+///        robot's firmware core (firmware/core) on the simulated board, over
+///        the Bullet plant (omni::sim::Sitl), with its UART on the pty at an
+///        emulated line rate, and fault injection. The protocol session, the
+///        wheel loops, the watchdog and the clamp are the firmware's, so this
+///        backend behaves as SimRobot does. Beside the simulator, not in
+///        omni_serial: the host's serial driver does not link Bullet.
 ///
 /// `omni mcu-emulator [flags]` and the standalone `omni_mcu_emulator` both call
 /// runMcuEmulatorCli(). The first line on stdout is the pty path (flushed).
@@ -16,13 +17,13 @@
 #include <string>
 
 namespace omni {
-namespace serial {
+namespace sim {
 
 struct EmulatorOptions {
   std::string robot_yaml;          ///< robot.yaml (default: the package's config/robot.yaml)
   std::string noise = "realistic"; ///< noise profile or file
   std::uint64_t seed = 1;
-  double start_x_m = 0.0, start_y_m = 0.0, start_yaw_rad = 0.0;  ///< world pose at boot
+  double start_x_m = 0.0, start_y_m = 0.0, start_yaw_rad = 0.0;  ///< world pose at boot; the robot must fit the arena
   int baud = 115200;               ///< emulated line rate, both directions' budget; 0 = unlimited
   double speed = 1.0;              ///< time scale: MCU/plant seconds per wall second
   int period_ms = 0;               ///< telemetry period; 0 = robot.yaml simulation.sample_period_s
@@ -53,8 +54,10 @@ int runMcuEmulator(const EmulatorOptions& options, const std::atomic<bool>& stop
                    const std::function<void(const std::string&)>& on_ready);
 
 /// The `omni mcu-emulator` entry point: flags, SIGINT/SIGTERM handling, pty
-/// path on stdout. Exit 0 ok, 2 bad input, 1 runtime failure.
+/// path on stdout. On SIGINT/SIGTERM the wheels are stopped, the pty, link
+/// and truth file closed, and the exit code is 130/143. Exit 0 after
+/// --duration, 2 bad flags or configuration (e.g. --start outside the arena).
 int runMcuEmulatorCli(int argc, char** argv);
 
-}  // namespace serial
+}  // namespace sim
 }  // namespace omni

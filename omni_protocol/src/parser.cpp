@@ -1,9 +1,9 @@
-#include "omni_serial/parser.hpp"
+#include "omni_protocol/parser.hpp"
 
 #include <cstring>
 
 namespace omni {
-namespace serial {
+namespace protocol {
 
 bool FrameParser::push(std::uint8_t byte) {
   ++counters_.bytes;
@@ -61,5 +61,5 @@ bool FrameParser::finish() {
   return true;
 }
 
-}  // namespace serial
+}  // namespace protocol
 }  // namespace omni

@@ -1,4 +1,4 @@
-#include "omni_serial/mcu_emulator.hpp"
+#include "omni_sim/mcu_emulator.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -16,21 +16,20 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <deque>
-#include <memory>
+#include <functional>
 #include <random>
 #include <stdexcept>
 #include <string>
 
-#include "omni_serial/parser.hpp"
-#include "omni_serial/protocol.hpp"
+#include "omni_fw/firmware.hpp"
 #include "omni_sim/sim_config.hpp"
-#include "omni_sim/sim_robot.hpp"
+#include "omni_sim/sitl.hpp"
 
 namespace omni {
-namespace serial {
+namespace sim {
 
 using Clock = std::chrono::steady_clock;
+using omni_fw::Firmware;
 
 namespace {
 
@@ -95,6 +94,20 @@ std::string defaultRobotYaml() {
   return std::string(OMNI_SIM_DEFAULT_CONFIG_DIR) + "/robot.yaml";
 }
 
+/// --start must put the whole robot inside the arena (its footprint radius
+/// from the walls), else the plant would start inside a wall.
+void checkStart(const EmulatorOptions& o, const sim::ArenaBounds& arena, double footprint_m) {
+  const double room_x = arena.half_x_m - footprint_m, room_y = arena.half_y_m - footprint_m;
+  if (!(std::abs(o.start_x_m) <= room_x) || !(std::abs(o.start_y_m) <= room_y) || !std::isfinite(o.start_yaw_rad)) {
+    char msg[320];
+    std::snprintf(msg, sizeof msg,
+                  "--start %g,%g: the robot (footprint radius %.3f m) does not fit the arena there; "
+                  "allowed x in [%.3f, %.3f] m, y in [%.3f, %.3f] m",
+                  o.start_x_m, o.start_y_m, footprint_m, -room_x, room_x, -room_y, room_y);
+    throw std::runtime_error(msg);
+  }
+}
+
 std::uint32_t mix32(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -104,23 +117,65 @@ std::uint32_t mix32(std::uint64_t x) {
   return v == 0 ? 1u : v;
 }
 
+/// The emulated UART transmitter: takes a byte when the line is free (a
+/// one-byte data register), shifts it out at the baud rate, and writes it to
+/// the pty with the fault injection applied. While the MCU is silent or the
+/// pty is unplugged, bytes go into the void.
+class EmulatedLine : public omni_fw::UartSink {
+ public:
+  EmulatedLine(double byte_time_s, const std::function<bool(std::uint8_t&)>& injure)
+      : byte_time_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(byte_time_s))),
+        injure_(injure) {}
+
+  void connect(int fd) { fd_ = fd; }
+  void setMuted(bool muted) { muted_ = muted; }
+  /// When the line is free again (for the caller's wake-up schedule).
+  Clock::time_point freeAt() const { return free_at_; }
+
+  std::size_t write(const std::uint8_t* data, std::size_t size) override {
+    if (muted_ || fd_ < 0) return size;
+    const Clock::time_point now = Clock::now();
+    std::size_t n = size;
+    if (byte_time_.count() > 0) {
+      // Bytes whose start bit is due by now; an idle line starts at once.
+      if (free_at_ < now) free_at_ = now;
+      n = 0;
+      while (n < size && free_at_ <= now) {
+        free_at_ += byte_time_;
+        ++n;
+      }
+    }
+    std::uint8_t out[Firmware::kTxBufferBytes];
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n && m < sizeof out; ++i) {
+      std::uint8_t b = data[i];
+      if (injure_(b)) out[m++] = b;
+    }
+    // A UART shifts bytes out whether or not anyone listens: a full pty buffer loses them.
+    if (m > 0) [[maybe_unused]] ssize_t r = ::write(fd_, out, m);
+    return n;
+  }
+
+ private:
+  Clock::duration byte_time_;
+  std::function<bool(std::uint8_t&)> injure_;
+  Clock::time_point free_at_{};
+  int fd_ = -1;
+  bool muted_ = false;
+};
+
 class Emulator {
  public:
-  explicit Emulator(const EmulatorOptions& o) : o_(o), rng_(o.seed ^ 0xFA17ull) {
-    cfg_ = sim::loadSimConfig(o.robot_yaml.empty() ? defaultRobotYaml() : o.robot_yaml, o.noise);
-    if (o.period_ms > 0) cfg_.simulation.sample_period_s = o.period_ms * 1e-3;
-    if (cfg_.followers.counter_bits > 16)
-      throw std::runtime_error("mcu-emulator: the protocol carries follower counters of at most 16 bits; " +
-                               cfg_.robot_file + " says followers.counter_bits = " +
-                               std::to_string(cfg_.followers.counter_bits));
-    buildPlant(Pose2{o.start_x_m, o.start_y_m, o.start_yaw_rad}, o.seed);
-    period_s_ = robot_->info().sample_period_s;
-    const auto& info = robot_->info();
-    motor_mask_ = info.motor_counter_bits >= 32 ? 0xFFFFFFFFu : ((1u << info.motor_counter_bits) - 1u);
-    follower_mask_ = (1u << info.follower_counter_bits) - 1u;
-    // The MCU's set point limit: the motors' no-load wheel speed.
-    max_speed_ = cfg_.motor.voltage_limit_v / (cfg_.motor.back_emf_v_s_per_rad * cfg_.motor.gear_ratio);
-    byte_time_s_ = o.baud > 0 ? 10.0 / (o.baud * o.speed) : 0.0;
+  explicit Emulator(const EmulatorOptions& o)
+      : o_(o),
+        rng_(o.seed ^ 0xFA17ull),
+        cfg_(loadConfig(o)),
+        sitl_(cfg_, o.seed, firmwareConfig(cfg_, static_cast<std::uint16_t>(o.watchdog_ms), bootId(1))),
+        line_(o.baud > 0 ? 10.0 / (o.baud * o.speed) : 0.0, [this](std::uint8_t& b) { return injure(b, true); }) {
+    checkStart(o, sitl_.plant().arena(), footprintRadiusM(cfg_));
+    sitl_.resetPose(Pose2{o.start_x_m, o.start_y_m, o.start_yaw_rad});
+    sitl_.board().setUartSink(&line_);
+    period_s_ = sitl_.ticksPerSample() * sitl_.tickS();
     if (!o.truth_out.empty()) {
       truth_ = std::fopen(o.truth_out.c_str(), "w");
       if (!truth_) throw std::runtime_error("mcu-emulator: cannot write --truth-out " + o.truth_out + ": " +
@@ -128,7 +183,6 @@ class Emulator {
       std::fprintf(truth_, "# kind plant_time_s x_m y_m yaw_rad vx_m_s vy_m_s wz_rad_s watchdog_trips "
                            "setpoints_rx resets\n");
     }
-    boot();
   }
 
   ~Emulator() {
@@ -159,8 +213,7 @@ class Emulator {
       if (::symlink(name, tmp.c_str()) != 0 || ::rename(tmp.c_str(), o_.link.c_str()) != 0)
         throw std::runtime_error("mcu-emulator: cannot create --link " + o_.link + ": " + std::strerror(errno));
     }
-    parser_.reset();
-    txq_.clear();
+    line_.connect(master_);
     log("pty %s%s%s", name, o_.link.empty() ? "" : " <- ", o_.link.c_str());
   }
 
@@ -169,6 +222,7 @@ class Emulator {
     if (master_ >= 0) ::close(master_);
     if (slave_ >= 0) ::close(slave_);
     master_ = slave_ = -1;
+    line_.connect(-1);
   }
 
   int run(const std::atomic<bool>& stop) {
@@ -181,9 +235,10 @@ class Emulator {
       if (unplugged_ && now >= replug_at_) {
         openPty();
         unplugged_ = false;
+        line_.setMuted(silent_);
       }
       if (now >= next_tick) {
-        tick();
+        samplePeriod();
         next_tick += tick_wall;
         // Descheduled (a loaded machine): slip the schedule instead of catching
         // up in a burst the emulated UART could not carry. MCU time is
@@ -192,10 +247,10 @@ class Emulator {
         if (o_.duration_s > 0.0 && plant_t_ >= o_.duration_s - 1e-9) break;
         continue;
       }
-      flushTx(now);
+      sitl_.firmware().poll();  // drains the TX buffer at the line rate
       Clock::time_point deadline = next_tick;
-      if (!txq_.empty() && byte_time_s_ > 0.0)
-        deadline = std::min(deadline, tx_clock_ + std::chrono::microseconds(250));
+      if (sitl_.firmware().txQueued() > 0 && o_.baud > 0)
+        deadline = std::min(deadline, line_.freeAt() + std::chrono::microseconds(250));
       auto wait = std::max<Clock::duration>(deadline - now, std::chrono::microseconds(50));
       wait = std::min<Clock::duration>(wait, std::chrono::milliseconds(20));
       timespec ts{};
@@ -213,102 +268,51 @@ class Emulator {
           if (n <= 0) break;
           receive(buf, static_cast<std::size_t>(n));
         }
+        sitl_.firmware().poll();
       }
     }
     return 0;
   }
 
+  /// Stops the wheels (set points 0, as the watchdog would, without waiting
+  /// for it) and lets the plant come to rest, at most 2 s of plant time, so
+  /// that the final truth line is a robot standing still.
+  void stopWheels() {
+    sitl_.firmware().stopAndResetLoops();
+    const int max_ticks = static_cast<int>(std::lround(2.0 / sitl_.tickS()));
+    for (int k = 0; k < max_ticks; ++k) {
+      sitl_.tick();
+      bool still = true;
+      for (double w : sitl_.plant().truth().wheel_speed_rad_s) still = still && std::abs(w) < 0.05;
+      if (still) break;
+    }
+    plant_t_ = static_cast<double>(sitl_.plant().steps()) * sitl_.plant().stepS();
+    log("stopped: wheels at rest");
+  }
+
  private:
-  // --- plant -----------------------------------------------------------------
-  void buildPlant(const Pose2& pose, std::uint64_t seed) {
-    robot_ = std::make_unique<sim::SimRobot>(cfg_, seed);
-    robot_->setPacing(false);
-    robot_->resetPose(pose);
+  static sim::SimConfig loadConfig(const EmulatorOptions& o) {
+    sim::SimConfig c = sim::loadSimConfig(o.robot_yaml.empty() ? defaultRobotYaml() : o.robot_yaml, o.noise);
+    if (o.period_ms > 0) c.simulation.sample_period_s = o.period_ms * 1e-3;
+    return c;
   }
 
-  // --- MCU life cycle -----------------------------------------------------------
-  void boot() {
-    ++boots_;
-    total_watchdog_trips_ += watchdog_trips_;
-    boot_id_ = mix32(o_.seed * 1000003ull + boots_);
-    mcu_tick_ = 0;
-    session_ = false;
-    sp_raw_ = {};
-    sp_applied_seq_ = 0;
-    last_sp_tick_ = 0;
-    watchdog_stopped_ = false;
-    tx_seq_ = 0;
-    rx_ok_ = rx_crc_ = rx_framing_ = watchdog_trips_ = tx_overflows_ = 0;
-    // Counters read 0 at boot and count from there.
-    for (int i = 0; i < 4; ++i) motor_off_[i] = 0u - last_plant_motor_[i];
-    for (int k = 0; k < 3; ++k) follower_off_[k] = 0u - last_plant_follower_[k];
-    counter_target_pending_ = false;
-    txq_.clear();
-    parser_.reset();
-    last_status_tick_ = 0;
-    sendStatus();
-  }
+  std::uint32_t bootId(std::uint64_t boot) const { return mix32(o_.seed * 1000003ull + boot); }
 
-  double mcuTime() const { return static_cast<double>(mcu_tick_) * period_s_; }
-
-  void tick() {
-    ++mcu_tick_;
+  /// One telemetry period of the MCU: fault schedule, then the firmware's
+  /// ticks on the plant (received frames are handled between periods, as
+  /// they arrive, by poll()).
+  void samplePeriod() {
     ++plant_tick_;
     plant_t_ = static_cast<double>(plant_tick_) * period_s_;
     schedule();
-    // Set-point watchdog (MCU time).
-    const double since_sp = (mcu_tick_ - last_sp_tick_) * period_s_;
-    if (since_sp * 1e3 > o_.watchdog_ms) {
-      bool moving = false;
-      for (auto v : sp_raw_) moving = moving || v != 0;
-      if (moving) {
-        sp_raw_ = {};
-        ++watchdog_trips_;
-        log("watchdog: no set point for %.0f ms, motors stopped", since_sp * 1e3);
-      }
-      watchdog_stopped_ = true;
+    const Firmware& fw = sitl_.firmware();
+    const std::uint32_t before = fw.telemetryCount();
+    while (fw.telemetryCount() == before) sitl_.tick();
+    if (fw.counters().watchdog_trips != last_trips_) {
+      last_trips_ = fw.counters().watchdog_trips;
+      log("watchdog: no set point for %d ms, motors stopped", o_.watchdog_ms);
     }
-    std::array<double, 4> sp{};
-    for (int i = 0; i < 4; ++i) sp[i] = rawToSpeed(sp_raw_[i]);
-    robot_->setWheelSpeeds(sp);
-    SensorSample s;
-    robot_->waitForSample(s, 1.0);
-    for (int i = 0; i < 4; ++i) last_plant_motor_[i] = s.motor_counts[i];
-    for (int k = 0; k < 3; ++k) last_plant_follower_[k] = s.follower_counts[k];
-    if (counter_target_pending_) {
-      for (int i = 0; i < 4; ++i) motor_off_[i] = motor_target_[i] - s.motor_counts[i];
-      for (int k = 0; k < 3; ++k) follower_off_[k] = follower_target_[k] - s.follower_counts[k];
-      counter_target_pending_ = false;
-    }
-    TelemetryMsg t;
-    t.mcu_time_us = static_cast<std::uint32_t>(std::llround(mcuTime() * 1e6));
-    for (int i = 0; i < 4; ++i) {
-      t.motor_counts[i] = (s.motor_counts[i] + motor_off_[i]) & motor_mask_;
-      last_motor_[i] = t.motor_counts[i];
-      t.wheel_speed_raw[i] = speedToRaw(s.wheel_speed_rad_s[i]);
-    }
-    for (int k = 0; k < 3; ++k) {
-      t.follower_counts[k] = static_cast<std::uint16_t>((s.follower_counts[k] + follower_off_[k]) & follower_mask_);
-      last_follower_[k] = t.follower_counts[k];
-    }
-    if (s.imu_valid) {
-      for (int a = 0; a < 3; ++a) {
-        imu_raw_[0][a] = toRaw16(s.imu.accel_m_s2[a], kAccelLsbMs2);
-        imu_raw_[1][a] = toRaw16(s.imu.gyro_rad_s[a], kGyroLsbRadS);
-        imu_raw_[2][a] = toRaw16(s.imu.mag_tesla[a], kMagLsbTesla);
-      }
-    }
-    for (int a = 0; a < 3; ++a) {
-      t.accel_raw[a] = imu_raw_[0][a];
-      t.gyro_raw[a] = imu_raw_[1][a];
-      t.mag_raw[a] = imu_raw_[2][a];
-    }
-    t.flags = static_cast<std::uint16_t>((s.imu_valid ? kFlagImuNew : 0) | (watchdog_stopped_ ? kFlagWatchdogStop : 0) |
-                                         (clamped_ ? kFlagSetpointClamped : 0) |
-                                         (robot_->status().fault ? kFlagPlantFault : 0));
-    t.setpoint_seq = sp_applied_seq_;
-    if (session_) queue(t);
-    if ((mcu_tick_ - last_status_tick_) * period_s_ >= 0.5 - 1e-9) sendStatus();
     if (truth_ && plant_t_ - last_truth_t_ >= 0.1 - 1e-9) {
       writeTruth('T');
       last_truth_t_ = plant_t_;
@@ -321,30 +325,36 @@ class Emulator {
     };
     if (crossed(o_.silence_at_s) && o_.silence_ms > 0) {
       silent_until_ = plant_t_ + o_.silence_ms * 1e-3;
-      txq_.clear();
       log("fault: silent for %d ms", o_.silence_ms);
     }
     if (silent_ && plant_t_ >= silent_until_) log("fault: silence over");
     silent_ = plant_t_ < silent_until_;
+    line_.setMuted(silent_ || unplugged_);
     if (crossed(o_.reset_at_s)) {
       log("fault: microcontroller reset");
       ++resets_;
-      boot();
+      total_watchdog_trips_ += sitl_.firmware().counters().watchdog_trips;
+      last_trips_ = 0;
+      setpoints_before_reset_ += sitl_.firmware().counters().setpoints_applied;
+      sitl_.rebootMcu(bootId(1 + resets_));
     }
     if (crossed(o_.unplug_at_s) && !unplugged_) {
       log("fault: device unplugged for %d ms", o_.unplug_ms);
       closePty();
       unplugged_ = true;
+      line_.setMuted(true);
       replug_at_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                       std::chrono::duration<double>(o_.unplug_ms * 1e-3 / o_.speed));
     }
   }
 
   void writeTruth(char kind) {
-    const sim::GroundTruth g = robot_->groundTruth();
+    const sim::GroundTruth g = sitl_.plant().truth();
+    const auto& c = sitl_.firmware().counters();
     std::fprintf(truth_, "%c %.4f %.6f %.6f %.6f %.5f %.5f %.5f %u %" PRIu64 " %u\n", kind, plant_t_, g.pose.x_m,
                  g.pose.y_m, g.pose.yaw_rad, g.twist_world.vx_m_s, g.twist_world.vy_m_s, g.twist_world.wz_rad_s,
-                 total_watchdog_trips_ + watchdog_trips_, setpoints_rx_, resets_);
+                 total_watchdog_trips_ + c.watchdog_trips,
+                 static_cast<std::uint64_t>(setpoints_before_reset_ + c.setpoints_applied), resets_);
     std::fflush(truth_);
   }
 
@@ -360,169 +370,17 @@ class Emulator {
     return true;
   }
 
+  /// Bytes from the host reach the MCU's RX pin (host->MCU bytes are not
+  /// paced: the pty delivers them at once).
   void receive(const std::uint8_t* data, std::size_t n) {
     if (silent_ && o_.silence_rx) return;
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint8_t b = data[i];
-      if (!injure(b, false)) continue;
-      const ParserCounters before = parser_.counters();
-      if (parser_.push(b)) {
-        ++rx_ok_;
-        handle(parser_.frame());
-      } else {
-        const ParserCounters& c = parser_.counters();
-        rx_crc_ += static_cast<std::uint16_t>(c.crc_errors - before.crc_errors);
-        rx_framing_ += static_cast<std::uint16_t>((c.cobs_errors + c.oversize + c.unknown_type + c.bad_size) -
-                                                  (before.cobs_errors + before.oversize + before.unknown_type +
-                                                   before.bad_size));
-      }
-    }
-  }
-
-  void handle(const Frame& f) {
-    switch (static_cast<MsgType>(f.type)) {
-      case MsgType::kHello: {
-        HelloMsg h;
-        if (!unpack(f, h)) return;
-        if (h.version != kProtocolVersion) {
-          queue(AckMsg{f.type, f.seq, static_cast<std::uint8_t>(AckResult::kBadVersion)});
-          return;
-        }
-        session_ = true;
-        InfoMsg im;
-        const auto& info = robot_->info();
-        im.firmware_major = 1;
-        im.firmware_minor = 0;
-        im.motor_counter_bits = static_cast<std::uint8_t>(info.motor_counter_bits);
-        im.follower_counter_bits = static_cast<std::uint8_t>(info.follower_counter_bits);
-        im.watchdog_ms = static_cast<std::uint16_t>(o_.watchdog_ms);
-        im.telemetry_period_us = static_cast<std::uint32_t>(std::lround(period_s_ * 1e6));
-        im.motor_counts_per_rev = static_cast<std::uint32_t>(std::lround(info.motor_counts_per_rev));
-        im.follower_counts_per_rev = static_cast<std::uint32_t>(std::lround(info.follower_counts_per_rev));
-        im.boot_id = boot_id_;
-        im.host_nonce = h.host_nonce;
-        queue(im);
-        log("session (HELLO %08x)", h.host_nonce);
-        return;
-      }
-      case MsgType::kSetSpeeds: {
-        SetSpeedsMsg m;
-        if (!session_ || !unpack(f, m)) return;
-        clamped_ = false;
-        const auto lim = static_cast<std::int16_t>(std::floor(max_speed_ / kSpeedLsbRadS));
-        for (int i = 0; i < 4; ++i) {
-          std::int16_t v = m.speed_raw[i];
-          if (v > lim || v < -lim) {
-            v = v > 0 ? lim : static_cast<std::int16_t>(-lim);
-            clamped_ = true;
-          }
-          sp_raw_[i] = v;
-        }
-        sp_applied_seq_ = f.seq;
-        last_sp_tick_ = mcu_tick_;
-        watchdog_stopped_ = false;
-        ++setpoints_rx_;
-        return;
-      }
-      case MsgType::kSetGains: {
-        SetGainsMsg g;
-        if (!session_ || !unpack(f, g)) return;
-        AckResult r = AckResult::kOk;
-        if (!std::isfinite(g.kp) || !(g.kp > 0.f) || !(g.ti_s > 0.f) || !std::isfinite(g.td_s) || g.td_s < 0.f) {
-          r = AckResult::kBadValue;
-        } else if (!atRest()) {
-          r = AckResult::kBusy;
-        } else {
-          // Rebuild the plant with the new loops at the same pose; the MCU's
-          // counters continue from their last values.
-          cfg_.wheel_pid.kp_v_per_rad_s = g.kp;
-          cfg_.wheel_pid.ti_s = g.ti_s;
-          cfg_.wheel_pid.td_s = g.td_s;
-          const Pose2 pose = robot_->groundTruth().pose;
-          buildPlant(pose, o_.seed + 7919ull * ++gain_changes_);
-          motor_target_ = last_motor_;
-          follower_target_ = last_follower_;
-          counter_target_pending_ = true;
-          log("gains kp %.3f ti %.4f td %.4f applied", g.kp, g.ti_s, g.td_s);
-        }
-        queue(AckMsg{f.type, f.seq, static_cast<std::uint8_t>(r)});
-        return;
-      }
-      case MsgType::kHeartbeat: {
-        HeartbeatMsg h;
-        if (!unpack(f, h)) return;
-        HeartbeatEchoMsg e;
-        e.host_time_us = h.host_time_us;
-        e.mcu_time_us = static_cast<std::uint32_t>(std::llround(mcuTime() * 1e6));
-        queue(e);
-        flushTx(Clock::now());
-        return;
-      }
-      default:
-        return;  // MCU-bound types only
-    }
-  }
-
-  bool atRest() const {
-    for (auto v : sp_raw_)
-      if (v != 0) return false;
-    for (double w : robot_->groundTruth().wheel_speed_rad_s)
-      if (std::abs(w) > 0.05) return false;
-    return true;
-  }
-
-  void sendStatus() {
-    StatusMsg sm;
-    sm.boot_id = boot_id_;
-    sm.mcu_time_us = static_cast<std::uint32_t>(std::llround(mcuTime() * 1e6));
-    sm.flags = static_cast<std::uint16_t>((session_ ? 0 : kFlagNoSession) | (watchdog_stopped_ ? kFlagWatchdogStop : 0));
-    sm.rx_frames_ok = rx_ok_;
-    sm.rx_crc_errors = rx_crc_;
-    sm.rx_framing_errors = rx_framing_;
-    sm.watchdog_trips = watchdog_trips_;
-    sm.tx_overflows = tx_overflows_;
-    queue(sm);
-    last_status_tick_ = mcu_tick_;
-  }
-
-  // --- transmit (emulated UART) -------------------------------------------------
-  template <class Msg>
-  void queue(const Msg& m) {
-    WireFrame w;
-    if (!encodeMessage(m, tx_seq_++, w)) return;
-    if (silent_ || unplugged_) return;  // the frame is "sent" into the void
-    if (txq_.size() + w.size > kTxBuffer) {
-      ++tx_overflows_;
-      return;
-    }
-    if (txq_.empty()) {
-      // Line idle: lead with a delimiter, so a frame whose end was lost
-      // before the idle gap cannot swallow this one.
-      tx_clock_ = std::max(tx_clock_, Clock::now());
-      txq_.push_back(0x00);
-    }
-    txq_.insert(txq_.end(), w.bytes.begin(), w.bytes.begin() + static_cast<std::ptrdiff_t>(w.size));
-  }
-
-  void flushTx(Clock::time_point now) {
-    if (txq_.empty() || master_ < 0) return;
-    std::size_t n = txq_.size();
-    if (byte_time_s_ > 0.0) {
-      const double dt = std::chrono::duration<double>(now - tx_clock_).count();
-      n = std::min(n, static_cast<std::size_t>(std::max(0.0, dt / byte_time_s_)));
-    }
-    if (n == 0) return;
-    std::uint8_t out[1024];
+    std::uint8_t kept[512];
     std::size_t m = 0;
-    for (std::size_t i = 0; i < n && m < sizeof out; ++i) {
-      std::uint8_t b = txq_[i];
-      if (injure(b, true)) out[m++] = b;
+    for (std::size_t i = 0; i < n && m < sizeof kept; ++i) {
+      std::uint8_t b = data[i];
+      if (injure(b, false)) kept[m++] = b;
     }
-    txq_.erase(txq_.begin(), txq_.begin() + static_cast<std::ptrdiff_t>(n));
-    if (byte_time_s_ > 0.0)
-      tx_clock_ += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(n * byte_time_s_));
-    // A UART shifts bytes out whether or not anyone listens: a full pty buffer loses them.
-    if (m > 0) [[maybe_unused]] ssize_t r = ::write(master_, out, m);
+    sitl_.board().receive(kept, m);
   }
 
   template <class... A>
@@ -533,54 +391,35 @@ class Emulator {
     std::fputc('\n', stderr);
   }
 
-  static constexpr std::size_t kTxBuffer = 512;
-
   EmulatorOptions o_;
-  sim::SimConfig cfg_;
-  std::unique_ptr<sim::SimRobot> robot_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uni_{0.0, 1.0};
+  sim::SimConfig cfg_;
+  Sitl sitl_;
+  EmulatedLine line_;
   double period_s_ = 0.01;
-  double max_speed_ = 30.0;
-  double byte_time_s_ = 0.0;
-  std::uint32_t motor_mask_ = 0xFFFFFFFFu, follower_mask_ = 0xFFFFu;
 
   int master_ = -1, slave_ = -1;
   std::string pty_path_;
-  FrameParser parser_;
-  std::deque<std::uint8_t> txq_;
-  Clock::time_point tx_clock_{};
 
-  // MCU state (RAM: cleared at boot)
-  std::uint64_t boots_ = 0;
-  std::uint32_t boot_id_ = 0;
-  std::uint64_t mcu_tick_ = 0, last_sp_tick_ = 0, last_status_tick_ = 0;
-  bool session_ = false;
-  std::array<std::int16_t, 4> sp_raw_{};
-  std::uint16_t sp_applied_seq_ = 0;
-  bool watchdog_stopped_ = false, clamped_ = false;
-  std::uint16_t tx_seq_ = 0;
-  std::uint16_t rx_ok_ = 0, rx_crc_ = 0, rx_framing_ = 0, watchdog_trips_ = 0, tx_overflows_ = 0;
-  std::array<std::uint32_t, 4> motor_off_{}, motor_target_{}, last_motor_{};
-  std::array<std::uint32_t, 3> follower_off_{}, follower_target_{}, last_follower_{};
-  bool counter_target_pending_ = false;
-  std::array<std::uint32_t, 4> last_plant_motor_{};
-  std::array<std::uint32_t, 3> last_plant_follower_{};
-  std::array<std::array<std::int16_t, 3>, 3> imu_raw_{};
-
-  // Emulator-wide (survive resets)
+  // Emulator-wide (survive MCU resets)
   std::uint64_t plant_tick_ = 0;
   double plant_t_ = 0.0, last_truth_t_ = -1.0;
   double silent_until_ = -1.0;
   bool silent_ = false, unplugged_ = false;
   Clock::time_point replug_at_{};
-  std::uint64_t setpoints_rx_ = 0, gain_changes_ = 0;
+  std::uint64_t setpoints_before_reset_ = 0;
   unsigned total_watchdog_trips_ = 0, resets_ = 0;
+  std::uint16_t last_trips_ = 0;
   std::FILE* truth_ = nullptr;
 };
 
 std::atomic<bool> g_stop{false};
-void onSignal(int) { g_stop.store(true); }
+volatile std::sig_atomic_t g_signal = 0;
+void onSignal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
 
 }  // namespace
 
@@ -674,7 +513,11 @@ int runMcuEmulator(const EmulatorOptions& options, const std::atomic<bool>& stop
   Emulator emu(options);
   emu.openPty();
   if (on_ready) on_ready(emu.ptyPath());
-  return emu.run(stop);
+  const int code = emu.run(stop);
+  // Whatever ended the run, the robot is left standing still; the pty, the
+  // --link symlink and the truth file are closed by ~Emulator.
+  emu.stopWheels();
+  return code;
 }
 
 int runMcuEmulatorCli(int argc, char** argv) {
@@ -689,15 +532,19 @@ int runMcuEmulatorCli(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
   try {
-    return runMcuEmulator(o, g_stop, [](const std::string& path) {
+    const int code = runMcuEmulator(o, g_stop, [](const std::string& path) {
       std::printf("%s\n", path.c_str());
       std::fflush(stdout);
     });
+    // Stopped by a signal: the shell's convention, 128 + signal number
+    // (130 SIGINT, 143 SIGTERM).
+    if (g_signal != 0) return 128 + static_cast<int>(g_signal);
+    return code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "omni mcu-emulator: %s\n", e.what());
     return 2;
   }
 }
 
-}  // namespace serial
+}  // namespace sim
 }  // namespace omni

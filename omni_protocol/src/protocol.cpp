@@ -1,11 +1,10 @@
-#include "omni_serial/protocol.hpp"
+#include "omni_protocol/protocol.hpp"
 
-#include <cmath>
 #include <cstring>
 #include <limits>
 
 namespace omni {
-namespace serial {
+namespace protocol {
 
 namespace {
 
@@ -148,19 +147,6 @@ bool encodeFrame(std::uint8_t type, std::uint16_t seq, const std::uint8_t* paylo
   out.bytes[enc] = 0x00;
   out.size = enc + 1;
   return true;
-}
-
-std::int16_t toRaw16(double value, double lsb) {
-  if (!std::isfinite(value)) return std::isnan(value) ? 0 : (value > 0 ? 32767 : -32767);
-  const double r = std::round(value / lsb);
-  if (r > 32767.0) return 32767;
-  if (r < -32767.0) return -32767;
-  return static_cast<std::int16_t>(r);
-}
-
-std::int16_t speedToRaw(double rad_s) {
-  if (!std::isfinite(rad_s)) return 0;
-  return toRaw16(rad_s, kSpeedLsbRadS);
 }
 
 // --- pack -------------------------------------------------------------------
@@ -323,5 +309,5 @@ bool unpack(const Frame& f, AckMsg& m) {
   return true;
 }
 
-}  // namespace serial
+}  // namespace protocol
 }  // namespace omni

@@ -1,0 +1,182 @@
+/// @file firmware.hpp
+/// @brief The master microcontroller's behaviour, in one portable object:
+///        four wheel speed loops (omni::BasicPid<Real>, ideal form), set-point
+///        clamping, the motor watchdog, counters with their widths, telemetry
+///        and status scheduling, and the MCU side of protocol v1
+///        (docs/serial_protocol.md). The STM32 board, the simulator
+///        (omni::sim::SimRobot) and the emulator (`omni mcu-emulator`) run it
+///        through their Hal.
+///
+/// C++17, no heap, no exceptions, no RTTI; all storage is inside the object.
+///
+/// Use:
+///   omni_fw::Firmware fw(hal, config);   // boots: motors off, counters at 0
+///   every tick_period_us:  fw.tick();    // timer interrupt or paced main loop
+///   in the main loop:      fw.poll();    // UART bytes -> frames -> replies
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "omni_core/basic_pid.hpp"
+#include "omni_fw/config.hpp"
+#include "omni_fw/hal.hpp"
+#include "omni_protocol/parser.hpp"
+#include "omni_protocol/protocol.hpp"
+
+namespace omni_fw {
+
+/// Counters of the MCU since boot (wrapping as the protocol's STATUS fields).
+struct Counters {
+  std::uint16_t rx_frames_ok = 0;
+  std::uint16_t rx_crc_errors = 0;
+  std::uint16_t rx_framing_errors = 0;  ///< COBS, oversize, unknown type, wrong size
+  std::uint16_t watchdog_trips = 0;     ///< times the watchdog stopped moving wheels
+  std::uint16_t tx_overflows = 0;       ///< frames dropped: the TX buffer was full
+  std::uint32_t setpoints_applied = 0;  ///< SET_SPEEDS (or direct commands) taken
+  std::uint32_t setpoints_clamped = 0;  ///< of those, how many had a wheel clamped
+  std::uint32_t gain_changes = 0;       ///< SET_GAINS accepted
+};
+
+/// Execution figures of tick() (Hal::microseconds()).
+struct TickStats {
+  std::uint32_t last_us = 0;
+  std::uint32_t max_us = 0;
+};
+
+class Firmware {
+ public:
+  /// Boots with `config`. An invalid config (validate() != kNone) leaves the
+  /// motors off for good and reports PLANT_FAULT; configError() says which.
+  Firmware(Hal& hal, const Config& config);
+  Firmware(const Firmware&) = delete;
+  Firmware& operator=(const Firmware&) = delete;
+
+  /// One control period: reads the encoders and the IMU, runs the watchdog
+  /// and the four loops, drives the motors, packs TELEMETRY/STATUS when due,
+  /// flushes the TX buffer, kicks the hardware watchdog, blinks the LED.
+  void tick();
+  /// Takes the UART bytes the Hal has, handles every complete frame, flushes
+  /// the TX buffer. Cheap when there is nothing to do.
+  void poll();
+  /// An MCU reset without power loss: RAM state cleared, `boot_id` new,
+  /// session closed, counters and clock restart at 0 (as at power-up).
+  void reboot(std::uint32_t boot_id);
+
+  // --- the commands of the protocol session, for a direct caller too --------
+  // (the simulator drives the core through these, the UART session calls
+  // them for SET_SPEEDS and SET_GAINS: one behaviour, one place).
+
+  /// New wheel set points in protocol units (LSB 0.002 rad/s). Clamps each to
+  /// +-max_wheel_speed_rad_s (flag SETPOINT_CLAMPED until the next set
+  /// point), feeds the watchdog, clears WATCHDOG_STOP. `seq` is reported back
+  /// in TELEMETRY.setpoint_seq. Returns true if any wheel was clamped.
+  bool commandSpeeds(const std::array<std::int16_t, kNumMotors>& speed_raw, std::uint16_t seq);
+  /// New gains for all four loops, kept across the loops' state (nothing is
+  /// rebuilt). kBadValue for kp not finite or <= 0, ti not > 0, td not finite
+  /// or < 0; kBusy unless every set point is 0 and every wheel is at rest.
+  omni::protocol::AckResult setGains(Real kp_v_per_rad_s, Real ti_s, Real td_s);
+  /// Stops the wheels at once and clears the loops (set points 0, integrators
+  /// and speed windows reset at the current counts); counters keep counting.
+  /// The simulator calls it when it moves the robot (SimRobot::resetPose).
+  void stopAndResetLoops();
+
+  // --- state -------------------------------------------------------------------
+  /// The last TELEMETRY packed (every telemetry_period_ticks, in a session or
+  /// not) and how many have been packed since boot.
+  const omni::protocol::TelemetryMsg& lastTelemetry() const { return telemetry_; }
+  std::uint32_t telemetryCount() const { return telemetry_count_; }
+  /// Current flags (protocol Flags bits; IMU_NEW refers to the next telemetry).
+  std::uint16_t flags() const;
+  std::uint64_t ticks() const { return ticks_; }
+  std::uint32_t mcuTimeUs() const { return static_cast<std::uint32_t>(ticks_ * config_.tick_period_us); }
+  bool inSession() const { return session_; }
+  std::uint32_t bootId() const { return config_.boot_id; }
+  const Counters& counters() const { return counters_; }
+  const TickStats& tickStats() const { return tick_stats_; }
+  ConfigError configError() const { return config_error_; }
+  const Config& config() const { return config_; }
+  /// Set point in force (after clamping and the watchdog) and the loops'
+  /// speed estimate, wheel i [rad/s].
+  Real setpointRadS(int wheel) const;
+  Real measuredRadS(int wheel) const { return speed_rad_s_[static_cast<std::size_t>(wheel)]; }
+  /// Last loop output, wheel i [V] (signed; the Hal got duty and direction).
+  Real outputV(int wheel) const { return output_v_[static_cast<std::size_t>(wheel)]; }
+
+  /// Bytes waiting in the TX buffer for the UART.
+  std::size_t txQueued() const { return tx_size_; }
+
+  static constexpr std::size_t kTxBufferBytes = 512;  ///< as a UART TX ring on the MCU
+
+ private:
+  using Pid = omni::BasicPid<Real>;
+
+  void bootState();
+  void readSensors();
+  void runWatchdog();
+  void runLoops();
+  void packTelemetry();
+  void sendStatus();
+  void blinkLed();
+  void handle(const omni::protocol::Frame& frame);
+  void onHello(const omni::protocol::Frame& frame);
+  template <class Msg>
+  void send(const Msg& message);
+  void flushTx();
+  void updateRxCounters();
+  void restartLoops();
+  bool atRest() const;
+  static Pid::Config pidConfig(const Config& c);
+
+  Hal& hal_;
+  Config config_;
+  ConfigError config_error_ = ConfigError::kNone;
+  Real dt_s_ = Real(0.001);
+  Real counts_to_rad_s_ = Real(0);  // 2 pi / (counts_per_rev * window * dt)
+  std::uint32_t motor_mask_ = 0xFFFFFFFFu;
+  std::uint32_t follower_mask_ = 0xFFFFu;
+  std::int16_t max_speed_raw_ = 0;
+  std::uint64_t watchdog_ticks_ = 500;
+  std::uint32_t led_half_period_ticks_ = 500;
+  bool led_on_ = false;
+
+  // Loops.
+  std::array<Pid, kNumMotors> pids_;
+  std::array<std::int16_t, kNumMotors> setpoint_raw_{};
+  std::array<Real, kNumMotors> speed_rad_s_{};
+  std::array<Real, kNumMotors> output_v_{};
+  static constexpr std::size_t kMaxWindow = 64;
+  std::array<std::array<std::uint32_t, kMaxWindow + 1>, kNumMotors> count_ring_{};
+  std::size_t ring_head_ = 0;
+
+  // Sensors (masked to their widths; counted from the values at boot).
+  std::array<std::uint32_t, kNumMotors> motor_base_{};
+  std::array<std::uint32_t, kNumFollowers> follower_base_{};
+  std::array<std::uint32_t, kNumMotors> motor_counts_{};
+  std::array<std::uint16_t, kNumFollowers> follower_counts_{};
+  ImuRaw imu_{};
+  bool imu_new_ = false;
+  bool imu_fault_ = false;
+
+  // Session and schedule.
+  std::uint64_t ticks_ = 0;
+  std::uint64_t last_setpoint_tick_ = 0;
+  bool session_ = false;
+  bool watchdog_stop_ = false;
+  bool clamped_ = false;
+  std::uint16_t setpoint_seq_ = 0;
+  std::uint16_t tx_seq_ = 0;
+  omni::protocol::TelemetryMsg telemetry_{};
+  std::uint32_t telemetry_count_ = 0;
+  Counters counters_{};
+  TickStats tick_stats_{};
+
+  // UART.
+  omni::protocol::FrameParser parser_{};
+  std::array<std::uint8_t, kTxBufferBytes> tx_{};
+  std::size_t tx_head_ = 0;  // next byte to send
+  std::size_t tx_size_ = 0;  // bytes queued
+};
+
+}  // namespace omni_fw

@@ -1,4 +1,0 @@
-// omni_mcu_emulator: the same entry point as `omni mcu-emulator`.
-#include "omni_serial/mcu_emulator.hpp"
-
-int main(int argc, char** argv) { return omni::serial::runMcuEmulatorCli(argc, argv); }

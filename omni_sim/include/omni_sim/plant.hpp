@@ -1,0 +1,80 @@
+/// @file plant.hpp
+/// @brief The robot's hardware without its microcontroller: the Bullet world
+///        (chassis, four omni wheels, floor and walls), the four DC motors
+///        driven by voltages, the motor and follower encoders and the IMU
+///        (docs/simulator.md). The wheel loops are not here: they are the
+///        firmware's (firmware/core), which omni::sim::Sitl runs on top.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "omni_core/se2.hpp"
+#include "omni_io/robot_io.hpp"
+#include "omni_sim/sim_config.hpp"
+
+namespace omni {
+namespace sim {
+
+/// The simulator's truth. ONLY evaluation code (tests, benchmarks, accuracy
+/// reports) may read it; estimators and controllers must use SensorSample.
+struct GroundTruth {
+  double sim_time_s = 0.0;                  ///< simulation clock [s]
+  Pose2 pose{};                             ///< base_link in the world frame (arena centre, z up)
+  Twist2 twist_world{};                     ///< vx, vy in world axes [m/s], wz [rad/s]
+  Twist2 twist_body{};                      ///< vx, vy in base_link axes [m/s], wz [rad/s]
+  std::array<double, kNumWheels> wheel_speed_rad_s{};  ///< true wheel speeds relative to the chassis [rad/s]
+  std::array<double, kNumWheels> wheel_angle_rad{};    ///< true accumulated wheel angles [rad]
+  std::array<double, kNumFollowers> follower_travel_m{};  ///< true contact travel along each follower's rolling direction [m]
+  std::array<double, kNumWheels> motor_current_a{};    ///< winding currents [A]
+  std::array<double, kNumWheels> motor_voltage_v{};    ///< applied driver voltages [V]
+  double chassis_z_m = 0.0;                 ///< chassis origin height above the floor [m]
+};
+
+/// Arena extent, world frame: x in [-half_x, half_x], y in [-half_y, half_y]
+/// (inner faces of the walls).
+struct ArenaBounds {
+  double half_x_m = 1.2;
+  double half_y_m = 1.2;
+};
+
+/// Bullet rigid-body world at simulation.physics_rate_hz, DC motor models,
+/// quantized motor and follower encoders, 9-DoF IMU with the configured
+/// noise. Every random source is derived from the one seed. Not thread-safe.
+class Plant {
+ public:
+  /// Builds the world with the robot at the arena centre, at rest, yaw 0.
+  /// Throws std::runtime_error on an invalid config (validateSimConfig).
+  Plant(const SimConfig& config, std::uint64_t seed);
+  ~Plant();
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  /// Advances one physics step with these H-bridge output voltages [V]
+  /// (clamped to motor.voltage_limit_v by the motor model), paper wheel order.
+  void step(const std::array<double, kNumWheels>& voltage_v);
+  /// Quadrature counts since start (not wrapped: the board's counter
+  /// registers hold the low bits).
+  std::int64_t motorCount(int wheel) const;
+  std::int64_t followerCount(int follower) const;
+  /// The IMU's reading of its last output period; returns true once per new
+  /// reading (at imu.rate_hz), false in between.
+  bool takeImu(ImuReading& out);
+
+  /// Places the robot at `world_pose`, at rest; clears the motor states.
+  /// Encoder counters keep counting (as hardware does).
+  void resetPose(const Pose2& world_pose);
+  GroundTruth truth() const;
+  ArenaBounds arena() const;
+  std::uint64_t steps() const;  ///< physics steps since construction
+  double stepS() const;         ///< physics step [s]
+  const SimConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sim
+}  // namespace omni

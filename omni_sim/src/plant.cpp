@@ -1,0 +1,464 @@
+/// @file plant.cpp
+/// @brief Bullet world, motors and sensor models of omni::sim::Plant (the
+///        wheel loops are the firmware's: firmware/core, run by Sitl).
+///
+/// Wheel model (docs/simulator.md): each omni wheel is a sphere of the wheel
+/// radius, hinged to the chassis about its axle and driven by a DC motor
+/// torque. Before every solver pass the first lateral friction direction of
+/// each wheel-floor contact is set to the wheel's rolling direction and the
+/// solver runs with one friction row per contact, so the contact can push
+/// along the rolling direction but slides freely along the axle: the
+/// passive rollers' effect without simulating them.
+#include "omni_sim/plant.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "omni_core/angles.hpp"
+#include "omni_core/presets.hpp"
+#include "omni_sim/dc_motor.hpp"
+#include "omni_sim/rng.hpp"
+
+namespace omni {
+namespace sim {
+namespace {
+
+constexpr int kChassisUserIndex = 50;
+constexpr int kFloorUserIndex = 100;
+constexpr int kWallUserIndex = 200;
+
+/// Discrete dynamics world that steers the friction of wheel-floor contacts
+/// after collision detection and before the constraint solver.
+class OmniWorld : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+
+  btRigidBody* chassis = nullptr;
+  std::array<btVector3, kNumWheels> rolling_body{};
+
+ protected:
+  void solveConstraints(btContactSolverInfo& info) override {
+    steerWheelFriction();
+    btDiscreteDynamicsWorld::solveConstraints(info);
+  }
+
+ private:
+  void steerWheelFriction() {
+    const btMatrix3x3& basis = chassis->getWorldTransform().getBasis();
+    btDispatcher* d = getDispatcher();
+    const int n = d->getNumManifolds();
+    for (int m = 0; m < n; ++m) {
+      btPersistentManifold* pm = d->getManifoldByIndexInternal(m);
+      const int a = pm->getBody0()->getUserIndex();
+      const int b = pm->getBody1()->getUserIndex();
+      int wheel = -1;
+      if (a >= 0 && a < kNumWheels && b == kFloorUserIndex) wheel = a;
+      if (b >= 0 && b < kNumWheels && a == kFloorUserIndex) wheel = b;
+      if (wheel < 0) continue;
+      const btVector3 roll = basis * rolling_body[wheel];
+      for (int k = 0; k < pm->getNumContacts(); ++k) {
+        btManifoldPoint& cp = pm->getContactPoint(k);
+        const btVector3& normal = cp.m_normalWorldOnB;
+        btVector3 dir = roll - normal * roll.dot(normal);
+        const btScalar len = dir.length();
+        if (len < btScalar(1e-6)) continue;
+        dir /= len;
+        cp.m_lateralFrictionDir1 = dir;
+        cp.m_lateralFrictionDir2 = dir.cross(normal);
+        cp.m_contactMotion1 = 0;
+        cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+      }
+    }
+  }
+};
+
+btVector3 toBt(double x, double y, double z) {
+  return btVector3(static_cast<btScalar>(x), static_cast<btScalar>(y), static_cast<btScalar>(z));
+}
+
+}  // namespace
+
+struct Plant::Impl {
+  SimConfig cfg;
+  ArenaBounds bounds;
+  double dt = 0.001;
+  int imu_div = 10;
+
+  // Bullet. Destroyed in reverse order by ~Impl.
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<OmniWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> static_bodies;
+  std::unique_ptr<btRigidBody> chassis;
+  std::array<std::unique_ptr<btRigidBody>, kNumWheels> wheels;
+  std::array<std::unique_ptr<btHingeConstraint>, kNumWheels> hinges;
+
+  // Geometry (body frame).
+  std::array<btVector3, kNumWheels> wheel_pos{};
+  std::array<btVector3, kNumWheels> axle{};
+  std::array<btVector3, kNumFollowers> follower_pos{};   // contact point on the floor
+  std::array<btVector3, kNumFollowers> follower_dir{};
+
+  // Motors.
+  std::vector<DcMotor> motors;
+
+  // Truth and encoders.
+  std::uint64_t steps = 0;
+  std::array<double, kNumWheels> wheel_angle{};
+  std::array<double, kNumWheels> wheel_rate{};
+  std::array<double, kNumFollowers> follower_travel{};
+  std::array<double, kNumFollowers> follower_measured{};
+  std::array<double, kNumFollowers> follower_true_diameter{};
+  std::array<std::int64_t, kNumWheels> motor_count{};
+  std::array<std::int64_t, kNumFollowers> follower_count{};
+
+  // IMU.
+  Rng rng_gyro, rng_accel, rng_mag, rng_follower, rng_init;
+  btVector3 gyro_bias{0, 0, 0};
+  btVector3 accel_bias{0, 0, 0};
+  btVector3 prev_velocity_imu{0, 0, 0};
+  ImuReading imu{};
+  bool imu_new = false;
+  double gyro_sigma = 0.0, accel_sigma = 0.0, gyro_rw_sigma = 0.0;
+
+  Impl(const SimConfig& c, std::uint64_t seed)
+      : cfg(c),
+        rng_gyro(seed, 1),
+        rng_accel(seed, 2),
+        rng_mag(seed, 3),
+        rng_follower(seed, 4),
+        rng_init(seed, 5) {
+    validateSimConfig(cfg);
+    for (int k = 1; k < kNumFollowers; ++k) {
+      if (cfg.followers.followers[k].counts_per_rev != cfg.followers.followers[0].counts_per_rev) {
+        throw std::runtime_error(
+            "omni_sim: config key 'followers.list[" + std::to_string(k) +
+            "].counts_per_rev' differs from follower 0; RobotInfo carries one value" +
+            (cfg.robot_file.empty() ? std::string() : " (file " + cfg.robot_file + ")"));
+      }
+    }
+    const auto& s = cfg.simulation;
+    dt = 1.0 / s.physics_rate_hz;
+    imu_div = static_cast<int>(std::lround(s.physics_rate_hz / cfg.imu.rate_hz));
+    bounds.half_x_m = 0.5 * cfg.arena.size_x_m;
+    bounds.half_y_m = 0.5 * cfg.arena.size_y_m;
+
+    buildWorld();
+    motors.reserve(kNumWheels);
+    for (int i = 0; i < kNumWheels; ++i) motors.emplace_back(cfg.motor);
+    initNoise();
+    resetPose(Pose2{});
+  }
+
+  ~Impl() {
+    if (world) {
+      for (auto& h : hinges) if (h) world->removeConstraint(h.get());
+      for (auto& w : wheels) if (w) world->removeRigidBody(w.get());
+      if (chassis) world->removeRigidBody(chassis.get());
+      for (auto& b : static_bodies) world->removeRigidBody(b.get());
+    }
+    hinges = {};
+    wheels = {};
+    chassis.reset();
+    static_bodies.clear();
+    world.reset();
+    shapes.clear();
+    solver.reset();
+    broadphase.reset();
+    dispatcher.reset();
+    collision_config.reset();
+  }
+
+  btRigidBody* addStatic(btCollisionShape* shape, const btVector3& origin, double friction,
+                         int user_index) {
+    btRigidBody::btRigidBodyConstructionInfo ci(0, nullptr, shape, btVector3(0, 0, 0));
+    ci.m_startWorldTransform.setIdentity();
+    ci.m_startWorldTransform.setOrigin(origin);
+    ci.m_friction = static_cast<btScalar>(friction);
+    ci.m_restitution = 0;
+    static_bodies.push_back(std::make_unique<btRigidBody>(ci));
+    btRigidBody* b = static_bodies.back().get();
+    b->setUserIndex(user_index);
+    world->addRigidBody(b);
+    return b;
+  }
+
+  void buildWorld() {
+    collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+    dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+    broadphase = std::make_unique<btDbvtBroadphase>();
+    solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    world = std::make_unique<OmniWorld>(dispatcher.get(), broadphase.get(), solver.get(),
+                                        collision_config.get());
+    world->setGravity(toBt(0, 0, -cfg.simulation.gravity_m_s2));
+    btContactSolverInfo& si = world->getSolverInfo();
+    si.m_numIterations = cfg.simulation.solver_iterations;
+    // One friction row per contact, taken from m_lateralFrictionDir1 when the
+    // contact is flagged: the wheel contacts are flagged in OmniWorld.
+    si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+
+    // Floor and walls.
+    const auto& a = cfg.arena;
+    shapes.push_back(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0));
+    addStatic(shapes.back().get(), btVector3(0, 0, 0), a.floor_friction, kFloorUserIndex);
+    const double hx = 0.5 * a.size_x_m, hy = 0.5 * a.size_y_m, t = a.wall_thickness_m,
+                 h = a.wall_height_m;
+    shapes.push_back(std::make_unique<btBoxShape>(toBt(0.5 * t, hy + t, 0.5 * h)));
+    btCollisionShape* wall_x = shapes.back().get();
+    shapes.push_back(std::make_unique<btBoxShape>(toBt(hx + t, 0.5 * t, 0.5 * h)));
+    btCollisionShape* wall_y = shapes.back().get();
+    addStatic(wall_x, toBt(hx + 0.5 * t, 0, 0.5 * h), a.wall_friction, kWallUserIndex);
+    addStatic(wall_x, toBt(-hx - 0.5 * t, 0, 0.5 * h), a.wall_friction, kWallUserIndex);
+    addStatic(wall_y, toBt(0, hy + 0.5 * t, 0.5 * h), a.wall_friction, kWallUserIndex);
+    addStatic(wall_y, toBt(0, -hy - 0.5 * t, 0.5 * h), a.wall_friction, kWallUserIndex);
+
+    // Chassis: octagonal prism; its origin (= COM = base_link) at wheel-axle height.
+    const auto& c = cfg.chassis;
+    const double R = cfg.wheels.radius_m;
+    auto hull = std::make_unique<btConvexHullShape>();
+    const double lx = 0.5 * c.length_m, ly = 0.5 * c.width_m, cut = c.corner_cut_m;
+    const double z0 = c.ground_clearance_m - R, z1 = z0 + c.height_m;
+    const double pts[8][2] = {{lx, ly - cut}, {lx - cut, ly}, {-lx + cut, ly}, {-lx, ly - cut},
+                              {-lx, -ly + cut}, {-lx + cut, -ly}, {lx - cut, -ly}, {lx, -ly + cut}};
+    for (const auto& p : pts) {
+      hull->addPoint(toBt(p[0], p[1], z0), false);
+      hull->addPoint(toBt(p[0], p[1], z1), false);
+    }
+    hull->recalcLocalAabb();
+    hull->setMargin(btScalar(0.001));
+    btRigidBody::btRigidBodyConstructionInfo cci(
+        static_cast<btScalar>(c.mass_kg), nullptr, hull.get(),
+        toBt(c.inertia_kg_m2[0], c.inertia_kg_m2[1], c.inertia_kg_m2[2]));
+    cci.m_friction = static_cast<btScalar>(c.friction);
+    cci.m_restitution = 0;
+    chassis = std::make_unique<btRigidBody>(cci);
+    chassis->setUserIndex(kChassisUserIndex);
+    chassis->setActivationState(DISABLE_DEACTIVATION);
+    shapes.push_back(std::move(hull));
+    world->addRigidBody(chassis.get());
+    world->chassis = chassis.get();
+
+    // Wheels: spheres hinged about the axle z x rolling_direction.
+    const auto geometry = presets::paperXBase(R, cfg.wheels.distance_m);
+    shapes.push_back(std::make_unique<btSphereShape>(static_cast<btScalar>(R)));
+    btCollisionShape* sphere = shapes.back().get();
+    const DcMotor probe(cfg.motor);
+    const double wheel_inertia = 0.4 * cfg.wheels.mass_kg * R * R + probe.reflectedInertia();
+    for (int i = 0; i < kNumWheels; ++i) {
+      const auto& g = geometry[i];
+      wheel_pos[i] = toBt(g.position_m.x(), g.position_m.y(), 0);
+      const btVector3 roll = toBt(g.rolling_direction.x(), g.rolling_direction.y(), 0);
+      world->rolling_body[i] = roll;
+      axle[i] = btVector3(0, 0, 1).cross(roll);  // +w about this axle drives the contact along +roll
+      btRigidBody::btRigidBodyConstructionInfo wci(
+          static_cast<btScalar>(cfg.wheels.mass_kg), nullptr, sphere,
+          toBt(wheel_inertia, wheel_inertia, wheel_inertia));
+      wci.m_friction = static_cast<btScalar>(cfg.wheels.friction);
+      wci.m_restitution = 0;
+      wheels[i] = std::make_unique<btRigidBody>(wci);
+      wheels[i]->setUserIndex(i);
+      wheels[i]->setActivationState(DISABLE_DEACTIVATION);
+      wheels[i]->setFlags(0);  // isotropic inertia: the gyroscopic term is zero, skip it
+      world->addRigidBody(wheels[i].get());
+      hinges[i] = std::make_unique<btHingeConstraint>(*chassis, *wheels[i], wheel_pos[i],
+                                                      btVector3(0, 0, 0), axle[i], axle[i]);
+      world->addConstraint(hinges[i].get(), true);
+    }
+
+    for (int k = 0; k < kNumFollowers; ++k) {
+      const auto& f = cfg.followers.followers[k];
+      follower_pos[k] = toBt(f.position_m[0], f.position_m[1], -R);  // on the floor
+      follower_dir[k] = toBt(f.rolling_direction[0], f.rolling_direction[1], 0);
+    }
+  }
+
+  void initNoise() {
+    const auto& n = cfg.noise;
+    const double f = cfg.imu.rate_hz;
+    gyro_sigma = n.gyro_noise_density_rad_s_sqrt_hz * std::sqrt(f);
+    accel_sigma = n.accel_noise_density_m_s2_sqrt_hz * std::sqrt(f);
+    gyro_rw_sigma = n.gyro_bias_random_walk_rad_s_sqrt_s * std::sqrt(1.0 / f);
+    for (int k = 0; k < 3; ++k) {
+      gyro_bias[k] = static_cast<btScalar>(rng_init.symmetric(n.gyro_bias_initial_max_rad_s));
+      accel_bias[k] = static_cast<btScalar>(rng_init.symmetric(n.accel_bias_initial_max_m_s2[k]));
+    }
+    for (int k = 0; k < kNumFollowers; ++k) {
+      follower_true_diameter[k] = cfg.followers.followers[k].wheel_diameter_m *
+                                  (1.0 + n.follower_diameter_error_rel * rng_init.gaussian());
+    }
+  }
+
+  void resetPose(const Pose2& p) {
+    btTransform tf;
+    tf.setIdentity();
+    tf.setOrigin(toBt(p.x_m, p.y_m, cfg.wheels.radius_m));
+    tf.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(p.yaw_rad)));
+    auto place = [&](btRigidBody* b, const btTransform& t) {
+      b->setWorldTransform(t);
+      b->setInterpolationWorldTransform(t);
+      b->setLinearVelocity(btVector3(0, 0, 0));
+      b->setAngularVelocity(btVector3(0, 0, 0));
+      b->setInterpolationLinearVelocity(btVector3(0, 0, 0));
+      b->setInterpolationAngularVelocity(btVector3(0, 0, 0));
+      b->clearForces();
+      if (b->getBroadphaseHandle() != nullptr) {
+        world->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
+            b->getBroadphaseHandle(), dispatcher.get());
+      }
+    };
+    place(chassis.get(), tf);
+    for (int i = 0; i < kNumWheels; ++i) {
+      btTransform wt = tf;
+      wt.setOrigin(tf * wheel_pos[i]);
+      place(wheels[i].get(), wt);
+    }
+    for (int i = 0; i < kNumWheels; ++i) {
+      wheel_rate[i] = 0.0;
+      motors[i].reset();
+    }
+    prev_velocity_imu = btVector3(0, 0, 0);
+  }
+
+  double wheelRelativeSpeed(int i) const {
+    const btVector3 a = chassis->getWorldTransform().getBasis() * axle[i];
+    return static_cast<double>(
+        (wheels[i]->getAngularVelocity() - chassis->getAngularVelocity()).dot(a));
+  }
+
+  void step(const std::array<double, kNumWheels>& voltage_v) {
+    const btMatrix3x3& basis = chassis->getWorldTransform().getBasis();
+    for (int i = 0; i < kNumWheels; ++i) {
+      const double tau = motors[i].step(voltage_v[i], wheelRelativeSpeed(i), dt);
+      const btVector3 torque = (basis * axle[i]) * static_cast<btScalar>(tau);
+      wheels[i]->applyTorque(torque);
+      chassis->applyTorque(-torque);
+    }
+    world->stepSimulation(static_cast<btScalar>(dt), 0, static_cast<btScalar>(dt));
+    ++steps;
+
+    // Truth integrated with the solved velocities, as Bullet integrates poses.
+    const double cpr = cfg.motor.encoder_counts_per_wheel_rev;
+    for (int i = 0; i < kNumWheels; ++i) {
+      wheel_rate[i] = wheelRelativeSpeed(i);
+      wheel_angle[i] += wheel_rate[i] * dt;
+      motor_count[i] = static_cast<std::int64_t>(std::floor(wheel_angle[i] * cpr / kTwoPi));
+    }
+    const btTransform& tf = chassis->getWorldTransform();
+    const btVector3 v = chassis->getLinearVelocity();
+    const btVector3 w = chassis->getAngularVelocity();
+    const auto& nz = cfg.noise;
+    for (int k = 0; k < kNumFollowers; ++k) {
+      const btVector3 r = tf.getBasis() * follower_pos[k];
+      const btVector3 u = tf.getBasis() * follower_dir[k];
+      const double ds = static_cast<double>((v + w.cross(r)).dot(u)) * dt;
+      follower_travel[k] += ds;
+      double meas = ds * (1.0 - nz.follower_slip_mean_rel);
+      if (nz.follower_slip_noise_m_sqrt_m > 0.0) {
+        meas += nz.follower_slip_noise_m_sqrt_m * std::sqrt(std::abs(ds)) * rng_follower.gaussian();
+      }
+      follower_measured[k] += meas;
+      follower_count[k] = static_cast<std::int64_t>(std::floor(
+          follower_measured[k] / (kPi * follower_true_diameter[k]) *
+          cfg.followers.followers[k].counts_per_rev));
+    }
+    if (steps % static_cast<std::uint64_t>(imu_div) == 0) imuTick();
+  }
+
+  void imuTick() {
+    const btMatrix3x3& basis = chassis->getWorldTransform().getBasis();
+    const btMatrix3x3 rt = basis.transpose();
+    const btVector3 v = chassis->getLinearVelocity();
+    const double period = imu_div * dt;
+    // Mean acceleration over the IMU period, minus gravity: specific force.
+    btVector3 f = (v - prev_velocity_imu) / static_cast<btScalar>(period);
+    prev_velocity_imu = v;
+    f += toBt(0, 0, cfg.simulation.gravity_m_s2);
+    const btVector3 fb = rt * f;
+    const btVector3 wb = rt * chassis->getAngularVelocity();
+    const auto& n = cfg.noise;
+    const auto& B = cfg.imu.magnetic_field_world_t;
+    const btVector3 mb = rt * toBt(B[0], B[1], B[2]);
+    const auto& S = n.mag_soft_iron;
+    for (int k = 0; k < 3; ++k) {
+      imu.gyro_rad_s[k] = static_cast<double>(wb[k] + gyro_bias[k]) +
+                          (gyro_sigma > 0.0 ? gyro_sigma * rng_gyro.gaussian() : 0.0);
+      imu.accel_m_s2[k] = static_cast<double>(fb[k] + accel_bias[k]) +
+                          (accel_sigma > 0.0 ? accel_sigma * rng_accel.gaussian() : 0.0);
+      const double soft = S[3 * k] * mb[0] + S[3 * k + 1] * mb[1] + S[3 * k + 2] * mb[2];
+      imu.mag_tesla[k] = soft + n.mag_hard_iron_t[k] +
+                         (n.mag_noise_t > 0.0 ? n.mag_noise_t * rng_mag.gaussian() : 0.0);
+    }
+    if (gyro_rw_sigma > 0.0) {
+      for (int k = 0; k < 3; ++k) {
+        gyro_bias[k] += static_cast<btScalar>(gyro_rw_sigma * rng_gyro.gaussian());
+      }
+    }
+    imu_new = true;
+  }
+
+  GroundTruth truth() const {
+    GroundTruth g;
+    g.sim_time_s = static_cast<double>(steps) * dt;
+    const btTransform& tf = chassis->getWorldTransform();
+    const btMatrix3x3& b = tf.getBasis();
+    g.pose.x_m = static_cast<double>(tf.getOrigin().x());
+    g.pose.y_m = static_cast<double>(tf.getOrigin().y());
+    g.pose.yaw_rad = wrapToPi(std::atan2(static_cast<double>(b[1][0]), static_cast<double>(b[0][0])));
+    g.chassis_z_m = static_cast<double>(tf.getOrigin().z());
+    const btVector3 v = chassis->getLinearVelocity();
+    const btVector3 w = chassis->getAngularVelocity();
+    g.twist_world = Twist2{static_cast<double>(v.x()), static_cast<double>(v.y()),
+                           static_cast<double>(w.z())};
+    worldToBody(g.pose.yaw_rad, g.twist_world.vx_m_s, g.twist_world.vy_m_s, g.twist_body.vx_m_s,
+                g.twist_body.vy_m_s);
+    g.twist_body.wz_rad_s = g.twist_world.wz_rad_s;
+    for (int i = 0; i < kNumWheels; ++i) {
+      g.wheel_speed_rad_s[i] = wheel_rate[i];
+      g.wheel_angle_rad[i] = wheel_angle[i];
+      g.motor_current_a[i] = motors[i].current();
+      g.motor_voltage_v[i] = motors[i].voltage();
+    }
+    for (int k = 0; k < kNumFollowers; ++k) g.follower_travel_m[k] = follower_travel[k];
+    return g;
+  }
+};
+
+Plant::Plant(const SimConfig& config, std::uint64_t seed) : impl_(std::make_unique<Impl>(config, seed)) {}
+
+Plant::~Plant() = default;
+
+void Plant::step(const std::array<double, kNumWheels>& voltage_v) { impl_->step(voltage_v); }
+
+std::int64_t Plant::motorCount(int wheel) const { return impl_->motor_count[static_cast<std::size_t>(wheel)]; }
+
+std::int64_t Plant::followerCount(int follower) const {
+  return impl_->follower_count[static_cast<std::size_t>(follower)];
+}
+
+bool Plant::takeImu(ImuReading& out) {
+  if (!impl_->imu_new) return false;
+  out = impl_->imu;
+  impl_->imu_new = false;
+  return true;
+}
+
+void Plant::resetPose(const Pose2& world_pose) { impl_->resetPose(world_pose); }
+
+GroundTruth Plant::truth() const { return impl_->truth(); }
+
+ArenaBounds Plant::arena() const { return impl_->bounds; }
+
+std::uint64_t Plant::steps() const { return impl_->steps; }
+
+double Plant::stepS() const { return impl_->dt; }
+
+const SimConfig& Plant::config() const { return impl_->cfg; }
+
+}  // namespace sim
+}  // namespace omni

@@ -1,0 +1,8 @@
+# Firmware core unit tests against a fake board (no Bullet, no pty).
+file(GLOB OMNI_FW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${OMNI_FW_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  catkin_add_gtest(firmware_${name} ${source})
+  target_link_libraries(firmware_${name} omni_fw_core GTest::gtest_main)
+  target_include_directories(firmware_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
