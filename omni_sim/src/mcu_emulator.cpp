@@ -137,13 +137,16 @@ class EmulatedLine : public omni_fw::UartSink {
     const Clock::time_point now = Clock::now();
     std::size_t n = size;
     if (byte_time_.count() > 0) {
-      // Bytes whose start bit is due by now; an idle line starts at once.
-      if (free_at_ < now) free_at_ = now;
+      // Bytes whose start bit is due by now. An idle line (everything offered
+      // before was taken) starts at once; a busy one goes on from where the
+      // last byte ended.
+      if (!backlog_ && free_at_ < now) free_at_ = now;
       n = 0;
       while (n < size && free_at_ <= now) {
         free_at_ += byte_time_;
         ++n;
       }
+      backlog_ = n < size;
     }
     std::uint8_t out[Firmware::kTxBufferBytes];
     std::size_t m = 0;
@@ -160,6 +163,7 @@ class EmulatedLine : public omni_fw::UartSink {
   Clock::duration byte_time_;
   std::function<bool(std::uint8_t&)> injure_;
   Clock::time_point free_at_{};
+  bool backlog_ = false;  // the last write left bytes behind: the line is busy
   int fd_ = -1;
   bool muted_ = false;
 };
@@ -275,15 +279,18 @@ class Emulator {
   }
 
   /// Stops the wheels (set points 0, as the watchdog would, without waiting
-  /// for it) and lets the plant come to rest, at most 2 s of plant time, so
-  /// that the final truth line is a robot standing still.
+  /// for it) and lets the plant come to rest (wheels below 0.01 rad/s, chassis
+  /// below 1 mm/s and 1 mrad/s; at most 2 s of plant time), so that the final
+  /// truth line is a robot standing still.
   void stopWheels() {
     sitl_.firmware().stopAndResetLoops();
     const int max_ticks = static_cast<int>(std::lround(2.0 / sitl_.tickS()));
     for (int k = 0; k < max_ticks; ++k) {
       sitl_.tick();
-      bool still = true;
-      for (double w : sitl_.plant().truth().wheel_speed_rad_s) still = still && std::abs(w) < 0.05;
+      const sim::GroundTruth g = sitl_.plant().truth();
+      bool still = std::abs(g.twist_world.wz_rad_s) < 1e-3 &&
+                   std::hypot(g.twist_world.vx_m_s, g.twist_world.vy_m_s) < 1e-3;
+      for (double w : g.wheel_speed_rad_s) still = still && std::abs(w) < 0.01;
       if (still) break;
     }
     plant_t_ = static_cast<double>(sitl_.plant().steps()) * sitl_.plant().stepS();

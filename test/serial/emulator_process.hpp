@@ -96,10 +96,11 @@ class EmulatorProcess {
 
   const std::string& pty() const { return pty_; }
 
-  /// SIGTERM and wait; returns the exit status (or -1 if killed).
-  int stop() {
+  /// Sends `signal` (SIGTERM by default) and waits; returns the exit status
+  /// (or -1 if killed).
+  int stop(int signal = SIGTERM) {
     if (pid_ <= 0) return status_;
-    kill(pid_, SIGTERM);
+    kill(pid_, signal);
     int st = 0;
     waitpid(pid_, &st, 0);
     pid_ = -1;
@@ -108,12 +109,19 @@ class EmulatorProcess {
     return status_;
   }
 
-  /// Runs the emulator binary to completion with `args` and returns its exit code.
-  static int runToExit(const std::vector<std::string>& args) {
+  /// Runs the emulator binary to completion with `args` and returns its exit
+  /// code; its stderr goes to `err` if given.
+  static int runToExit(const std::vector<std::string>& args, std::string* err = nullptr) {
     std::string cmd = std::string(OMNI_MCU_EMULATOR_PATH);
     for (const auto& a : args) cmd += " '" + a + "'";
-    cmd += " >/dev/null 2>&1";
-    const int st = std::system(cmd.c_str());
+    cmd += " 2>&1 >/dev/null";
+    std::FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return -1;
+    char buf[512];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0)
+      if (err) err->append(buf, n);
+    const int st = pclose(p);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   }
 

@@ -45,7 +45,10 @@ Firmware::Firmware(Hal& hal, const Config& config)
                                  static_cast<Real>(config_.speed_window_ticks) * dt_s_);
     motor_mask_ = maskOf(config_.motor_counter_bits);
     follower_mask_ = maskOf(config_.follower_counter_bits);
-    max_speed_raw_ = static_cast<std::int16_t>(std::floor(config_.max_wheel_speed_rad_s / kSpeedLsb));
+    // In double, once at boot: a float quotient like 32.9f / 0.002f may land
+    // just below the whole number it stands for.
+    max_speed_raw_ = static_cast<std::int16_t>(
+        std::floor(static_cast<double>(config_.max_wheel_speed_rad_s) / proto::kSpeedLsbRadS + 1e-6));
     watchdog_ticks_ = (static_cast<std::uint64_t>(config_.watchdog_ms) * 1000u + config_.tick_period_us - 1u) /
                       config_.tick_period_us;
     led_half_period_ticks_ = std::max<std::uint32_t>(1u, 125000u / config_.tick_period_us);
