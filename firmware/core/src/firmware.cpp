@@ -75,6 +75,10 @@ void Firmware::bootState() {
   tick_stats_ = TickStats{};
   parser_ = proto::FrameParser{};
   tx_head_ = tx_size_ = 0;
+  telemetry_countdown_ = telemetryPeriod();
+  status_countdown_ = statusPeriod();
+  led_countdown_ = led_half_period_ticks_;
+  led_phase_ = true;
   imu_new_ = false;
   imu_fault_ = false;
   // The counters read 0 at boot, whatever the timers hold (a reset without
@@ -114,10 +118,16 @@ void Firmware::tick() {
   } else {
     for (int i = 0; i < kNumMotors; ++i) hal_.setMotor(i, MotorCommand{});
   }
-  const std::uint32_t telemetry_period = config_error_ == ConfigError::kNone ? config_.telemetry_period_ticks : 10u;
-  const std::uint32_t status_period = config_error_ == ConfigError::kNone ? config_.status_period_ticks : 500u;
-  if (ticks_ % telemetry_period == 0) packTelemetry();
-  if (ticks_ % status_period == 0) sendStatus();
+  // Count-downs, not ticks_ % period: a 64-bit division is a library call on
+  // the Cortex-M4.
+  if (--telemetry_countdown_ == 0) {
+    telemetry_countdown_ = telemetryPeriod();
+    packTelemetry();
+  }
+  if (--status_countdown_ == 0) {
+    status_countdown_ = statusPeriod();
+    sendStatus();
+  }
   flushTx();
   blinkLed();
   hal_.kickWatchdog();
@@ -221,13 +231,11 @@ void Firmware::sendStatus() {
 
 void Firmware::blinkLed() {
   // Solid on a fault; 4 Hz without a session, 1 Hz in one.
-  bool on = true;
-  if (flags() & proto::kFlagPlantFault) {
-    on = true;
-  } else {
-    const std::uint64_t half = session_ ? 4u * led_half_period_ticks_ : led_half_period_ticks_;
-    on = (ticks_ / half) % 2u == 0u;
+  if (--led_countdown_ == 0) {
+    led_countdown_ = session_ ? 4u * led_half_period_ticks_ : led_half_period_ticks_;
+    led_phase_ = !led_phase_;
   }
+  const bool on = (flags() & proto::kFlagPlantFault) != 0 || led_phase_;
   if (on != led_on_) {
     led_on_ = on;
     hal_.setStatusLed(on);

@@ -127,6 +127,10 @@ class Firmware {
   void updateRxCounters();
   void restartLoops();
   bool atRest() const;
+  /// Schedule periods; a configuration fault keeps STATUS (and a telemetry
+  /// for a direct reader) going at the defaults.
+  std::uint32_t telemetryPeriod() const { return config_error_ == ConfigError::kNone ? config_.telemetry_period_ticks : 10u; }
+  std::uint32_t statusPeriod() const { return config_error_ == ConfigError::kNone ? config_.status_period_ticks : 500u; }
   static Pid::Config pidConfig(const Config& c);
 
   Hal& hal_;
@@ -139,6 +143,10 @@ class Firmware {
   std::int16_t max_speed_raw_ = 0;
   std::uint64_t watchdog_ticks_ = 500;
   std::uint32_t led_half_period_ticks_ = 500;
+  std::uint32_t telemetry_countdown_ = 1;  // ticks to the next TELEMETRY
+  std::uint32_t status_countdown_ = 1;     // ticks to the next STATUS
+  std::uint32_t led_countdown_ = 1;        // ticks to the next LED toggle
+  bool led_phase_ = true;
   bool led_on_ = false;
 
   // Loops.
