@@ -2,9 +2,8 @@
 # (docs/serial_protocol.md): COBS framing, CRC-16/CCITT, message layouts, the
 # frame parser. No dependencies: the host backend (omni_serial) and the
 # firmware (firmware/core, also built with arm-none-eabi-g++) share it.
-add_library(omni_protocol STATIC
-  src/protocol.cpp
-  src/parser.cpp)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
+add_library(omni_protocol STATIC ${OMNI_PROTOCOL_SOURCES})
 target_include_directories(omni_protocol PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

@@ -2,9 +2,7 @@
 # on the simulated board, firmware/sim). The same sources build for the
 # STM32 in firmware/CMakeLists.txt through sources.cmake.
 include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
-add_library(omni_fw_core STATIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/config.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/firmware.cpp)
+add_library(omni_fw_core STATIC ${OMNI_FW_CORE_OWN_SOURCES})
 target_include_directories(omni_fw_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/omni_core/include>)
