@@ -69,6 +69,8 @@ Sitl::Sitl(const SimConfig& config, std::uint64_t seed, const omni_fw::Config& f
     : plant_(config, seed),
       steps_per_tick_(static_cast<int>(std::lround(config.simulation.physics_rate_hz / config.simulation.control_rate_hz))),
       supply_v_(config.motor.supply_voltage_v),
+      // The board's registers hold the plant's state before the firmware
+      // boots on them (it takes its counter bases at boot).
       fw_((latchSensors(), hal_), firmware_config) {
   if (fw_.configError() != omni_fw::ConfigError::kNone)
     throw std::runtime_error(std::string("omni_sim: invalid firmware setting: ") + omni_fw::describe(fw_.configError()));

@@ -57,7 +57,12 @@ class FakeHal final : public omni_fw::Hal {
     return n;
   }
   void kickWatchdog() override { ++kicks; }
-  void setStatusLed(bool) override {}
+  void setStatusLed(bool on) override {
+    if (on != led) ++led_changes;
+    led = on;
+  }
+  bool led = false;
+  int led_changes = 0;
 
   /// Signed H-bridge output of wheel i as a fraction of the supply.
   double signedDuty(int wheel) const {

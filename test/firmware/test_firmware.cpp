@@ -495,6 +495,25 @@ TEST(FirmwareFaults, InvalidConfigKeepsTheMotorsOffAndSaysWhich) {
   EXPECT_EQ(fw.setGains(1, 1, 0), proto::AckResult::kBusy);
 }
 
+// The LED: 4 Hz blink (8 changes per second) without a session, 1 Hz (2 per
+// second) in one, solid on with a fault.
+TEST(FirmwareFaults, StatusLedBlinksBySessionAndIsSolidOnAFault) {
+  FakeHal hal;
+  Firmware fw(hal, testConfig());
+  runTicks(fw, hal, 1000);
+  EXPECT_EQ(hal.led_changes, 1 + 8);  // switched on at the first tick, then 8 toggles
+  openSession(fw, hal);
+  hal.led_changes = 0;
+  runTicks(fw, hal, 2000);
+  EXPECT_EQ(hal.led_changes, 4);
+  hal.imu_status = omni_fw::ImuStatus::kFault;
+  runTicks(fw, hal, 1);
+  hal.led_changes = 0;
+  runTicks(fw, hal, 1000);
+  EXPECT_TRUE(hal.led);
+  EXPECT_EQ(hal.led_changes, 0);
+}
+
 TEST(FirmwareConfig, EveryRangeIsChecked) {
   const Config good = testConfig();
   EXPECT_EQ(omni_fw::validate(good), omni_fw::ConfigError::kNone);
