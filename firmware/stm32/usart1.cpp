@@ -1,0 +1,112 @@
+#include "usart1.hpp"
+
+#include "regs.hpp"
+#include "wait.hpp"
+
+namespace omni_fw {
+namespace stm32 {
+
+namespace {
+// Power-of-two rings indexed by free-running counters: the ISR only writes
+// rx_head, the main loop only rx_tail (single producer, single consumer).
+constexpr std::uint32_t kRxSize = 256;  // 22 ms of line at 115200: > 2 ticks of margin
+constexpr std::uint32_t kTxSize = 512;  // 8 telemetry frames
+static_assert((kRxSize & (kRxSize - 1)) == 0 && (kTxSize & (kTxSize - 1)) == 0, "rings are powers of two");
+
+std::uint8_t g_rx[kRxSize];
+volatile std::uint32_t g_rx_head = 0;  // written by the ISR
+volatile std::uint32_t g_rx_tail = 0;  // written by the main loop, read by the ISR
+std::uint8_t g_tx[kTxSize];
+std::uint32_t g_tx_head = 0, g_tx_tail = 0;  // main loop only
+volatile UsartCounters g_counters{};
+
+constexpr std::uint32_t kTxePolls = 20000;  // one byte at 9600 baud is 1 ms: >= 16,000 polls at 168 MHz
+}  // namespace
+
+void usart1Init(std::uint32_t pclk2_hz, std::uint32_t baud) {
+  using namespace rcc_bits;
+  rcc().AHB1ENR = rcc().AHB1ENR | kAhb1GpioA;
+  rcc().APB2ENR = rcc().APB2ENR | kApb2Usart1;
+  GpioRegs& a = gpio('A');
+  // PA9, PA10: alternate function 7 (USART1), RM0090 section 8.3.2 / datasheet Table 9.
+  a.MODER = (a.MODER & ~((3u << 18) | (3u << 20))) | (2u << 18) | (2u << 20);
+  a.AFR[1] = (a.AFR[1] & ~((0xFu << 4) | (0xFu << 8))) | (7u << 4) | (7u << 8);
+  a.PUPDR = (a.PUPDR & ~(3u << 20)) | (1u << 20);  // pull-up on RX: an open line reads idle
+
+  UsartRegs& u = usart1();
+  u.CR1 = 0;
+  // Oversampling by 16: BRR = f_pclk / baud, rounded (RM0090 section 30.3.4).
+  u.BRR = (pclk2_hz + baud / 2) / baud;
+  u.CR2 = 0;  // 1 stop bit
+  u.CR3 = 0;  // no flow control, no DMA
+  u.CR1 = usart_bits::kCr1Ue | usart_bits::kCr1Te | usart_bits::kCr1Re | usart_bits::kCr1Rxneie;
+  nvicEnable(kIrqUsart1, 1);
+}
+
+std::size_t usart1Read(std::uint8_t* out, std::size_t capacity) {
+  const std::uint32_t head = g_rx_head;
+  std::size_t n = 0;
+  std::uint32_t tail = g_rx_tail;
+  while (tail != head && n < capacity) out[n++] = g_rx[tail++ & (kRxSize - 1)];
+  g_rx_tail = tail;
+  return n;
+}
+
+bool usart1Write(const std::uint8_t* data, std::size_t size) {
+  if (size > kTxSize - (g_tx_head - g_tx_tail)) {
+    g_counters.tx_ring_full = g_counters.tx_ring_full + 1;
+    return false;
+  }
+  for (std::size_t i = 0; i < size; ++i) g_tx[g_tx_head++ & (kTxSize - 1)] = data[i];
+  usart1PollTx();
+  return true;
+}
+
+bool usart1PollTx() {
+  UsartRegs& u = usart1();
+  while (g_tx_tail != g_tx_head && (u.SR & usart_bits::kSrTxe) != 0) {
+    u.DR = g_tx[g_tx_tail++ & (kTxSize - 1)];
+  }
+  return g_tx_tail != g_tx_head;
+}
+
+void usart1WriteBlocking(const char* text) {
+  UsartRegs& u = usart1();
+  for (; *text != '\0'; ++text) {
+    if (!waitFor([&] { return (u.SR & usart_bits::kSrTxe) != 0; }, kTxePolls, kFaultUsartTxTimeout)) return;
+    u.DR = static_cast<std::uint8_t>(*text);
+  }
+}
+
+UsartCounters usart1Counters() {
+  UsartCounters c;
+  c.rx_overruns = g_counters.rx_overruns;
+  c.rx_noise_framing = g_counters.rx_noise_framing;
+  c.rx_ring_full = g_counters.rx_ring_full;
+  c.tx_ring_full = g_counters.tx_ring_full;
+  return c;
+}
+
+}  // namespace stm32
+}  // namespace omni_fw
+
+extern "C" void USART1_IRQHandler() {
+  using namespace omni_fw::stm32;
+  UsartRegs& u = usart1();
+  // Reading SR then DR clears RXNE and the error flags (RM0090 section 30.6.1).
+  const std::uint32_t sr = u.SR;
+  if ((sr & (usart_bits::kSrRxne | usart_bits::kSrOre)) == 0) return;
+  const auto byte = static_cast<std::uint8_t>(u.DR);
+  if ((sr & usart_bits::kSrOre) != 0) g_counters.rx_overruns = g_counters.rx_overruns + 1;
+  if ((sr & (usart_bits::kSrFe | usart_bits::kSrNf | usart_bits::kSrPe)) != 0) {
+    g_counters.rx_noise_framing = g_counters.rx_noise_framing + 1;
+  }
+  if ((sr & usart_bits::kSrRxne) == 0) return;
+  const std::uint32_t head = g_rx_head;
+  if (head - g_rx_tail >= kRxSize) {
+    g_counters.rx_ring_full = g_counters.rx_ring_full + 1;
+    return;
+  }
+  g_rx[head & (kRxSize - 1)] = byte;
+  g_rx_head = head + 1;
+}
