@@ -21,3 +21,6 @@ foreach(subdir sim serial cli ros)
     add_subdirectory(${subdir})
   endif()
 endforeach()
+
+# Firmware drivers (host-compiled) and the firmware image's own tests.
+add_subdirectory(firmware)
