@@ -11,7 +11,7 @@ COLCON_BUILD_ARGS := --base-paths . --event-handlers console_direct- \
   --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
 BIN := install/omni_robot/lib/omni_robot
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test bench clean firmware flash
 
 all: build
 
@@ -25,11 +25,34 @@ build: deps
 demo: build
 	@$(BIN)/omni run install/omni_robot/share/omni_robot/config/waypoints/square.yaml --out out/demo
 
-test: build
+test: build firmware
 	@scripts/run_tests.sh
 
 bench: build
 	@$(BIN)/omni_bench --benchmark_min_time=0.2
 
+# Firmware of the STM32F405 master MCU (docs/firmware.md): a standalone
+# arm-none-eabi CMake project; prints the image size. OMNI_FW_SCALAR=double
+# builds the core in double precision (for the cost comparison).
+FW_BUILD := firmware/build
+OMNI_FW_SCALAR ?= float
+firmware: deps
+	@cmake -S firmware -B $(FW_BUILD) -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake \
+	  -DOMNI_FW_SCALAR=$(OMNI_FW_SCALAR) >/dev/null
+	@cmake --build $(FW_BUILD) -j2 -- --no-print-directory
+	@arm-none-eabi-size $(FW_BUILD)/omni_firmware.elf
+
+# Writes the image to a board through an ST-LINK (st-flash from stlink-tools;
+# FLASH_TOOL=openocd uses OpenOCD's stlink + stm32f4x scripts instead).
+# Untested on hardware here (no board on this machine).
+FLASH_TOOL ?= st-flash
+flash: firmware
+	@if [ "$(FLASH_TOOL)" = openocd ]; then \
+	  openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
+	    -c "program $(FW_BUILD)/omni_firmware.elf verify reset exit"; \
+	else \
+	  st-flash --reset write $(FW_BUILD)/omni_firmware.bin 0x08000000; \
+	fi
+
 clean:
-	rm -rf build install log
+	rm -rf build install log $(FW_BUILD)
