@@ -32,7 +32,7 @@ if(OMNI_FW_SCALAR STREQUAL "float")
 endif()
 
 set(LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/stm32/stm32f405.ld)
-set(REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set(OMNI_FW_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. CACHE PATH "Repository root (firmware core and protocol sources)")
 
 # Portable drivers (also compiled for the host by test/firmware).
 add_library(omni_fw_drivers STATIC drivers/src/mpu9250.cpp)
@@ -44,6 +44,7 @@ add_library(omni_fw_board STATIC
   stm32/usart1.cpp
   stm32/systick.cpp
   stm32/cxx_support.cpp)
+target_link_libraries(omni_fw_board PUBLIC omni_fw_drivers)
 target_include_directories(omni_fw_board PUBLIC stm32)
 
 # Links one firmware image: the vector table/start-up object must be linked
@@ -60,7 +61,7 @@ endfunction()
 
 omni_fw_image(omni_smoke stm32/smoke_main.cpp)
 
-if(EXISTS ${REPO_ROOT}/firmware/core/sources.cmake)
+if(EXISTS ${OMNI_FW_REPO_ROOT}/firmware/core/sources.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/board.cmake)
 else()
   # Until the firmware core exists, the release image is the smoke app.

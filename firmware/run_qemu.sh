@@ -24,13 +24,17 @@ if ! command -v qemu-system-arm >/dev/null; then
   echo "run_qemu.sh: qemu-system-arm not found (apt-get install qemu-system-arm)" >&2
   exit 2
 fi
+# boot_id: the netduinoplus2 has no RNG; put a random word where the firmware
+# looks for one (stm32/boot_id.hpp, kBootEntropyAddress = 0x2001FFF0).
+entropy=$(od -An -N4 -tu4 /dev/urandom | tr -d ' ')
 icount=(-icount shift=0)
 [[ "${OMNI_QEMU_ICOUNT:-1}" == 0 ]] && icount=()
 
 # QEMU announces "char device redirected to /dev/pts/N (label serial0)" on
 # its stdout; read it from a pipe, print the path, then pass the rest to stderr.
 exec 3< <(exec qemu-system-arm -M netduinoplus2 -nographic -monitor none \
-  -serial pty "${icount[@]}" -kernel "$elf" "$@" 2>&1)
+  -serial pty "${icount[@]}" -kernel "$elf" \
+  -device "loader,addr=0x2001FFF0,data=$entropy,data-len=4" "$@" 2>&1)
 qemu_pid=$!
 trap 'kill "$qemu_pid" 2>/dev/null || true' EXIT INT TERM
 pty=""

@@ -162,7 +162,9 @@ struct SpiRegs {
 inline SpiRegs& spi1() { return at<SpiRegs>(0x40013000); }
 namespace spi_bits {
 constexpr std::uint32_t kCr1Cpha = 1u << 0, kCr1Cpol = 1u << 1, kCr1Mstr = 1u << 2;
-constexpr std::uint32_t kCr1BrDiv128 = 6u << 3;  // 84 MHz / 128 = 656 kHz (MPU-9250 registers: <= 1 MHz)
+constexpr std::uint32_t kCr1BrMask = 7u << 3;
+constexpr std::uint32_t kCr1BrDiv128 = 6u << 3;  // 84 MHz / 128 = 656 kHz (MPU-9250 configuration: <= 1 MHz)
+constexpr std::uint32_t kCr1BrDiv8 = 2u << 3;    // 84 MHz / 8 = 10.5 MHz (MPU-9250 sensor registers: <= 20 MHz)
 constexpr std::uint32_t kCr1Spe = 1u << 6, kCr1Ssi = 1u << 8, kCr1Ssm = 1u << 9;
 constexpr std::uint32_t kSrRxne = 1u << 0, kSrTxe = 1u << 1, kSrBsy = 1u << 7;
 }  // namespace spi_bits
@@ -177,6 +179,21 @@ struct IwdgRegs {
   reg32 SR;   // 0x0C: PVU bit 0, RVU bit 1 (update in progress)
 };
 inline IwdgRegs& iwdg() { return at<IwdgRegs>(0x40003000); }
+
+// ---------------------------------------------------------------------------
+// RNG, random number generator: RM0090 section 24.4 (AHB2, base 0x50060800;
+// clocked by the PLL's 48 MHz output). Seeds boot_id on the real target.
+// ---------------------------------------------------------------------------
+struct RngRegs {
+  reg32 CR;  // 0x00: RNGEN bit 2
+  reg32 SR;  // 0x04: DRDY bit 0, CECS bit 1, SECS bit 2
+  reg32 DR;  // 0x08
+};
+inline RngRegs& rng() { return at<RngRegs>(0x50060800); }
+namespace rng_bits {
+constexpr std::uint32_t kCrRngen = 1u << 2, kSrDrdy = 1u << 0, kSrErrors = (1u << 1) | (1u << 2);
+constexpr std::uint32_t kAhb2RngEn = 1u << 6;  // RCC_AHB2ENR, RM0090 section 7.3.11
+}  // namespace rng_bits
 
 // ---------------------------------------------------------------------------
 // Cortex-M4 core peripherals (PM0214): SysTick section 4.5, NVIC section 4.3,

@@ -10,7 +10,10 @@ ENTRY(Reset_Handler)
 MEMORY
 {
   FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
-  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
+  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K - 16
+  /* The last 16 bytes: the boot entropy word run_qemu.sh writes under QEMU
+   * (stm32/boot_id.hpp, kBootEntropyAddress); never touched by start-up. */
+  ENTROPY (rw) : ORIGIN = 0x2001FFF0, LENGTH = 16
 }
 
 /* Main stack (MSP) size; the only stack (no RTOS). */
@@ -58,6 +61,13 @@ SECTIONS
     *(COMMON)
     . = ALIGN(4);
     _ebss = .;
+  } > RAM
+
+  /* Not zeroed at start-up: survives a reset without power loss. */
+  .noinit (NOLOAD) : ALIGN(4)
+  {
+    *(.noinit .noinit.*)
+    . = ALIGN(4);
   } > RAM
 
   /* The stack is a section of its own so that arm-none-eabi-size counts it

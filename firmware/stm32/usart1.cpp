@@ -52,14 +52,13 @@ std::size_t usart1Read(std::uint8_t* out, std::size_t capacity) {
   return n;
 }
 
-bool usart1Write(const std::uint8_t* data, std::size_t size) {
-  if (size > kTxSize - (g_tx_head - g_tx_tail)) {
-    g_counters.tx_ring_full = g_counters.tx_ring_full + 1;
-    return false;
-  }
-  for (std::size_t i = 0; i < size; ++i) g_tx[g_tx_head++ & (kTxSize - 1)] = data[i];
+std::size_t usart1Write(const std::uint8_t* data, std::size_t size) {
+  const std::size_t room = kTxSize - (g_tx_head - g_tx_tail);
+  const std::size_t n = size < room ? size : room;
+  if (n < size) g_counters.tx_ring_full = g_counters.tx_ring_full + 1;
+  for (std::size_t i = 0; i < n; ++i) g_tx[g_tx_head++ & (kTxSize - 1)] = data[i];
   usart1PollTx();
-  return true;
+  return n;
 }
 
 bool usart1PollTx() {

@@ -22,9 +22,9 @@ struct UsartCounters {
 void usart1Init(std::uint32_t pclk2_hz, std::uint32_t baud);
 /// Takes up to `capacity` received bytes out of the RX ring.
 std::size_t usart1Read(std::uint8_t* out, std::size_t capacity);
-/// Queues all `size` bytes for transmission, or none (returns false) when the
-/// TX ring lacks room: a frame is never sent in part.
-bool usart1Write(const std::uint8_t* data, std::size_t size);
+/// Queues as many of `size` bytes as the TX ring has room for; returns how
+/// many (the caller keeps and re-offers the rest, as Hal::uartWrite says).
+std::size_t usart1Write(const std::uint8_t* data, std::size_t size);
 /// Moves bytes from the TX ring to the data register while TXE is set. Never
 /// waits. Returns true while bytes remain queued.
 bool usart1PollTx();
