@@ -15,6 +15,7 @@ int cmdFk(int argc, char** argv);
 int cmdMotorTest(int argc, char** argv);
 int cmdTune(int argc, char** argv);
 int cmdMcuEmulator(int argc, char** argv);
+int cmdProbe(int argc, char** argv);  // probe.cpp
 
 /// Throws RouteError for the first route that does not fit the simulator's arena.
 void checkRoutesFit(const std::vector<Route>& routes, const host::BackendOptions& backend);

@@ -31,6 +31,7 @@ constexpr const char* kUsage =
     "  motor-test          the paper's Table II on the simulated motors\n"
     "  tune                Ziegler-Nichols tuning of the simulated motor (and relay feedback)\n"
     "  mcu-emulator        the master microcontroller emulator on a pseudo-terminal\n"
+    "  probe               check the serial link to the microcontroller (versions, rates, counters)\n"
     "\n"
     "'omni <command> --help' describes each command. Exit codes: 0 success,\n"
     "1 runtime failure, 2 bad input, 3 a waypoint was not reached.\n";
@@ -178,6 +179,7 @@ int dispatch(int argc, char** argv) {
   if (cmd == "motor-test") return cmdMotorTest(argc, argv);
   if (cmd == "tune") return cmdTune(argc, argv);
   if (cmd == "mcu-emulator") return cmdMcuEmulator(argc, argv);
+  if (cmd == "probe") return cmdProbe(argc, argv);
   throw UsageError("unknown command '" + cmd + "' (see omni --help)");
 }
 
