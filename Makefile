@@ -11,7 +11,7 @@ COLCON_BUILD_ARGS := --base-paths . --event-handlers console_direct- \
   --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
 BIN := install/omni_robot/lib/omni_robot
 
-.PHONY: all deps build demo test bench clean firmware flash
+.PHONY: all deps build demo test bench clean firmware firmware-bench flash
 
 all: build
 
@@ -36,11 +36,17 @@ bench: build
 # builds the core in double precision (for the cost comparison).
 FW_BUILD := firmware/build
 OMNI_FW_SCALAR ?= float
+FW_BUILD_TYPE ?= Release
 firmware: deps
 	@cmake -S firmware -B $(FW_BUILD) -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake \
-	  -DOMNI_FW_SCALAR=$(OMNI_FW_SCALAR) >/dev/null
-	@cmake --build $(FW_BUILD) -j2 -- --no-print-directory
+	  -DCMAKE_BUILD_TYPE=$(FW_BUILD_TYPE) -DOMNI_FW_SCALAR=$(OMNI_FW_SCALAR) >/dev/null
+	@cmake --build $(FW_BUILD) -j2 -- --no-print-directory | grep -vE '^\[|^omni_.*\.bin$$' || true
+	@test -f $(FW_BUILD)/omni_firmware.elf
 	@arm-none-eabi-size $(FW_BUILD)/omni_firmware.elf
+
+# Instructions per 1 kHz tick in QEMU (-icount shift=0), float and double builds.
+firmware-bench: deps
+	@firmware/bench/run_tick_bench.sh
 
 # Writes the image to a board through an ST-LINK (st-flash from stlink-tools;
 # FLASH_TOOL=openocd uses OpenOCD's stlink + stm32f4x scripts instead).
@@ -55,4 +61,4 @@ flash: firmware
 	fi
 
 clean:
-	rm -rf build install log $(FW_BUILD)
+	rm -rf build install log $(FW_BUILD) firmware/build-double

@@ -9,7 +9,8 @@ endif()
 project(omni_firmware LANGUAGES C CXX ASM)
 
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE MinSizeRel CACHE STRING "Build type" FORCE)
+  # -O2: the tick costs ~30 % fewer instructions than at -Os for 4 KiB more flash.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # The scalar of the wheel loops: float (the M4F's FPU is single precision) or
 # double (software floating point, for the side-by-side cost figure).

@@ -18,3 +18,7 @@ target_link_libraries(omni_fw_board_hal PUBLIC omni_fw_board omni_fw_drivers omn
 
 omni_fw_image(omni_firmware stm32/main.cpp)
 target_link_libraries(omni_firmware PRIVATE omni_fw_board_hal)
+
+# Instruction count of the 1 kHz tick under QEMU -icount (bench/run_tick_bench.sh).
+omni_fw_image(omni_tick_bench bench/tick_bench.cpp)
+target_link_libraries(omni_tick_bench PRIVATE omni_fw_board_hal)

@@ -40,7 +40,8 @@ std::uint32_t BoardHal::microseconds() {
     ms = systickMillis();
     val = systick().VAL;
   } while (ms != systickMillis());
-  return ms * 1000u + static_cast<std::uint32_t>((static_cast<std::uint64_t>(load - 1u - val) * 1000u) / load);
+  // (load - 1 - val) * 1000 < 2^32 for any 24-bit reload at a 1 kHz tick: a 32-bit divide.
+  return ms * 1000u + ((load - 1u - val) * 1000u) / load;
 }
 
 std::uint32_t BoardHal::motorCounter(int wheel) {
