@@ -45,7 +45,10 @@ Firmware::Firmware(Hal& hal, const Config& config)
                                  static_cast<Real>(config_.speed_window_ticks) * dt_s_);
     motor_mask_ = maskOf(config_.motor_counter_bits);
     follower_mask_ = maskOf(config_.follower_counter_bits);
-    max_speed_raw_ = static_cast<std::int16_t>(std::floor(config_.max_wheel_speed_rad_s / kSpeedLsb));
+    // In double, once at boot: a float quotient like 32.9f / 0.002f may land
+    // just below the whole number it stands for.
+    max_speed_raw_ = static_cast<std::int16_t>(
+        std::floor(static_cast<double>(config_.max_wheel_speed_rad_s) / proto::kSpeedLsbRadS + 1e-6));
     watchdog_ticks_ = (static_cast<std::uint64_t>(config_.watchdog_ms) * 1000u + config_.tick_period_us - 1u) /
                       config_.tick_period_us;
     led_half_period_ticks_ = std::max<std::uint32_t>(1u, 125000u / config_.tick_period_us);
@@ -72,6 +75,10 @@ void Firmware::bootState() {
   tick_stats_ = TickStats{};
   parser_ = proto::FrameParser{};
   tx_head_ = tx_size_ = 0;
+  telemetry_countdown_ = telemetryPeriod();
+  status_countdown_ = statusPeriod();
+  led_countdown_ = led_half_period_ticks_;
+  led_phase_ = true;
   imu_new_ = false;
   imu_fault_ = false;
   // The counters read 0 at boot, whatever the timers hold (a reset without
@@ -111,10 +118,16 @@ void Firmware::tick() {
   } else {
     for (int i = 0; i < kNumMotors; ++i) hal_.setMotor(i, MotorCommand{});
   }
-  const std::uint32_t telemetry_period = config_error_ == ConfigError::kNone ? config_.telemetry_period_ticks : 10u;
-  const std::uint32_t status_period = config_error_ == ConfigError::kNone ? config_.status_period_ticks : 500u;
-  if (ticks_ % telemetry_period == 0) packTelemetry();
-  if (ticks_ % status_period == 0) sendStatus();
+  // Count-downs, not ticks_ % period: a 64-bit division is a library call on
+  // the Cortex-M4.
+  if (--telemetry_countdown_ == 0) {
+    telemetry_countdown_ = telemetryPeriod();
+    packTelemetry();
+  }
+  if (--status_countdown_ == 0) {
+    status_countdown_ = statusPeriod();
+    sendStatus();
+  }
   flushTx();
   blinkLed();
   hal_.kickWatchdog();
@@ -218,13 +231,11 @@ void Firmware::sendStatus() {
 
 void Firmware::blinkLed() {
   // Solid on a fault; 4 Hz without a session, 1 Hz in one.
-  bool on = true;
-  if (flags() & proto::kFlagPlantFault) {
-    on = true;
-  } else {
-    const std::uint64_t half = session_ ? 4u * led_half_period_ticks_ : led_half_period_ticks_;
-    on = (ticks_ / half) % 2u == 0u;
+  if (--led_countdown_ == 0) {
+    led_countdown_ = session_ ? 4u * led_half_period_ticks_ : led_half_period_ticks_;
+    led_phase_ = !led_phase_;
   }
+  const bool on = (flags() & proto::kFlagPlantFault) != 0 || led_phase_;
   if (on != led_on_) {
     led_on_ = on;
     hal_.setStatusLed(on);
