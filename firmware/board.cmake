@@ -11,6 +11,7 @@ endif()
 add_library(omni_fw_board_hal STATIC
   stm32/board_hal.cpp
   stm32/boot_id.cpp
+  stm32/followers_exti.cpp
   stm32/iwdg.cpp
   stm32/spi1.cpp
   stm32/timers.cpp)

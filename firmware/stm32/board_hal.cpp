@@ -1,5 +1,6 @@
 #include "board_hal.hpp"
 
+#include "followers_exti.hpp"
 #include "gpio.hpp"
 #include "iwdg.hpp"
 #include "pins.hpp"
@@ -19,6 +20,7 @@ void BoardHal::init() {
   pinOutput(kLed, false);
   pwm_ = pwmInit(clocks_);  // outputs at 0 before anything else can move a wheel
   encodersInit();
+  followersExtiInit();
   tim3_ext_ = drivers::CounterExtender16(static_cast<std::uint16_t>(motorTimerCount(1)));
   tim4_ext_ = drivers::CounterExtender16(static_cast<std::uint16_t>(motorTimerCount(2)));
   spi_.init();
@@ -55,11 +57,8 @@ std::uint32_t BoardHal::motorCounter(int wheel) {
 }
 
 std::uint32_t BoardHal::followerCounter(int follower) {
-  // Follower 1 on TIM1 (encoder mode). Followers 2 and 3 need two more
-  // quadrature inputs than the F405 has encoder timers for; they are not
-  // wired in this firmware yet (docs/firmware.md, "Not done") and read 0.
-  if (follower != 0) return 0;
-  const std::uint16_t raw = follower1TimerCount();
+  // Follower 1 on TIM1 (encoder mode); followers 2 and 3 decoded from EXTI edges.
+  const std::uint16_t raw = follower == 0 ? follower1TimerCount() : followerExtiCount(follower - 1);
   return clocks_.emulator ? 0u : raw;
 }
 

@@ -23,6 +23,9 @@ constexpr Pin kEnc3A{'D', 12, 2}, kEnc3B{'D', 13, 2};  // TIM4 (16-bit, extended
 constexpr Pin kEnc4A{'A', 0, 2}, kEnc4B{'A', 1, 2};    // TIM5 (32-bit)
 // Follower encoder 1: TIM1 CH1/CH2 in encoder mode (16-bit raw).
 constexpr Pin kFol1A{'E', 9, 1}, kFol1B{'E', 11, 1};
+// Followers 2 and 3: no encoder timer left; quadrature decoded in the EXTI
+// interrupts of lines 0..3 (port D).
+constexpr Pin kFol2A{'D', 0, 0}, kFol2B{'D', 1, 0}, kFol3A{'D', 2, 0}, kFol3B{'D', 3, 0};
 // H-bridges: PWM on TIM8 CH1..CH4 (20 kHz), direction on PE0..PE3.
 constexpr Pin kPwm[4] = {{'C', 6, 3}, {'C', 7, 3}, {'C', 8, 3}, {'C', 9, 3}};
 constexpr Pin kDir[4] = {{'E', 0, 0}, {'E', 1, 0}, {'E', 2, 0}, {'E', 3, 0}};

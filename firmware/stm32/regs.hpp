@@ -181,6 +181,29 @@ struct IwdgRegs {
 inline IwdgRegs& iwdg() { return at<IwdgRegs>(0x40003000); }
 
 // ---------------------------------------------------------------------------
+// SYSCFG (EXTI line to port selection): RM0090 section 9.2 (APB2, base
+// 0x40013800; clock RCC_APB2ENR bit 14). EXTI: RM0090 section 12.3 (base
+// 0x40013C00).
+// ---------------------------------------------------------------------------
+struct SyscfgRegs {
+  reg32 MEMRMP;     // 0x00
+  reg32 PMC;        // 0x04
+  reg32 EXTICR[4];  // 0x08..0x14, 9.2.3-9.2.6: 4 bits per line, 0 = port A, 3 = port D
+};
+inline SyscfgRegs& syscfg() { return at<SyscfgRegs>(0x40013800); }
+constexpr std::uint32_t kApb2SyscfgEn = 1u << 14;
+
+struct ExtiRegs {
+  reg32 IMR;    // 0x00: interrupt mask (1 = enabled)
+  reg32 EMR;    // 0x04
+  reg32 RTSR;   // 0x08: rising edge trigger
+  reg32 FTSR;   // 0x0C: falling edge trigger
+  reg32 SWIER;  // 0x10
+  reg32 PR;     // 0x14: pending, cleared by writing 1
+};
+inline ExtiRegs& exti() { return at<ExtiRegs>(0x40013C00); }
+
+// ---------------------------------------------------------------------------
 // RNG, random number generator: RM0090 section 24.4 (AHB2, base 0x50060800;
 // clocked by the PLL's 48 MHz output). Seeds boot_id on the real target.
 // ---------------------------------------------------------------------------
@@ -226,7 +249,7 @@ inline reg32& dwtCyccnt() { return *reinterpret_cast<reg32*>(0xE0001004); }
 inline reg32& scbShpr3() { return *reinterpret_cast<reg32*>(0xE000ED20); }
 
 /// Device IRQ numbers (RM0090 section 12.2, Table 61, vector table).
-enum Irq : unsigned { kIrqUsart1 = 37 };
+enum Irq : unsigned { kIrqExti0 = 6, kIrqExti1 = 7, kIrqExti2 = 8, kIrqExti3 = 9, kIrqUsart1 = 37 };
 
 inline void nvicEnable(unsigned irq, std::uint8_t priority) {
   nvicIpr()[irq] = static_cast<std::uint8_t>(priority << 4);

@@ -27,6 +27,10 @@ void DebugMon_Handler() __attribute__((weak, alias("Default_Handler")));
 void PendSV_Handler() __attribute__((weak, alias("Default_Handler")));
 void SysTick_Handler() __attribute__((weak, alias("Default_Handler")));
 void USART1_IRQHandler() __attribute__((weak, alias("Default_Handler")));
+void EXTI0_IRQHandler() __attribute__((weak, alias("Default_Handler")));
+void EXTI1_IRQHandler() __attribute__((weak, alias("Default_Handler")));
+void EXTI2_IRQHandler() __attribute__((weak, alias("Default_Handler")));
+void EXTI3_IRQHandler() __attribute__((weak, alias("Default_Handler")));
 }
 
 namespace {
@@ -56,6 +60,10 @@ constexpr VectorTable makeTable() {
   t.core[14] = SysTick_Handler;
   for (unsigned i = 0; i < kDeviceIrqs; ++i) t.irq[i] = Default_Handler;
   t.irq[kUsart1Irq] = USART1_IRQHandler;
+  t.irq[omni_fw::stm32::kIrqExti0] = EXTI0_IRQHandler;
+  t.irq[omni_fw::stm32::kIrqExti1] = EXTI1_IRQHandler;
+  t.irq[omni_fw::stm32::kIrqExti2] = EXTI2_IRQHandler;
+  t.irq[omni_fw::stm32::kIrqExti3] = EXTI3_IRQHandler;
   return t;
 }
 }  // namespace

@@ -3,7 +3,7 @@
 add_library(omni_fw_drivers_host STATIC ${PROJECT_SOURCE_DIR}/firmware/drivers/src/mpu9250.cpp)
 target_include_directories(omni_fw_drivers_host PUBLIC ${PROJECT_SOURCE_DIR}/firmware/drivers/include)
 
-foreach(name test_counter_extender test_hbridge test_mpu9250)
+foreach(name test_counter_extender test_hbridge test_mpu9250 test_quadrature_decoder)
   catkin_add_gtest(firmware_${name} ${name}.cpp)
   target_link_libraries(firmware_${name} omni_fw_drivers_host GTest::gtest_main)
   target_include_directories(firmware_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
