@@ -40,8 +40,7 @@ FW_BUILD_TYPE ?= Release
 firmware: deps
 	@cmake -S firmware -B $(FW_BUILD) -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake \
 	  -DCMAKE_BUILD_TYPE=$(FW_BUILD_TYPE) -DOMNI_FW_SCALAR=$(OMNI_FW_SCALAR) >/dev/null
-	@cmake --build $(FW_BUILD) -j2 -- --no-print-directory | grep -vE '^\[|^omni_.*\.bin$$' || true
-	@test -f $(FW_BUILD)/omni_firmware.elf
+	@set -o pipefail; cmake --build $(FW_BUILD) -j2 -- --no-print-directory | { grep -vE '^\[|^omni_.*\.bin$$' || true; }
 	@arm-none-eabi-size $(FW_BUILD)/omni_firmware.elf
 
 # Instructions per 1 kHz tick in QEMU (-icount shift=0), float and double builds.
