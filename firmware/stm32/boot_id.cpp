@@ -27,7 +27,7 @@ std::uint32_t hardwareRandom() {
   // A number takes 40 periods of the 48 MHz clock (RM0090 section 24.3.1); the
   // bound covers a PLL48 that never started (then DRDY never comes).
   if (waitFor([&] { return (r.SR & rng_bits::kSrDrdy) != 0 && (r.SR & rng_bits::kSrErrors) == 0; }, 10000,
-              kFaultPllTimeout)) {
+              kFaultRngTimeout)) {
     value = r.DR;
   }
   r.CR = 0;

@@ -21,6 +21,7 @@ enum BoardFault : std::uint32_t {
   kFaultImu = 1u << 6,             ///< MPU-9250 absent or not answering (see Mpu9250::status())
   kFaultIwdgReset = 1u << 7,       ///< the last reset was caused by the IWDG
   kFaultTickOverrun = 1u << 8,     ///< a 1 kHz tick was missed (the loop ran late)
+  kFaultRngTimeout = 1u << 9,      ///< the RNG gave no number (boot_id from the reset counter only)
 };
 
 /// Latched fault bits since boot.
