@@ -10,3 +10,4 @@ endforeach()
 # The board side (fwbsp): drivers against fakes, the image in QEMU.
 add_subdirectory(drivers)
 add_subdirectory(qemu)
+add_subdirectory(probe)
