@@ -6,3 +6,8 @@ foreach(source ${OMNI_FW_TEST_SOURCES})
   target_link_libraries(firmware_${name} omni_fw_core GTest::gtest_main)
   target_include_directories(firmware_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+
+# The board side (fwbsp): drivers against fakes, the image in QEMU.
+add_subdirectory(drivers)
+add_subdirectory(qemu)
+add_subdirectory(probe)
