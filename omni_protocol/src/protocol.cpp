@@ -77,12 +77,47 @@ std::size_t wireSize(std::uint8_t type) {
   return body + body / 254 + 1 + 1;
 }
 
+namespace {
+
+/// One byte of CRC-16/CCITT (poly 0x1021, MSB first), bit by bit: the
+/// definition the table below is built from.
+constexpr std::uint16_t crc16CcittByteBitwise(std::uint16_t crc_in_high_byte) {
+  std::uint16_t crc = crc_in_high_byte;
+  for (int b = 0; b < 8; ++b) {
+    crc = (crc & 0x8000u) ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021u) : static_cast<std::uint16_t>(crc << 1);
+  }
+  return crc;
+}
+
+struct Crc16Table {
+  std::uint16_t entry[256];
+};
+
+constexpr Crc16Table makeCrc16Table() {
+  Crc16Table t{};
+  for (int i = 0; i < 256; ++i) t.entry[i] = crc16CcittByteBitwise(static_cast<std::uint16_t>(i << 8));
+  return t;
+}
+
+// 512 bytes of flash on the MCU. Why a table: bit by bit the CRC over a
+// telemetry frame's 61-byte body costs ~2,700 instructions (44 a byte) on the
+// Cortex-M4, most of the 1 kHz tick that packs telemetry (docs/firmware.md);
+// a table lookup per byte is ~8.
+constexpr Crc16Table kCrc16Table = makeCrc16Table();
+
+}  // namespace
+
 std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16_t crc) {
   for (std::size_t i = 0; i < size; ++i) {
-    crc ^= static_cast<std::uint16_t>(data[i]) << 8;
-    for (int b = 0; b < 8; ++b) {
-      crc = (crc & 0x8000u) ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021u) : static_cast<std::uint16_t>(crc << 1);
-    }
+    const auto index = static_cast<std::uint8_t>((crc >> 8) ^ data[i]);
+    crc = static_cast<std::uint16_t>((crc << 8) ^ kCrc16Table.entry[index]);
+  }
+  return crc;
+}
+
+std::uint16_t crc16CcittBitwise(const std::uint8_t* data, std::size_t size, std::uint16_t crc) {
+  for (std::size_t i = 0; i < size; ++i) {
+    crc = crc16CcittByteBitwise(static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(data[i]) << 8)));
   }
   return crc;
 }

@@ -18,6 +18,27 @@ TEST(Crc16, CcittFalseCheckValue) {
   EXPECT_EQ(crc16Ccitt(nullptr, 0), 0xFFFF);
 }
 
+TEST(Crc16, TableMatchesBitwiseDefinitionOnRandomFrames) {
+  // Seeded: 2,000 random bodies of 0..300 bytes, random initial values; the
+  // table-driven CRC must equal the bit-by-bit definition, and a flipped bit
+  // anywhere must change it (CRC-16 detects every single-bit error).
+  std::mt19937 rng(20261215);
+  std::uniform_int_distribution<int> byte(0, 255), len(0, 300);
+  std::vector<std::uint8_t> body;
+  for (int k = 0; k < 2000; ++k) {
+    body.resize(static_cast<std::size_t>(len(rng)));
+    for (auto& b : body) b = static_cast<std::uint8_t>(byte(rng));
+    const auto init = static_cast<std::uint16_t>(byte(rng) << 8 | byte(rng));
+    const std::uint16_t crc = crc16Ccitt(body.data(), body.size(), init);
+    ASSERT_EQ(crc, crc16CcittBitwise(body.data(), body.size(), init)) << "frame " << k;
+    if (!body.empty()) {
+      const std::size_t at = static_cast<std::size_t>(k) % body.size();
+      body[at] ^= static_cast<std::uint8_t>(1u << (k % 8));
+      EXPECT_NE(crc16Ccitt(body.data(), body.size(), init), crc) << "frame " << k;
+    }
+  }
+}
+
 TEST(Cobs, KnownVectors) {
   // Wikipedia's examples.
   struct V {

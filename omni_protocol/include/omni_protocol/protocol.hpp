@@ -142,6 +142,9 @@ struct AckMsg {                    // 4 bytes
 // ---------------------------------------------------------------------------
 /// CRC-16/CCITT-FALSE. crc16Ccitt("123456789") == 0x29B1.
 std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
+/// The same CRC computed bit by bit (the reference the table-driven
+/// crc16Ccitt is tested against; not used on the frame path).
+std::uint16_t crc16CcittBitwise(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
 
 /// COBS-encodes `size` bytes into `out` (capacity >= size + size/254 + 1).
 /// Returns the encoded length (no delimiter), or 0 if out_capacity is too small.
