@@ -1,15 +1,27 @@
 # omni_host: the host side shared by the `omni` command and the ROS driver
-# (config loading, backend selection, estimators, twist -> wheel set points).
-# No ROS.
+# (config loading, backend selection, estimators, the drive loop). No ROS.
+# The backends are optional: each one left out of the build
+# (OMNI_BUILD_OMNI_SIM / OMNI_BUILD_OMNI_SERIAL = OFF) is refused by name at
+# run time.
 find_package(yaml-cpp REQUIRED)
 
 add_library(omni_host STATIC
   src/host_config.cpp
   src/base_controller.cpp
-  src/backend.cpp)
+  src/backend.cpp
+  src/drive_supervisor.cpp
+  src/stop_signals.cpp)
 target_include_directories(omni_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(omni_host PUBLIC omni_core omni_io omni_sim omni_serial yaml-cpp)
+target_link_libraries(omni_host PUBLIC omni_core omni_io yaml-cpp)
+if(TARGET omni_sim)
+  target_link_libraries(omni_host PUBLIC omni_sim)
+  target_compile_definitions(omni_host PRIVATE OMNI_HOST_HAVE_SIM=1)
+endif()
+if(TARGET omni_serial)
+  target_link_libraries(omni_host PUBLIC omni_serial)
+  target_compile_definitions(omni_host PRIVATE OMNI_HOST_HAVE_SERIAL=1)
+endif()
 target_compile_definitions(omni_host PRIVATE
   OMNI_ROBOT_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   OMNI_ROBOT_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/config")

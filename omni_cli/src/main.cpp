@@ -15,6 +15,7 @@
 #include "omni_cli/report.hpp"
 #include "omni_cli/route.hpp"
 #include "omni_cli/runner.hpp"
+#include "omni_host/stop_signals.hpp"
 #include "omni_host/host_config.hpp"
 
 namespace omni {
@@ -132,14 +133,16 @@ int cmdRun(int argc, char** argv) {
   std::vector<FileResults> results;
   int done = 0;
   const int total = trials * static_cast<int>(routes.size());
+  const host::StopSignals stop_signals;  // Ctrl-C: wheels stopped, outputs written, exit 130/143
   for (const Route& r : routes) {
     FileResults fr;
-    for (int t = 0; t < trials; ++t) {
+    for (int t = 0; t < trials && host::StopSignals::pending() == 0; ++t) {
       opt.backend.seed = seed + static_cast<std::uint64_t>(t);
       fr.trials.push_back(runRoute(r, opt));
       progress(bar, ++done, total);
     }
-    results.push_back(std::move(fr));
+    if (!fr.trials.empty()) results.push_back(std::move(fr));
+    if (host::StopSignals::pending() != 0) break;
   }
 
   if (a.flag("json")) {
@@ -153,6 +156,10 @@ int cmdRun(int argc, char** argv) {
         if (!a.flag("json")) std::cout << "  wrote " << f << "\n";
       }
     }
+  }
+  if (host::StopSignals::pending() != 0) {
+    std::cerr << "omni: stopped by signal " << host::StopSignals::pending() << " (wheels stopped)\n";
+    return host::StopSignals::exitCode();
   }
   for (const FileResults& fr : results) {
     for (const RunResult& r : fr.trials) {

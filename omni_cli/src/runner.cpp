@@ -6,25 +6,27 @@
 
 #include "omni_cli/metrics.hpp"
 #include "omni_core/angles.hpp"
-#include "omni_core/waypoint_follower.hpp"
-#include "omni_host/base_controller.hpp"
-#include "omni_sim/sim_robot.hpp"
+#include "omni_host/drive_supervisor.hpp"
+#include "omni_host/stop_signals.hpp"
 
 namespace omni {
 namespace cli {
-
-double footprintRadiusM(const sim::SimConfig& c) {
-  const double hx = 0.5 * c.chassis.length_m;
-  const double hy = 0.5 * c.chassis.width_m;
-  const double cut = c.chassis.corner_cut_m;
-  return std::max(std::hypot(hx, hy - cut), std::hypot(hx - cut, hy));
-}
 
 namespace {
 
 Pose2 finalTarget(const Route& route) {
   const std::vector<Pose2> pts = referencePolyline(route);
   return pts.back();
+}
+
+/// The route's follower settings: control.yaml's, with the file's overrides.
+WaypointFollowerConfig followerConfig(const Route& route, const WaypointFollowerConfig& base) {
+  WaypointFollowerConfig fc = base;
+  fc.mode = route.mode;
+  if (route.position_tolerance_m) fc.position_tolerance_m = *route.position_tolerance_m;
+  if (route.heading_tolerance_rad) fc.heading_tolerance_rad = *route.heading_tolerance_rad;
+  if (route.max_speed_m_s) fc.max_speed_m_s = *route.max_speed_m_s;
+  return fc;
 }
 
 }  // namespace
@@ -42,14 +44,15 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   res.waypoints = static_cast<int>(route.waypoints.size());
   res.target = finalTarget(route);
 
-  sim::SimRobot* sim = nullptr;
-  std::unique_ptr<RobotIO> io = host::openBackend(opt.backend, &sim);
+  host::Backend backend = host::openBackend(opt.backend);
+  RobotIO& io = *backend.io;
+  host::SimulationView* sim = backend.sim.get();
   res.has_truth = sim != nullptr;
 
   Placement place;
   if (sim != nullptr) {
-    const sim::ArenaBounds a = sim->arena();
-    place = placeRoute(route, a.half_x_m, a.half_y_m, footprintRadiusM(sim->config()));
+    const host::SimArena a = sim->arena();
+    place = placeRoute(route, a.half_x_m, a.half_y_m, sim->footprintRadiusM());
     sim->resetPose(Pose2{route.start.x_m + place.offset_x_m, route.start.y_m + place.offset_y_m,
                          route.start.yaw_rad});
   }
@@ -58,85 +61,80 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
     return Pose2{w.x_m - place.offset_x_m, w.y_m - place.offset_y_m, w.yaw_rad};
   };
 
-  host::BaseController base(opt.host, io->info());
-  base.reset(route.start);
+  // The drive loop: standstill calibration, then the route, then a hold of
+  // settle_after_s on the last pose. No velocity commands, so no timeout.
+  host::SupervisorConfig sc;
+  sc.cmd_timeout_s = 0.0;
+  sc.route_hold_s = opt.settle_after_s;
+  sc.drive_with_paper_estimator = opt.paper_estimator;
+  host::DriveSupervisor sup(opt.host, io, sc, {}, route.start);
 
-  WaypointFollowerConfig fc = opt.host.route;
-  fc.mode = route.mode;
-  if (route.position_tolerance_m) fc.position_tolerance_m = *route.position_tolerance_m;
-  if (route.heading_tolerance_rad) fc.heading_tolerance_rad = *route.heading_tolerance_rad;
-  if (route.max_speed_m_s) fc.max_speed_m_s = *route.max_speed_m_s;
-  WaypointFollower<64> follower(fc);
-
-  const double period = io->info().sample_period_s;
-  SensorSample sample;
-  auto next = [&](bool held_still) -> const host::BaseState& {
-    if (!io->waitForSample(sample, 2.0)) {
-      io->setWheelSpeeds({0.0, 0.0, 0.0, 0.0});
+  auto next = [&]() -> const host::DriveStep& {
+    if (!sup.step(2.0)) {
+      sup.stopNow();
       throw std::runtime_error("omni: no sample from the '" + opt.backend.kind +
-                               "' backend within 2 s: " + io->status().message);
+                               "' backend within 2 s: " + io.status().message);
     }
-    return base.update(sample, held_still);
+    return sup.lastStep();
   };
 
-  // Standstill calibration: the estimator learns the gyro bias.
-  const int calib_steps = static_cast<int>(std::ceil(opt.host.calibration_time_s / period));
-  for (int i = 0; i < calib_steps; ++i) {
-    io->setWheelSpeeds({0.0, 0.0, 0.0, 0.0});
-    next(true);
+  while (sup.state() == host::DriveState::kCalibrating) {
+    if ((res.stopped_by_signal = host::StopSignals::pending()) != 0) break;
+    if (next().events.calibration_overdue) {
+      sup.stopNow();
+      throw std::runtime_error("omni: the gyro bias is not known after " +
+                               std::to_string(opt.host.calibration_time_s) +
+                               " s of standstill (estimator.calibration_time_s in " + opt.host.control_file +
+                               " must exceed gyro_bias_tau_s + gyro_bias_settle_s)");
+    }
   }
-  if (calib_steps > 0 && opt.host.estimator.gyro_weight > 0.0 && !base.gyroBiasValid()) {
-    throw std::runtime_error("omni: the gyro bias is not known after " +
-                             std::to_string(opt.host.calibration_time_s) +
-                             " s of standstill (estimator.calibration_time_s in " +
-                             opt.host.control_file + " must exceed gyro_bias_tau_s + gyro_bias_settle_s)");
-  }
-  const double t0 = base.state().stamp_s;
+  const double t0 = sup.baseState().stamp_s;
 
-  follower.start(route.start, route.waypoints.data(), static_cast<int>(route.waypoints.size()));
-  const double budget_s = follower.plannedDurationS() +
-                          3.0 * follower.numPrimitives() * fc.settle_timeout_s + 10.0;
   TrackStatistics stats(referencePolyline(route));
-  if (res.has_truth) stats.add(truthInRoute());
+  if (res.stopped_by_signal == 0) {
+    const host::CommandResult started =
+        sup.startRoute(route.waypoints, route.start, followerConfig(route, opt.host.route));
+    if (!started.accepted()) {
+      sup.stopNow();
+      throw std::runtime_error("omni: route " + route.file + " not started: " + toString(started.status) + " " +
+                               started.detail);
+    }
+    if (res.has_truth) stats.add(truthInRoute());
+  }
 
-  double hold_left_s = opt.settle_after_s;
-  while (true) {
-    const host::BaseState& st = next(false);
-    const double dt = st.dt_s > 0.0 ? st.dt_s : period;
-    const Pose2 est = opt.paper_estimator ? st.paper_pose : st.estimate.pose;
-    const Pose2 other = opt.paper_estimator ? st.estimate.pose : st.paper_pose;
-    const FollowerOutput out = follower.update(est, dt);
-    const std::array<double, kNumWheels> w = base.command(out.command, dt);
-    io->setWheelSpeeds(w);
-
-    const Pose2 truth = res.has_truth ? truthInRoute() : est;
+  RunRow row;
+  while (sup.state() == host::DriveState::kRoute) {
+    if ((res.stopped_by_signal = host::StopSignals::pending()) != 0) break;
+    const host::DriveStep& st = next();
+    const Pose2 truth = res.has_truth ? truthInRoute() : st.driving_estimate;
     stats.add(truth);
     if (opt.record) {
-      RunRow row;
-      row.t_s = st.stamp_s - t0;
-      row.reference = out.reference;
+      row.t_s = st.base->stamp_s - t0;
+      if (st.route_active) row.reference = st.route.reference;
       row.truth = truth;
-      row.estimate = est;
-      row.other_estimate = other;
-      row.setpoint_rad_s = w;
-      row.wheel_speed_rad_s = st.wheel_speed_rad_s;
+      row.estimate = st.driving_estimate;
+      row.other_estimate = st.other_estimate;
+      row.setpoint_rad_s = st.setpoints_rad_s;
+      row.wheel_speed_rad_s = st.base->wheel_speed_rad_s;
       res.rows.push_back(row);
     }
-    if (out.done) {
-      hold_left_s -= dt;
-      if (hold_left_s <= 0.0) break;
-    }
-    if (st.stamp_s - t0 > budget_s) break;  // follower gave up on a waypoint long ago
   }
-  io->setWheelSpeeds({0.0, 0.0, 0.0, 0.0});
+  // A stopped program leaves the robot still: zero set points now (also
+  // after a signal, which cancels the route).
+  sup.stopNow();
+  if (opt.record && !res.rows.empty()) {
+    row.setpoint_rad_s = sup.lastSetpoints();  // the final stop is part of the record
+    res.rows.push_back(row);
+  }
 
-  const host::BaseState& st = base.state();
+  const host::BaseState& st = sup.baseState();
   res.sim_time_s = st.stamp_s - t0;
-  res.final_estimate = opt.paper_estimator ? st.paper_pose : st.estimate.pose;
+  res.final_estimate = sup.drivingEstimate();
   const Pose2 other = opt.paper_estimator ? st.estimate.pose : st.paper_pose;
   res.final_truth = res.has_truth ? truthInRoute() : res.final_estimate;
-  for (int i = 0; i < res.waypoints; ++i) res.waypoints_reached += follower.reached(i) ? 1 : 0;
-  res.reached = follower.allReached();
+  const host::RouteOutcome& outcome = sup.routeOutcome();
+  res.waypoints_reached = outcome.waypoints_reached;
+  res.reached = outcome.reached && res.stopped_by_signal == 0;
   res.final_position_error_m = std::hypot(res.final_truth.x_m - res.target.x_m,
                                           res.final_truth.y_m - res.target.y_m);
   res.final_heading_error_deg =
@@ -152,7 +150,7 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
       std::abs(radToDeg(angleDifference(res.final_estimate.yaw_rad, res.final_truth.yaw_rad)));
   res.other_odometry_drift_m =
       std::hypot(other.x_m - res.final_truth.x_m, other.y_m - res.final_truth.y_m);
-  res.link = io->status();
+  res.link = io.status();
   res.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;

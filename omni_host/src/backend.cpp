@@ -1,33 +1,97 @@
 #include "omni_host/backend.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
+#ifdef OMNI_HOST_HAVE_SERIAL
 #include "omni_serial/serial_robot.hpp"
+#endif
+#ifdef OMNI_HOST_HAVE_SIM
 #include "omni_sim/sim_config.hpp"
 #include "omni_sim/sim_robot.hpp"
+#endif
 
 namespace omni {
 namespace host {
 
-std::unique_ptr<RobotIO> openBackend(const BackendOptions& o, sim::SimRobot** sim_out) {
-  if (sim_out != nullptr) *sim_out = nullptr;
+#ifdef OMNI_HOST_HAVE_SIM
+double footprintRadiusM(const sim::SimConfig& c) {
+  const double hx = 0.5 * c.chassis.length_m;
+  const double hy = 0.5 * c.chassis.width_m;
+  const double cut = c.chassis.corner_cut_m;
+  return std::max(std::hypot(hx, hy - cut), std::hypot(hx - cut, hy));
+}
+#endif
+
+namespace {
+
+#ifdef OMNI_HOST_HAVE_SIM
+class SimRobotView final : public SimulationView {
+ public:
+  explicit SimRobotView(sim::SimRobot& robot) : robot_(robot) {}
+  SimTruth groundTruth() const override {
+    const sim::GroundTruth g = robot_.groundTruth();
+    return SimTruth{g.sim_time_s, g.pose, g.twist_world, g.twist_body};
+  }
+  void resetPose(const Pose2& world_pose) override { robot_.resetPose(world_pose); }
+  void setPacing(bool realtime) override { robot_.setPacing(realtime); }
+  SimArena arena() const override {
+    const sim::ArenaBounds a = robot_.arena();
+    return SimArena{a.half_x_m, a.half_y_m};
+  }
+  double footprintRadiusM() const override { return host::footprintRadiusM(robot_.config()); }
+
+ private:
+  sim::SimRobot& robot_;
+};
+#endif
+
+[[noreturn]] [[maybe_unused]] void notBuilt(const std::string& kind, const char* option) {
+  throw std::runtime_error("omni: backend '" + kind + "' is not part of this build (configured with " + option +
+                           "=OFF)");
+}
+
+}  // namespace
+
+Backend openBackend(const BackendOptions& o) {
+  Backend b;
   if (o.kind == "sim") {
+#ifdef OMNI_HOST_HAVE_SIM
     const sim::SimConfig cfg = sim::loadSimConfig(o.robot_yaml, o.noise);
     auto robot = std::make_unique<sim::SimRobot>(cfg, o.seed);
     robot->setPacing(o.realtime);
-    if (sim_out != nullptr) *sim_out = robot.get();
-    return robot;
+    b.sim = std::make_unique<SimRobotView>(*robot);
+    b.io = std::move(robot);
+    return b;
+#else
+    notBuilt(o.kind, "OMNI_BUILD_OMNI_SIM");
+#endif
   }
   if (o.kind == "serial") {
+#ifdef OMNI_HOST_HAVE_SERIAL
     // The master microcontroller (or `omni mcu-emulator`) on a serial port:
     // omni_serial/serial_robot.hpp, docs/serial_protocol.md.
     if (o.port.empty()) throw std::runtime_error("omni: backend 'serial' needs a port (--port DEV, ~serial/port)");
     serial::SerialOptions so;
     so.port = o.port;
     so.baud = o.baud;
-    return std::make_unique<serial::SerialRobot>(so);
+    b.io = std::make_unique<serial::SerialRobot>(so);
+    return b;
+#else
+    notBuilt(o.kind, "OMNI_BUILD_OMNI_SERIAL");
+#endif
   }
   throw std::runtime_error("omni: unknown backend '" + o.kind + "' (expected sim or serial)");
+}
+
+std::unique_ptr<RobotIO> openBackend(const BackendOptions& o, sim::SimRobot** sim_out) {
+  if (sim_out != nullptr) *sim_out = nullptr;
+  Backend b = openBackend(o);
+#ifdef OMNI_HOST_HAVE_SIM
+  if (sim_out != nullptr && b.sim) *sim_out = static_cast<sim::SimRobot*>(b.io.get());
+#endif
+  return std::move(b.io);
 }
 
 }  // namespace host

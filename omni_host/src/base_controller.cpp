@@ -110,6 +110,31 @@ std::array<double, kNumWheels> BaseController::command(const Twist2& body_twist,
   return {w[0], w[1], w[2], w[3]};
 }
 
+void validateDeceleration(const std::string& name, const Deceleration& d) {
+  const double inf = std::numeric_limits<double>::infinity();
+  requireInRange(name + ".ax_m_s2", d.ax_m_s2, 0.0, Bound::kOpen, inf, Bound::kClosed);
+  requireInRange(name + ".ay_m_s2", d.ay_m_s2, 0.0, Bound::kOpen, inf, Bound::kClosed);
+  requireInRange(name + ".alpha_rad_s2", d.alpha_rad_s2, 0.0, Bound::kOpen, inf, Bound::kClosed);
+}
+
+std::array<double, kNumWheels> BaseController::decelerate(const Deceleration& decel, double dt_s) {
+  Twist2 t = limiter_.last();
+  if (dt_s > 0.0 && std::isfinite(dt_s)) {
+    // inf * dt = inf: that axis stops in this step.
+    auto towardsZero = [dt_s](double v, double rate) {
+      const double step = rate * dt_s;
+      return std::abs(v) <= step ? 0.0 : v - std::copysign(step, v);
+    };
+    t.vx_m_s = towardsZero(t.vx_m_s, decel.ax_m_s2);
+    t.vy_m_s = towardsZero(t.vy_m_s, decel.ay_m_s2);
+    t.wz_rad_s = towardsZero(t.wz_rad_s, decel.alpha_rad_s2);
+    limiter_.reset(t);
+  }
+  WheelVector<kNumWheels> w = kinematics_.inverse(t);
+  saturateWheelSpeeds<kNumWheels>(w, cfg_.max_wheel_speed_rad_s);
+  return {w[0], w[1], w[2], w[3]};
+}
+
 std::array<double, kNumWheels> BaseController::stop() {
   limiter_.reset();
   return {0.0, 0.0, 0.0, 0.0};

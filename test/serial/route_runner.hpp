@@ -1,16 +1,15 @@
 /// @file route_runner.hpp
 /// @brief Test helper: drives a route through any omni::RobotIO with
-///        omni_host::BaseController + omni::WaypointFollower, the way the
-///        `omni run` command does (standstill calibration, then the route).
+///        omni_host::DriveSupervisor, the drive loop of the `omni run`
+///        command (standstill calibration, then the route).
 #pragma once
 
-#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "omni_core/waypoint_follower.hpp"
-#include "omni_host/base_controller.hpp"
+#include "omni_host/drive_supervisor.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_io/robot_io.hpp"
 
@@ -42,62 +41,49 @@ struct RouteResult {
   std::string fault_message;      ///< the first fault message seen
 };
 
-/// Runs calibration + route. `max_robot_time_s` bounds the run in robot time;
-/// `max_wall_timeouts` bounds consecutive timeouts (the link is gone for good).
+/// Runs calibration + route through omni_host::DriveSupervisor (the drive
+/// loop of `omni run` and the driver) on the robot's sample clock.
+/// `max_robot_time_s` bounds the run in robot time; `max_wall_timeouts`
+/// bounds consecutive timeouts (the link is gone for good).
 inline RouteResult runRoute(omni::RobotIO& io, const std::vector<omni::Waypoint>& route, double max_robot_time_s,
                             int max_wall_timeouts = 100) {
   const omni::host::HostConfig cfg = hostConfig();
-  omni::host::BaseController base(cfg, io.info());
-  base.reset(omni::Pose2{});
-  omni::WaypointFollower<> follower(cfg.route);
-  const double period = io.info().sample_period_s;
+  omni::host::DriveSupervisor sup(cfg, io);
   RouteResult r;
-  omni::SensorSample s;
   bool started = false;
   double t0 = -1.0;
   int consecutive_timeouts = 0;
+  auto noteFault = [&] {
+    const omni::LinkStatus st = io.status();
+    if (st.fault && !r.saw_fault) {
+      r.saw_fault = true;
+      r.fault_message = st.message;
+    }
+  };
   io.setWheelSpeeds({0, 0, 0, 0});
   while (true) {
-    if (!io.waitForSample(s, 0.1)) {
+    if (!sup.step(0.1)) {
       ++r.timeouts;
-      const omni::LinkStatus st = io.status();
-      if (st.fault && !r.saw_fault) {
-        r.saw_fault = true;
-        r.fault_message = st.message;
-      }
+      noteFault();
       if (++consecutive_timeouts > max_wall_timeouts) break;
       continue;
     }
     consecutive_timeouts = 0;
-    if (!r.saw_fault && io.status().fault) {
-      r.saw_fault = true;
-      r.fault_message = io.status().message;
-    }
-    const omni::host::BaseState& st = base.update(s);
+    noteFault();
     ++r.samples;
-    if (t0 < 0) t0 = s.stamp_s;
-    r.robot_time_s = s.stamp_s - t0;
+    const double stamp = sup.baseState().stamp_s;
+    if (t0 < 0) t0 = stamp;
+    r.robot_time_s = stamp - t0;
     if (r.robot_time_s > max_robot_time_s) break;
-    // After an outage the sample gap can be long: the route's clock advances
-    // by one period, not by the gap (the robot was held still meanwhile).
-    const double dt = std::clamp(st.dt_s, 0.0, 5.0 * period);
-    if (!started) {
-      io.setWheelSpeeds(base.stop());
-      if (r.robot_time_s >= cfg.calibration_time_s) {
-        follower.start(st.estimate.pose, route.data(), static_cast<int>(route.size()));
-        started = true;
-      }
-      continue;
-    }
-    const omni::FollowerOutput out = follower.update(st.estimate.pose, dt);
-    if (out.done) {
-      r.done = true;
-      io.setWheelSpeeds(base.stop());
+    if (!started && sup.state() == omni::host::DriveState::kIdle) {
+      started = sup.startRoute(route).accepted();
+    } else if (started && sup.state() != omni::host::DriveState::kRoute) {
+      r.done = sup.routeOutcome().finished;
       break;
     }
-    io.setWheelSpeeds(base.command(out.command, dt));
   }
-  r.estimate = base.state().estimate.pose;
+  sup.stopNow();
+  r.estimate = sup.baseState().estimate.pose;
   return r;
 }
 

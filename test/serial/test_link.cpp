@@ -72,8 +72,10 @@ TEST(SerialLink, BackendFactoryOpensSerial) {
   omni::host::BackendOptions o;
   o.kind = "serial";
   o.port = emu.pty();
-  auto io = omni::host::openBackend(o);
+  omni::host::Backend b = omni::host::openBackend(o);
+  auto& io = b.io;
   ASSERT_TRUE(io);
+  EXPECT_FALSE(b.sim);  // no simulation view on hardware
   EXPECT_EQ(io->info().backend, "serial");
   omni::SensorSample s;
   EXPECT_TRUE(io->waitForSample(s, 2.0));

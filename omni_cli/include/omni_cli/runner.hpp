@@ -1,7 +1,7 @@
 /// @file runner.hpp
-/// @brief Executes one route on a backend and measures how well it was
-///        followed. Errors are taken against the simulator's ground truth,
-///        never against the robot's own estimate.
+/// @brief Executes one route on a backend (through omni_host::DriveSupervisor)
+///        and measures how well it was followed. Errors are taken against the
+///        simulator's ground truth, never against the robot's own estimate.
 #pragma once
 
 #include <array>
@@ -41,7 +41,11 @@ struct RunResult {
   std::string file, name, mode, noise, estimator, backend;
   std::uint64_t seed = 0;
   bool has_truth = false;   ///< false on hardware: errors then use the estimate
-  bool reached = false;     ///< every waypoint reached within tolerance
+  /// Every waypoint passed within tolerance AND the robot ended within
+  /// tolerance of the last one (its estimate, re-checked at the end: no flag
+  /// latched while passing).
+  bool reached = false;
+  int stopped_by_signal = 0;  ///< SIGINT/SIGTERM that cut the run short (wheels stopped), else 0
   int waypoints = 0;
   int waypoints_reached = 0;
   Pose2 target{};           ///< final waypoint (route frame)
@@ -65,10 +69,12 @@ struct RunResult {
 
 /// Radius of the circle about base_link that holds the chassis (the robot
 /// may turn anywhere on the route) [m].
-double footprintRadiusM(const sim::SimConfig& config);
+using host::footprintRadiusM;
 
 /// Runs `route`. Throws RouteError if it does not fit the arena and
-/// std::runtime_error if the backend fails.
+/// std::runtime_error if the backend fails. While a host::StopSignals is
+/// installed, SIGINT/SIGTERM end the run early: the wheels are stopped and
+/// the result so far is returned with stopped_by_signal set.
 RunResult runRoute(const Route& route, const RunOptions& options);
 
 }  // namespace cli

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "omni_core/encoder.hpp"
 #include "omni_core/imu_attitude.hpp"
@@ -23,6 +24,22 @@
 
 namespace omni {
 namespace host {
+
+/// Per-axis deceleration of a controlled stop (the watchdog stop), in body
+/// axes. Each value > 0; infinity makes that axis stop in one step.
+struct Deceleration {
+  double ax_m_s2 = 2.0;       ///< |dvx/dt| while stopping [m/s^2]
+  double ay_m_s2 = 2.0;       ///< |dvy/dt| while stopping [m/s^2]
+  double alpha_rad_s2 = 6.0;  ///< |dwz/dt| while stopping [rad/s^2]
+};
+
+/// The deceleration equal to the configured acceleration limits.
+inline Deceleration decelerationOf(const TwistLimits& limits) {
+  return Deceleration{limits.max_ax_m_s2, limits.max_ay_m_s2, limits.max_alpha_rad_s2};
+}
+
+/// Throws std::invalid_argument naming `name`.field unless every value is > 0.
+void validateDeceleration(const std::string& name, const Deceleration& d);
 
 /// What the host knows after one sample.
 struct BaseState {
@@ -59,6 +76,12 @@ class BaseController {
 
   /// Immediate stop: zero set points and a limiter reset (no ramp).
   std::array<double, kNumWheels> stop();
+
+  /// Controlled stop: moves the last limited twist towards zero by at most
+  /// `decel` * dt_s per axis (independently of the acceleration limits, so a
+  /// deceleration stronger than them is honoured) and returns its set points.
+  /// Reaches exactly zero; dt_s <= 0 or non-finite repeats the last twist.
+  std::array<double, kNumWheels> decelerate(const Deceleration& decel, double dt_s);
 
   /// Starts both estimators at `pose` (odom frame) and forgets encoder readings.
   void reset(const Pose2& pose);

@@ -1,0 +1,308 @@
+/// @file drive_supervisor.hpp
+/// @brief The one drive loop of the host: standstill calibration, velocity
+///        commands with a timeout, routes, emergency stop, over any
+///        omni::RobotIO. The `omni` command, the ROS driver and the serial
+///        route tests are thin shells over it. No ROS, no simulator.
+///
+/// States and transitions:
+///
+///     kCalibrating --(calibration samples done and gyro bias valid)--> kIdle
+///     kIdle --velocity()--> kVelocity --(no command for cmd_timeout_s)--> kIdle
+///     kIdle/kVelocity --startRoute()--> kRoute --(finished/timed out/cancel)--> kIdle
+///     kRoute --velocity()--> kVelocity   (a twist cancels the route)
+///     any --setEmergencyStop(true)--> kEmergencyStop --(false)--> kIdle
+///                                     (or back to kCalibrating if it was not done)
+///
+/// The rules where the three earlier copies of this loop disagreed (one rule
+/// now holds for every front end):
+/// - held_still: BaseController::update() is told the robot is held still
+///   while calibrating (the wheels are commanded to zero: follower jitter of a
+///   count must not stall the gyro-bias estimate; the CLI's rule, which the
+///   driver and the serial tests lacked), and in kIdle / kEmergencyStop once
+///   the set points have been zero for standstill_hold_s and every measured
+///   wheel speed is below standstill_wheel_speed_rad_s (the bias keeps being
+///   learned while the robot waits; a robot pushed by hand turns its wheels
+///   and is not "held still").
+/// - gyro-bias validity: calibration lasts ceil(calibration_time_s / period)
+///   samples AND, when the gyro is used (estimator.gyro_weight > 0), until the
+///   bias estimate is valid; commands are refused until then. If the bias is
+///   still not valid when the samples are done, the robot stays held still
+///   and events().calibration_overdue is raised once, so a front end can
+///   report the misconfiguration (the CLI's check, now everywhere; the driver
+///   used to start driving with an unknown bias).
+/// - dt: one time base, the injected clock, for everything (command timeout,
+///   limiter, route follower, route budget, holds): dt = now - time of the
+///   previous control step, clamped to [0, max_dt_periods * sample period].
+///   The clamp is the driver's: after a stall or a link outage (the robot was
+///   held still meanwhile) neither the limiter nor the route's clock may jump.
+///   Without a clock the supervisor uses the robot's sample stamps (the
+///   CLI's and the serial tests' rule): runs are deterministic and an
+///   unpaced or time-scaled simulator is driven in its own time.
+/// - The command-timeout (watchdog) stop ramps down at watchdog_deceleration
+///   (default: the configured acceleration limits); the emergency stop and
+///   the calibration hold are immediate.
+///
+/// Usage (front ends):
+///
+///     omni::host::DriveSupervisor sup(host_config, *backend.io, sup_config, clock);
+///     // sample loop (one thread):
+///     while (running) sup.step(timeout_s);             // wait + process + send
+///     //   or, to wait outside a mutex: if (io.waitForSample(s, t)) sup.onSample(s);
+///     //                                else sup.onSampleTimeout();
+///     // commands (any thread, serialised with the loop by the caller's mutex):
+///     sup.velocity(twist);             // refused during calibration / e-stop
+///     sup.startRoute(waypoints, n);    // from the current estimate
+///     sup.cancelRoute();  sup.setEmergencyStop(true/false);  sup.resetOdometry(pose);
+///     // publishing: the returned DriveStep (or setStepObserver) carries the
+///     // BaseState (estimates, wheel angles, IMU), the set points and the
+///     // step's events; setSetpointObserver sees every set point sent.
+///     sup.stopNow();                   // on shutdown: zero set points now
+///
+/// Thread safety: none inside (no locks in the update path). The ROS driver
+/// holds its own mutex around every call; on hardware it may wait for the
+/// sample outside that mutex and pass it to onSample().
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omni_core/waypoint_follower.hpp"
+#include "omni_host/base_controller.hpp"
+#include "omni_host/host_config.hpp"
+#include "omni_io/robot_io.hpp"
+
+namespace omni {
+namespace host {
+
+enum class DriveState { kCalibrating, kIdle, kVelocity, kRoute, kEmergencyStop };
+
+/// "calibrating", "idle", "velocity", "route", "emergency_stop".
+const char* toString(DriveState state);
+
+/// Monotonic time [s]. Empty: the stamp of the newest sample (robot time).
+using SupervisorClock = std::function<double()>;
+
+struct SupervisorConfig {
+  /// Velocity commands older than this stop the robot (ramped) [s]; 0 disables.
+  double cmd_timeout_s = 0.25;
+  /// Deceleration of the timeout stop; nullopt: the acceleration limits of
+  /// HostConfig::limits.
+  std::optional<Deceleration> watchdog_deceleration{};
+  /// After the last waypoint the final pose is held this long before the
+  /// route counts as finished [s] (the CLI settles before measuring).
+  double route_hold_s = 0.0;
+  /// A route that has not finished after planned time + 3 * primitives *
+  /// settle_timeout_s + this margin is abandoned [s] (every run ends).
+  double route_time_margin_s = 10.0;
+  /// Standstill detection in kIdle / kEmergencyStop (see the file comment).
+  double standstill_hold_s = 0.5;
+  double standstill_wheel_speed_rad_s = 0.05;
+  /// dt clamp, in nominal sample periods (> 0).
+  double max_dt_periods = 2.0;
+  /// Drive routes with the paper's eq. (13)-(19) pose instead of ours.
+  bool drive_with_paper_estimator = false;
+};
+
+/// Throws std::invalid_argument naming the field, its value and the range.
+void validateSupervisorConfig(const SupervisorConfig& config);
+
+/// What happened during one step (each flag true only on the step it happened).
+struct DriveEvents {
+  bool calibration_done = false;     ///< left kCalibrating
+  bool calibration_overdue = false;  ///< calibration samples done, gyro bias still not valid
+  bool watchdog_tripped = false;     ///< command timeout with a non-zero command: ramped stop
+  bool route_finished = false;       ///< the route ended (see routeOutcome())
+  bool route_timed_out = false;      ///< ... by exceeding its time budget
+};
+
+/// How the last route ended. The verdict is taken where the robot ENDED
+/// (the end estimate against the final reference, with the follower's
+/// tolerances), not from flags latched while passing the waypoints.
+struct RouteOutcome {
+  bool finished = false;               ///< the follower completed (or gave up on) every primitive
+  bool timed_out = false;              ///< abandoned after its time budget
+  bool cancelled = false;              ///< cancelled (twist, cancelRoute, e-stop, reset)
+  int waypoints = 0;
+  int waypoints_reached = 0;           ///< passed within tolerance
+  Pose2 target{};                      ///< final reference pose (odom frame)
+  Pose2 end_estimate{};                ///< driving estimate when the route ended
+  double end_position_error_m = 0.0;   ///< |end_estimate - target|
+  double end_heading_error_rad = 0.0;  ///< |yaw difference|
+  /// Every waypoint passed within tolerance AND the end pose within
+  /// tolerance of the target.
+  bool reached = false;
+};
+
+/// The result of one step.
+struct DriveStep {
+  bool have_sample = false;           ///< false: onSampleTimeout()
+  DriveState state = DriveState::kCalibrating;  ///< after the step
+  double dt_s = 0.0;                  ///< control dt used (the rule above) [s]
+  const BaseState* base = nullptr;    ///< estimates etc. after the sample (valid until the next call)
+  Pose2 driving_estimate{};           ///< the pose the route is driven with
+  Pose2 other_estimate{};             ///< the other estimator's pose
+  bool route_active = false;          ///< `route` is valid
+  FollowerOutput route{};             ///< follower output of this step
+  std::array<double, kNumWheels> setpoints_rad_s{};  ///< set points sent this step
+  DriveEvents events{};
+};
+
+/// Why a command was refused.
+enum class CommandStatus { kAccepted, kEmergencyStop, kCalibrating, kNonFinite, kInvalidRoute };
+
+struct CommandResult {
+  CommandStatus status = CommandStatus::kAccepted;
+  std::string detail;  ///< for kInvalidRoute: the follower's message
+  bool accepted() const { return status == CommandStatus::kAccepted; }
+};
+
+/// "accepted", "emergency stop is set", "calibrating", ...
+const char* toString(CommandStatus status);
+
+class DriveSupervisor {
+ public:
+  static constexpr int kMaxWaypoints = 64;
+  using Follower = WaypointFollower<kMaxWaypoints>;
+
+  /// `io` must outlive the supervisor. The odometry starts at `start`.
+  /// Throws std::invalid_argument / std::runtime_error on a bad config.
+  DriveSupervisor(const HostConfig& host, RobotIO& io, const SupervisorConfig& config = {},
+                  SupervisorClock clock = {}, const Pose2& start = {});
+
+  // --- sample loop -------------------------------------------------------
+  /// Waits up to timeout_s for a sample; onSample() or onSampleTimeout().
+  /// Returns whether a sample was processed.
+  bool step(double timeout_s);
+  /// Processes one sample: estimators, state machine, set points sent.
+  const DriveStep& onSample(const SensorSample& sample);
+  /// No sample in time: runs the timeout checks and (re)sends set points.
+  const DriveStep& onSampleTimeout();
+
+  // --- commands ------------------------------------------------------------
+  /// Body twist [m/s, rad/s] (limited by HostConfig::limits). Cancels a
+  /// route; refreshes the command timeout; set points go out at once.
+  CommandResult velocity(const Twist2& body_twist);
+  /// Plans and starts a route from `from` (default: the driving estimate).
+  /// `follower_config` overrides HostConfig::route (mode, tolerances, speed).
+  CommandResult startRoute(const std::vector<Waypoint>& waypoints,
+                           const std::optional<Pose2>& from = std::nullopt,
+                           const std::optional<WaypointFollowerConfig>& follower_config = std::nullopt);
+  /// Cancels a running route (ramped stop). Returns whether one was running.
+  bool cancelRoute();
+  /// true: immediate zero set points, route cancelled, commands refused.
+  /// false: released to kIdle (kCalibrating if calibration was not done).
+  void setEmergencyStop(bool on);
+  /// Sets both estimators to `pose`; cancels a route.
+  void resetOdometry(const Pose2& pose = {});
+  /// Sends zero set points now (shutdown, signal); a running route is
+  /// cancelled and the state becomes kIdle (kEmergencyStop stays).
+  void stopNow();
+
+  // --- observers (optional; called from the calling thread) ---------------
+  void setStepObserver(std::function<void(const DriveStep&)> observer) { step_observer_ = std::move(observer); }
+  void setSetpointObserver(std::function<void(const std::array<double, kNumWheels>&)> observer) {
+    setpoint_observer_ = std::move(observer);
+  }
+
+  // --- state -------------------------------------------------------------
+  DriveState state() const { return state_; }
+  bool emergencyStop() const { return state_ == DriveState::kEmergencyStop; }
+  bool calibrated() const { return calibrated_; }
+  bool gyroBiasValid() const { return base_.gyroBiasValid(); }
+  /// Calibration samples still to go, in seconds at the nominal period.
+  double calibrationRemainingS() const;
+  const BaseController& base() const { return base_; }
+  const BaseState& baseState() const { return base_.state(); }
+  const DriveStep& lastStep() const { return step_; }
+  /// Pose the route is driven with (ours or the paper's).
+  const Pose2& drivingEstimate() const;
+  const std::array<double, kNumWheels>& lastSetpoints() const { return last_setpoints_; }
+  /// Twist of the last set points (after limits and ramps).
+  const Twist2& lastTwist() const { return base_.lastCommand(); }
+  /// Last accepted velocity command.
+  const Twist2& commandedTwist() const { return target_; }
+  /// Supervisor-clock time since the last accepted velocity command [s].
+  double secondsSinceCommand() const { return now() - last_cmd_s_; }
+  const SupervisorConfig& config() const { return cfg_; }
+  const Deceleration& watchdogDeceleration() const { return decel_; }
+
+  // Routes
+  bool routeActive() const { return state_ == DriveState::kRoute; }
+  const std::vector<Waypoint>& routeWaypoints() const { return route_; }
+  const Pose2& routeStart() const { return route_start_; }
+  /// The follower of the current or last route (nullptr before the first).
+  const Follower* follower() const { return follower_ ? &*follower_ : nullptr; }
+  /// The last route's outcome (meaningful once a route ended).
+  const RouteOutcome& routeOutcome() const { return outcome_; }
+  /// Time budget of the current route [s].
+  double routeBudgetS() const { return route_budget_s_; }
+
+  // Counters
+  std::uint64_t samples() const { return samples_; }
+  std::uint64_t sampleTimeouts() const { return sample_timeouts_; }
+  std::uint64_t watchdogTrips() const { return watchdog_trips_; }
+  std::uint64_t rejectedCommands() const { return rejected_commands_; }
+
+ private:
+  double now() const;
+  /// dt since the previous control step (the one rule), and marks `t` as it.
+  double controlDt(double t);
+  void control(double t, bool have_sample, DriveStep& out);
+  void checkCommandTimeout(double t, DriveEvents& events);
+  void send(const std::array<double, kNumWheels>& wheels);
+  void endRoute(bool finished, bool timed_out, bool cancelled);
+  void updateStandstill(double t);
+  bool heldStill() const;
+
+  SupervisorConfig cfg_;
+  RobotIO& io_;
+  SupervisorClock clock_;
+  BaseController base_;
+  WaypointFollowerConfig route_cfg_;
+  Deceleration decel_;
+  double period_s_ = 0.01;
+  int calibration_samples_ = 0;   // needed
+  bool use_gyro_ = true;
+
+  DriveState state_ = DriveState::kCalibrating;
+  DriveState state_before_estop_ = DriveState::kIdle;
+  bool calibrated_ = false;
+  bool overdue_reported_ = false;
+  int calibration_done_samples_ = 0;
+  double last_stamp_s_ = 0.0;
+  bool have_stamp_ = false;
+  double last_control_s_ = 0.0;
+  bool have_control_ = false;
+  Twist2 target_{};
+  double last_cmd_s_ = 0.0;
+  bool zero_since_valid_ = false;
+  double zero_since_s_ = 0.0;
+  bool standstill_ = false;
+
+  std::optional<Follower> follower_;
+  std::vector<Waypoint> route_;
+  Pose2 route_start_{};
+  double route_started_s_ = 0.0;
+  double route_budget_s_ = 0.0;
+  double hold_left_s_ = 0.0;
+  Twist2 route_command_{};   // last follower command
+  Pose2 last_reference_{};   // last follower reference
+  RouteOutcome outcome_{};
+
+  std::array<double, kNumWheels> last_setpoints_{};
+  DriveStep step_{};
+  std::uint64_t samples_ = 0;
+  std::uint64_t sample_timeouts_ = 0;
+  std::uint64_t watchdog_trips_ = 0;
+  std::uint64_t rejected_commands_ = 0;
+
+  std::function<void(const DriveStep&)> step_observer_;
+  std::function<void(const std::array<double, kNumWheels>&)> setpoint_observer_;
+};
+
+}  // namespace host
+}  // namespace omni

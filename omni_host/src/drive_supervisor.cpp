@@ -1,0 +1,368 @@
+#include "omni_host/drive_supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "omni_core/angles.hpp"
+#include "omni_core/validation.hpp"
+
+namespace omni {
+namespace host {
+
+namespace {
+
+bool isZero(const Twist2& t) { return t.vx_m_s == 0.0 && t.vy_m_s == 0.0 && t.wz_rad_s == 0.0; }
+
+bool isFinite(const Twist2& t) {
+  return std::isfinite(t.vx_m_s) && std::isfinite(t.vy_m_s) && std::isfinite(t.wz_rad_s);
+}
+
+/// ceil(calibration_time_s / period), checked: a float-to-int conversion of
+/// an out-of-range value would silently skip the calibration.
+int calibrationSamples(const HostConfig& host, double period_s) {
+  const double n = std::ceil(host.calibration_time_s / period_s);
+  if (!(n >= 0.0) || n > 1e8) {
+    throw std::invalid_argument("omni: estimator.calibration_time_s = " + std::to_string(host.calibration_time_s) +
+                                " (in " + host.control_file + ") gives " + std::to_string(n) +
+                                " calibration samples at the robot's period of " + std::to_string(period_s) +
+                                " s: allowed [0, 1e8]");
+  }
+  return static_cast<int>(n);
+}
+
+}  // namespace
+
+const char* toString(DriveState s) {
+  switch (s) {
+    case DriveState::kCalibrating: return "calibrating";
+    case DriveState::kIdle: return "idle";
+    case DriveState::kVelocity: return "velocity";
+    case DriveState::kRoute: return "route";
+    case DriveState::kEmergencyStop: return "emergency_stop";
+  }
+  return "?";
+}
+
+const char* toString(CommandStatus s) {
+  switch (s) {
+    case CommandStatus::kAccepted: return "accepted";
+    case CommandStatus::kEmergencyStop: return "emergency stop is set";
+    case CommandStatus::kCalibrating: return "still learning the gyro bias at standstill";
+    case CommandStatus::kNonFinite: return "non-finite value";
+    case CommandStatus::kInvalidRoute: return "invalid route";
+  }
+  return "?";
+}
+
+void validateSupervisorConfig(const SupervisorConfig& c) {
+  const double inf = std::numeric_limits<double>::infinity();
+  requireInRange("cmd_timeout_s", c.cmd_timeout_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
+  requireInRange("route_hold_s", c.route_hold_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
+  requireInRange("route_time_margin_s", c.route_time_margin_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
+  requireInRange("standstill_hold_s", c.standstill_hold_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
+  requireInRange("standstill_wheel_speed_rad_s", c.standstill_wheel_speed_rad_s, 0.0, Bound::kOpen, inf,
+                 Bound::kOpen);
+  requireInRange("max_dt_periods", c.max_dt_periods, 0.0, Bound::kOpen, 1000.0, Bound::kClosed);
+  if (c.watchdog_deceleration) validateDeceleration("watchdog_deceleration", *c.watchdog_deceleration);
+}
+
+DriveSupervisor::DriveSupervisor(const HostConfig& host, RobotIO& io, const SupervisorConfig& config,
+                                 SupervisorClock clock, const Pose2& start)
+    : cfg_(config),
+      io_(io),
+      clock_(std::move(clock)),
+      base_(host, io.info()),
+      route_cfg_(host.route),
+      decel_(config.watchdog_deceleration.value_or(decelerationOf(host.limits))) {
+  validateSupervisorConfig(cfg_);
+  period_s_ = io.info().sample_period_s;
+  if (!(period_s_ > 0.0) || !std::isfinite(period_s_)) {
+    throw std::runtime_error("omni: the '" + io.info().backend + "' backend reports a sample period of " +
+                             std::to_string(period_s_) + " s: expected > 0");
+  }
+  calibration_samples_ = calibrationSamples(host, period_s_);
+  use_gyro_ = host.estimator.gyro_weight > 0.0;
+  base_.reset(start);
+  // calibration_time_s = 0: no calibration; the estimator learns the bias
+  // from its own standstill detection.
+  calibrated_ = calibration_samples_ == 0;
+  state_ = calibrated_ ? DriveState::kIdle : DriveState::kCalibrating;
+  step_.state = state_;
+  step_.base = &base_.state();
+}
+
+double DriveSupervisor::now() const { return clock_ ? clock_() : last_stamp_s_; }
+
+double DriveSupervisor::controlDt(double t) {
+  double dt = 0.0;
+  if (have_control_) dt = std::clamp(t - last_control_s_, 0.0, cfg_.max_dt_periods * period_s_);
+  if (!std::isfinite(dt)) dt = 0.0;
+  last_control_s_ = t;
+  have_control_ = true;
+  return dt;
+}
+
+double DriveSupervisor::calibrationRemainingS() const {
+  if (calibrated_) return 0.0;
+  return std::max(0, calibration_samples_ - calibration_done_samples_) * period_s_;
+}
+
+const Pose2& DriveSupervisor::drivingEstimate() const {
+  return cfg_.drive_with_paper_estimator ? base_.state().paper_pose : base_.state().estimate.pose;
+}
+
+bool DriveSupervisor::heldStill() const { return state_ == DriveState::kCalibrating || standstill_; }
+
+void DriveSupervisor::updateStandstill(double t) {
+  const bool waiting = state_ == DriveState::kIdle || state_ == DriveState::kEmergencyStop;
+  bool zero = waiting && isZero(base_.lastCommand());
+  for (double w : last_setpoints_) zero = zero && w == 0.0;
+  if (!zero) {
+    zero_since_valid_ = false;
+    standstill_ = false;
+    return;
+  }
+  if (!zero_since_valid_) {
+    zero_since_valid_ = true;
+    zero_since_s_ = t;
+  }
+  standstill_ = t - zero_since_s_ >= cfg_.standstill_hold_s;
+}
+
+bool DriveSupervisor::step(double timeout_s) {
+  SensorSample s;
+  if (io_.waitForSample(s, timeout_s)) {
+    onSample(s);
+    return true;
+  }
+  onSampleTimeout();
+  return false;
+}
+
+const DriveStep& DriveSupervisor::onSample(const SensorSample& sample) {
+  step_ = DriveStep{};
+  step_.have_sample = true;
+  last_stamp_s_ = sample.stamp_s;
+  have_stamp_ = true;
+  const double t = now();
+  ++samples_;
+
+  updateStandstill(t);
+  if (standstill_) {
+    for (double w : sample.wheel_speed_rad_s) {
+      if (!(std::abs(w) < cfg_.standstill_wheel_speed_rad_s)) standstill_ = false;
+    }
+    if (!standstill_) zero_since_valid_ = false;
+  }
+  const BaseState& bs = base_.update(sample, heldStill());
+
+  if (state_ == DriveState::kCalibrating) {
+    ++calibration_done_samples_;
+    if (calibration_done_samples_ >= calibration_samples_) {
+      if (!use_gyro_ || base_.gyroBiasValid()) {
+        calibrated_ = true;
+        state_ = DriveState::kIdle;
+        step_.events.calibration_done = true;
+      } else if (!overdue_reported_) {
+        overdue_reported_ = true;
+        step_.events.calibration_overdue = true;
+      }
+    }
+  }
+  control(t, true, step_);
+
+  step_.state = state_;
+  step_.base = &bs;
+  step_.driving_estimate = drivingEstimate();
+  step_.other_estimate = cfg_.drive_with_paper_estimator ? bs.estimate.pose : bs.paper_pose;
+  step_.setpoints_rad_s = last_setpoints_;
+  if (step_observer_) step_observer_(step_);
+  return step_;
+}
+
+const DriveStep& DriveSupervisor::onSampleTimeout() {
+  step_ = DriveStep{};
+  ++sample_timeouts_;
+  control(now(), false, step_);
+  step_.state = state_;
+  step_.base = &base_.state();
+  step_.driving_estimate = drivingEstimate();
+  step_.other_estimate =
+      cfg_.drive_with_paper_estimator ? base_.state().estimate.pose : base_.state().paper_pose;
+  step_.setpoints_rad_s = last_setpoints_;
+  if (step_observer_) step_observer_(step_);
+  return step_;
+}
+
+void DriveSupervisor::checkCommandTimeout(double t, DriveEvents& events) {
+  if (state_ != DriveState::kVelocity || !(cfg_.cmd_timeout_s > 0.0)) return;
+  if (!(t - last_cmd_s_ > cfg_.cmd_timeout_s)) return;
+  // A stream that ended on a zero command is a normal stop, not a trip.
+  if (!isZero(target_)) {
+    ++watchdog_trips_;
+    events.watchdog_tripped = true;
+  }
+  state_ = DriveState::kIdle;
+  target_ = Twist2{};
+}
+
+void DriveSupervisor::control(double t, bool have_sample, DriveStep& out) {
+  const double dt = controlDt(t);
+  out.dt_s = dt;
+  checkCommandTimeout(t, out.events);
+  switch (state_) {
+    case DriveState::kCalibrating:
+    case DriveState::kEmergencyStop:
+      send(base_.stop());
+      return;
+    case DriveState::kIdle:
+      send(base_.decelerate(decel_, dt));
+      return;
+    case DriveState::kVelocity:
+      send(base_.command(target_, dt));
+      return;
+    case DriveState::kRoute:
+      break;
+  }
+  if (!have_sample) {  // no new estimate: keep steering with the last route command
+    send(base_.command(route_command_, dt));
+    return;
+  }
+  const FollowerOutput f = follower_->update(drivingEstimate(), dt);
+  out.route_active = true;
+  out.route = f;
+  last_reference_ = f.reference;
+  if (f.done) {
+    hold_left_s_ -= dt;
+    if (hold_left_s_ <= 0.0) {
+      endRoute(true, false, false);
+      out.events.route_finished = true;
+      send(base_.decelerate(decel_, dt));
+      return;
+    }
+  }
+  if (t - route_started_s_ > route_budget_s_) {
+    endRoute(false, true, false);
+    out.events.route_finished = true;
+    out.events.route_timed_out = true;
+    send(base_.decelerate(decel_, dt));
+    return;
+  }
+  route_command_ = f.command;
+  send(base_.command(f.command, dt));
+}
+
+void DriveSupervisor::send(const std::array<double, kNumWheels>& wheels) {
+  io_.setWheelSpeeds(wheels);
+  last_setpoints_ = wheels;
+  if (setpoint_observer_) setpoint_observer_(wheels);
+}
+
+CommandResult DriveSupervisor::velocity(const Twist2& twist) {
+  if (state_ == DriveState::kEmergencyStop) return {CommandStatus::kEmergencyStop, {}};
+  if (state_ == DriveState::kCalibrating) return {CommandStatus::kCalibrating, {}};
+  if (!isFinite(twist)) {
+    ++rejected_commands_;
+    return {CommandStatus::kNonFinite, {}};
+  }
+  if (state_ == DriveState::kRoute) endRoute(false, false, true);
+  state_ = DriveState::kVelocity;
+  target_ = twist;
+  const double t = now();
+  last_cmd_s_ = t;
+  DriveStep ignored;
+  control(t, false, ignored);  // set points out now, not at the next sample
+  return {};
+}
+
+CommandResult DriveSupervisor::startRoute(const std::vector<Waypoint>& waypoints, const std::optional<Pose2>& from,
+                                          const std::optional<WaypointFollowerConfig>& follower_config) {
+  if (state_ == DriveState::kEmergencyStop) return {CommandStatus::kEmergencyStop, {}};
+  if (state_ == DriveState::kCalibrating) return {CommandStatus::kCalibrating, {}};
+  const Pose2 start = from.value_or(drivingEstimate());
+  // Plan into a candidate first: a rejected route leaves a running one as it was.
+  std::optional<Follower> candidate;
+  try {
+    candidate.emplace(follower_config.value_or(route_cfg_));
+    candidate->start(start, waypoints.data(), static_cast<int>(waypoints.size()));
+  } catch (const std::invalid_argument& e) {
+    return {CommandStatus::kInvalidRoute, e.what()};
+  }
+  if (state_ == DriveState::kRoute) endRoute(false, false, true);
+  follower_ = std::move(candidate);
+  route_ = waypoints;
+  route_start_ = start;
+  route_started_s_ = now();
+  route_budget_s_ = follower_->plannedDurationS() +
+                    3.0 * follower_->numPrimitives() * follower_->config().settle_timeout_s +
+                    cfg_.route_time_margin_s;
+  hold_left_s_ = cfg_.route_hold_s;
+  route_command_ = Twist2{};
+  last_reference_ = start;
+  outcome_ = RouteOutcome{};
+  outcome_.waypoints = static_cast<int>(waypoints.size());
+  state_ = DriveState::kRoute;
+  return {};
+}
+
+void DriveSupervisor::endRoute(bool finished, bool timed_out, bool cancelled) {
+  RouteOutcome& o = outcome_;
+  const Follower& f = *follower_;
+  o.finished = finished;
+  o.timed_out = timed_out;
+  o.cancelled = cancelled;
+  o.waypoints = f.numWaypoints();
+  o.waypoints_reached = 0;
+  for (int i = 0; i < o.waypoints; ++i) o.waypoints_reached += f.reached(i) ? 1 : 0;
+  if (finished) {
+    o.target = last_reference_;  // the final primitive's end pose
+  } else {
+    const Waypoint& w = route_.back();
+    o.target = Pose2{w.x_m, w.y_m, w.has_yaw ? w.yaw_rad : last_reference_.yaw_rad};
+  }
+  o.end_estimate = drivingEstimate();
+  o.end_position_error_m = std::hypot(o.end_estimate.x_m - o.target.x_m, o.end_estimate.y_m - o.target.y_m);
+  o.end_heading_error_rad = std::abs(angleDifference(o.end_estimate.yaw_rad, o.target.yaw_rad));
+  o.reached = finished && f.allReached() && o.end_position_error_m <= f.config().position_tolerance_m &&
+              o.end_heading_error_rad <= f.config().heading_tolerance_rad;
+  state_ = DriveState::kIdle;
+  target_ = Twist2{};
+}
+
+bool DriveSupervisor::cancelRoute() {
+  if (state_ != DriveState::kRoute) return false;
+  endRoute(false, false, true);
+  return true;
+}
+
+void DriveSupervisor::setEmergencyStop(bool on) {
+  if (on) {
+    if (state_ == DriveState::kEmergencyStop) return;
+    if (state_ == DriveState::kRoute) endRoute(false, false, true);
+    state_ = DriveState::kEmergencyStop;
+    target_ = Twist2{};
+    controlDt(now());
+    send(base_.stop());  // immediate: no ramp
+    return;
+  }
+  if (state_ != DriveState::kEmergencyStop) return;
+  state_ = calibrated_ ? DriveState::kIdle : DriveState::kCalibrating;
+}
+
+void DriveSupervisor::resetOdometry(const Pose2& pose) {
+  if (state_ == DriveState::kRoute) endRoute(false, false, true);
+  base_.reset(pose);
+}
+
+void DriveSupervisor::stopNow() {
+  if (state_ == DriveState::kRoute) endRoute(false, false, true);
+  if (state_ == DriveState::kVelocity) state_ = DriveState::kIdle;
+  target_ = Twist2{};
+  controlDt(now());
+  send(base_.stop());
+}
+
+}  // namespace host
+}  // namespace omni

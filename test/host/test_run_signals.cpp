@@ -1,0 +1,228 @@
+// `omni run` under SIGINT / SIGTERM, on both backends: the wheels are
+// stopped through the drive supervisor, the outputs are written, and the exit
+// code is 128 + the signal (130, 143). Each run drives a route that takes
+// minutes, so the signal always arrives mid-route.
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A child process started with an argument vector (no shell); its stdout
+/// and stderr go to `log`; `first_line` (optional) receives the first line
+/// of its stdout instead.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::string& log, bool read_first_line = false) {
+    int out[2];
+    if (pipe(out) != 0) throw std::runtime_error("pipe failed");
+    pid_ = fork();
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ == 0) {
+      setenv("OMNI_ROBOT_CONFIG_DIR", OMNI_TEST_CONFIG_DIR, 1);
+      FILE* f = std::fopen(log.c_str(), "w");
+      if (f != nullptr) {
+        dup2(fileno(f), STDERR_FILENO);
+        dup2(read_first_line ? out[1] : fileno(f), STDOUT_FILENO);
+      }
+      close(out[0]);
+      close(out[1]);
+      std::vector<char*> argv;
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    out_fd_ = out[0];
+    if (read_first_line) first_line_ = readLine(20.0);
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (out_fd_ >= 0) close(out_fd_);
+  }
+  void signal(int sig) const { kill(pid_, sig); }
+  /// Exit code (128 + N if killed by signal N is NOT folded in: -N), or
+  /// -1000 on timeout.
+  int wait(double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      int st = 0;
+      if (waitpid(pid_, &st, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1000;
+  }
+  const std::string& firstLine() const { return first_line_; }
+
+ private:
+  std::string readLine(double timeout_s) {
+    std::string line;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (line.find('\n') == std::string::npos) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
+      pollfd p{out_fd_, POLLIN, 0};
+      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0) throw std::runtime_error("child: no output line");
+      char c[256];
+      const ssize_t n = read(out_fd_, c, sizeof c);
+      if (n <= 0) throw std::runtime_error("child exited before printing a line");
+      line.append(c, static_cast<std::size_t>(n));
+    }
+    return line.substr(0, line.find('\n'));
+  }
+
+  pid_t pid_ = -1;
+  int out_fd_ = -1;
+  std::string first_line_;
+};
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    char tmpl[] = "/tmp/omni_host_signal_XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+/// A zig-zag of 20 legs of 60 cm at 2 cm/s: 10 minutes of robot time.
+std::string writeLongRoute(const TempDir& dir) {
+  const std::string file = (dir.path / "long.yaml").string();
+  std::ofstream f(file);
+  f << "name: long-zigzag\nunits: cm\nmode: trajectory\nmax_speed: 2\nstart: {x: 0, y: 0, heading: 0}\n"
+       "waypoints:\n";
+  for (int i = 0; i < 20; ++i) f << "  - {x: " << (i % 2 == 0 ? 60 : 0) << ", y: 0}\n";
+  return file;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// The set point columns (setpoint1..4_rad_s) of the CSV's last and
+/// second-to-last rows.
+bool lastSetpoints(const fs::path& csv, std::vector<double>& last, std::vector<double>& before) {
+  std::ifstream f(csv);
+  std::string header, line, prev, cur;
+  while (std::getline(f, header) && !header.empty() && header[0] == '#') {
+  }
+  if (header.empty()) return false;
+  std::vector<std::string> names;
+  {
+    std::stringstream h(header);
+    std::string n;
+    while (std::getline(h, n, ',')) names.push_back(n);
+  }
+  while (std::getline(f, line)) {
+    if (line.empty()) continue;
+    prev = cur;
+    cur = line;
+  }
+  auto pick = [&](const std::string& row, std::vector<double>& out) {
+    std::vector<std::string> cells;
+    std::stringstream r(row);
+    std::string c;
+    while (std::getline(r, c, ',')) cells.push_back(c);
+    out.clear();
+    for (std::size_t i = 0; i < names.size() && i < cells.size(); ++i)
+      if (names[i].rfind("setpoint", 0) == 0) out.push_back(std::stod(cells[i]));
+  };
+  if (prev.empty()) return false;
+  pick(cur, last);
+  pick(prev, before);
+  return last.size() == 4 && before.size() == 4;
+}
+
+}  // namespace
+
+TEST(RunSignals, SigintMidRouteOnTheSimulatorStopsTheWheelsWritesOutputsAndExits130) {
+  TempDir dir;
+  const std::string route = writeLongRoute(dir);
+  const fs::path out = dir.path / "out";
+  Child run({OMNI_CLI_EXE, "run", route, "--noise", "ideal", "--out", out.string()}, (dir.path / "log").string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // calibrated and driving (unpaced simulator)
+  run.signal(SIGINT);
+  const int rc = run.wait(60.0);
+  const std::string log = slurp(dir.path / "log");
+  EXPECT_EQ(rc, 130) << log;
+  EXPECT_NE(log.find("stopped by signal 2"), std::string::npos) << log;
+  std::vector<fs::path> csvs;
+  if (fs::exists(out))
+    for (const auto& e : fs::directory_iterator(out))
+      if (e.path().extension() == ".csv") csvs.push_back(e.path());
+  ASSERT_EQ(csvs.size(), 1u) << log;
+  std::vector<double> last, before;
+  ASSERT_TRUE(lastSetpoints(csvs[0], last, before)) << slurp(csvs[0]).substr(0, 400);
+  for (double w : last) EXPECT_EQ(w, 0.0);  // the last set points sent: zero
+  double moving = 0.0;
+  for (double w : before) moving = std::max(moving, std::abs(w));
+  EXPECT_GT(moving, 0.1);  // it was cut mid-route, while driving
+  EXPECT_NE(log.find("NO"), std::string::npos) << log;  // a cut run is not "reached"
+}
+
+TEST(RunSignals, SigtermMidRouteOnTheSerialBackendLeavesTheRobotStillAndExits143) {
+  TempDir dir;
+  const std::string route = writeLongRoute(dir);
+  const std::string truth = (dir.path / "truth.txt").string();
+  Child emu({OMNI_CLI_EXE, "mcu-emulator", "--truth-out", truth}, (dir.path / "emu.log").string(), true);
+  const std::string pty = emu.firstLine();
+  ASSERT_FALSE(pty.empty());
+  Child run({OMNI_CLI_EXE, "run", route, "--backend", "serial", "--port", pty}, (dir.path / "log").string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(3500));  // 2 s calibration, then driving in real time
+  run.signal(SIGTERM);
+  const int rc = run.wait(20.0);
+  EXPECT_EQ(rc, 143) << slurp(dir.path / "log");
+  // Give the MCU watchdog (500 ms) time to trip if the host had left the
+  // wheels turning; it must not have: the host's last set points were zero.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  emu.signal(SIGTERM);
+  emu.wait(10.0);
+  std::ifstream f(truth);
+  std::string line, last_t, final_f;
+  double max_speed_before = 0.0;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream is(line);
+    char kind = 0;
+    double t, x, y, yaw, vx, vy, wz;
+    is >> kind >> t >> x >> y >> yaw >> vx >> vy >> wz;
+    if (kind == 'T') max_speed_before = std::max(max_speed_before, std::hypot(vx, vy));
+    if (kind == 'F') final_f = line;
+  }
+  ASSERT_FALSE(final_f.empty()) << slurp(truth);
+  std::istringstream is(final_f);
+  char kind = 0;
+  double t, x, y, yaw, vx, vy, wz;
+  unsigned trips = 99;
+  is >> kind >> t >> x >> y >> yaw >> vx >> vy >> wz >> trips;
+  EXPECT_GT(max_speed_before, 0.005);             // it was driving
+  EXPECT_LT(std::hypot(vx, vy), 1e-3) << final_f;  // and is now still
+  EXPECT_EQ(trips, 0u) << final_f;                 // stopped by the host, not by the MCU watchdog
+}
