@@ -140,6 +140,13 @@ std::array<double, kNumWheels> BaseController::stop() {
   return {0.0, 0.0, 0.0, 0.0};
 }
 
+void BaseController::setLimits(const TwistLimits& limits) {
+  const Twist2 current = limiter_.last();
+  limiter_ = TwistLimiter(limits);  // validates
+  limiter_.reset(current);
+  cfg_.limits = limits;
+}
+
 void BaseController::reset(const Pose2& pose) {
   start_ = pose;
   estimator_.reset(pose);

@@ -356,6 +356,24 @@ void DriveSupervisor::resetOdometry(const Pose2& pose) {
   base_.reset(pose);
 }
 
+void DriveSupervisor::setCommandTimeout(double cmd_timeout_s) {
+  SupervisorConfig c = cfg_;
+  c.cmd_timeout_s = cmd_timeout_s;
+  validateSupervisorConfig(c);
+  cfg_ = c;
+}
+
+void DriveSupervisor::setLimits(const TwistLimits& limits) {
+  base_.setLimits(limits);
+  if (!cfg_.watchdog_deceleration) decel_ = decelerationOf(limits);
+}
+
+void DriveSupervisor::setWatchdogDeceleration(const Deceleration& decel) {
+  validateDeceleration("watchdog_deceleration", decel);
+  cfg_.watchdog_deceleration = decel;
+  decel_ = decel;
+}
+
 void DriveSupervisor::stopNow() {
   if (state_ == DriveState::kRoute) endRoute(false, false, true);
   if (state_ == DriveState::kVelocity) state_ = DriveState::kIdle;

@@ -151,6 +151,27 @@ TEST(DriveSupervisor, WatchdogDecelerationIsConfigurable) {
   EXPECT_NEAR(v - f.sup->lastTwist().vy_m_s, 0.005, 1e-12);
 }
 
+TEST(DriveSupervisor, LimitsAndTimeoutChangeAtRunTime) {
+  Fixture f;
+  f.calibrated();
+  omni::TwistLimits l = f.cfg.limits;
+  l.max_ax_m_s2 = 0.5;  // 5 mm/s per sample
+  f.sup->setLimits(l);
+  f.sup->setCommandTimeout(1.0);
+  ASSERT_TRUE(f.sup->velocity(Twist2{0.3, 0, 0}).accepted());
+  for (int i = 0; i < 50; ++i) f.tick();  // 0.5 s: beyond the old 0.25 s timeout
+  EXPECT_EQ(f.sup->state(), DriveState::kVelocity);
+  EXPECT_NEAR(f.sup->lastTwist().vx_m_s, 0.25, 1e-9);  // 50 x 0.005 m/s
+  for (int i = 0; i < 51; ++i) f.tick();
+  ASSERT_EQ(f.sup->watchdogTrips(), 1u);
+  const double v = f.sup->lastTwist().vx_m_s;
+  f.tick();
+  EXPECT_NEAR(v - f.sup->lastTwist().vx_m_s, 0.005, 1e-12);  // the watchdog follows the new limit
+  EXPECT_THROW(f.sup->setCommandTimeout(-0.1), std::invalid_argument);
+  l.max_vx_m_s = 0.0;
+  EXPECT_THROW(f.sup->setLimits(l), std::invalid_argument);
+}
+
 TEST(DriveSupervisor, StreamEndingOnZeroIsANormalStopNotATrip) {
   Fixture f;
   f.calibrated();

@@ -83,6 +83,11 @@ class BaseController {
   /// Reaches exactly zero; dt_s <= 0 or non-finite repeats the last twist.
   std::array<double, kNumWheels> decelerate(const Deceleration& decel, double dt_s);
 
+  /// Replaces the twist limits at run time (validated: throws
+  /// std::invalid_argument naming the field); the current twist is kept, so
+  /// the next command ramps from it under the new limits.
+  void setLimits(const TwistLimits& limits);
+
   /// Starts both estimators at `pose` (odom frame) and forgets encoder readings.
   void reset(const Pose2& pose);
 

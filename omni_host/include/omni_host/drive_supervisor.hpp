@@ -202,6 +202,14 @@ class DriveSupervisor {
   /// cancelled and the state becomes kIdle (kEmergencyStop stays).
   void stopNow();
 
+  // --- run-time parameters (dynamic reconfigure); each validated, throws
+  // std::invalid_argument naming the parameter, its value and the range ----
+  void setCommandTimeout(double cmd_timeout_s);
+  /// New limits; a watchdog deceleration not set explicitly follows their
+  /// accelerations.
+  void setLimits(const TwistLimits& limits);
+  void setWatchdogDeceleration(const Deceleration& decel);
+
   // --- observers (optional; called from the calling thread) ---------------
   void setStepObserver(std::function<void(const DriveStep&)> observer) { step_observer_ = std::move(observer); }
   void setSetpointObserver(std::function<void(const std::array<double, kNumWheels>&)> observer) {
