@@ -12,7 +12,7 @@
 #include "omni_core/kinematics.hpp"
 #include "omni_core/limits.hpp"
 #include "omni_core/motor_odometry.hpp"
-#include "omni_core/paper_odometry.hpp"
+#include "omni_core/paper/odometry.hpp"
 #include "omni_core/pid.hpp"
 #include "omni_core/pose_estimator.hpp"
 #include "omni_core/position_controller.hpp"
@@ -94,7 +94,7 @@ static void BM_MotorOdometryUpdate(benchmark::State& state) {
 BENCHMARK(BM_MotorOdometryUpdate);
 
 static void BM_PaperOdometryUpdate(benchmark::State& state) {
-  omni::PaperOdometry odo{omni::PaperOdometryConfig{}};
+  omni::paper::PaperOdometry odo{omni::paper::PaperOdometryConfig{}};
   std::array<std::int64_t, 3> counts{33, 7, 5};
   for (auto _ : state) {
     benchmark::DoNotOptimize(counts);

@@ -10,8 +10,8 @@ namespace host {
 
 namespace {
 
-PaperOdometryConfig paperConfig(const HostConfig& c) {
-  PaperOdometryConfig p;
+paper::PaperOdometryConfig paperConfig(const HostConfig& c) {
+  paper::PaperOdometryConfig p;
   for (int k = 0; k < 3; ++k) {
     p.wheel_diameter_m[k] = c.followers[k].wheel_diameter_m;
     p.counts_per_rev[k] = c.followers[k].counts_per_rev;

@@ -9,7 +9,7 @@
 
 #include "core/odometry_fixtures.hpp"
 #include "omni_core/follower_odometry.hpp"
-#include "omni_core/paper_odometry.hpp"
+#include "omni_core/paper/odometry.hpp"
 
 using namespace omni;
 
@@ -39,7 +39,7 @@ TEST(FollowerOdometry, SpinInPlaceIsNotTranslation) {
   EXPECT_NEAR(d.dy_m, 0.0, 1e-15);
   EXPECT_NEAR(d.dyaw_rad, kPi / 2.0, 1e-15);
   // The paper's eq. (13) would report 0.314 m of x travel for the same readings.
-  PaperOdometry paper(PaperOdometryConfig{{kDiam, kDiam, kDiam}, {kCpr, kCpr, kCpr}, kDenc, true});
+  paper::PaperOdometry paper(paper::PaperOdometryConfig{{kDiam, kDiam, kDiam}, {kCpr, kCpr, kCpr}, kDenc, true});
   const auto counts = static_cast<std::int64_t>(std::llround(s / (kPi * kDiam / kCpr)));
   const Pose2 p = paper.update({counts, counts, counts}, kPi / 2.0);
   EXPECT_GT(std::hypot(p.x_m, p.y_m), 0.3);

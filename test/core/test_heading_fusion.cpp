@@ -11,6 +11,7 @@
 
 #include "omni_core/angles.hpp"
 #include "omni_core/heading_fusion.hpp"
+#include "omni_core/paper/heading_blend.hpp"
 
 namespace {
 
@@ -20,16 +21,16 @@ using omni::kPi;
 // ---------------------------------------------------------- paper blend -----
 
 TEST(PaperBlend, LiteralAveragesArithmetically) {
-  EXPECT_DOUBLE_EQ(omni::paperBlendLiteral(degToRad(10.0), degToRad(30.0)), degToRad(20.0));
+  EXPECT_DOUBLE_EQ(omni::paper::blendLiteral(degToRad(10.0), degToRad(30.0)), degToRad(20.0));
   // The eq. (17) trap: 179 and -179 deg average to 0 instead of 180.
-  EXPECT_NEAR(omni::paperBlendLiteral(degToRad(179.0), degToRad(-179.0)), 0.0, 1e-15);
+  EXPECT_NEAR(omni::paper::blendLiteral(degToRad(179.0), degToRad(-179.0)), 0.0, 1e-15);
 }
 
 TEST(PaperBlend, WrapSafeBlendsOnTheCircle) {
-  EXPECT_NEAR(omni::paperBlendWrapSafe(degToRad(10.0), degToRad(30.0)), degToRad(20.0), 1e-15);
-  EXPECT_NEAR(std::abs(omni::paperBlendWrapSafe(degToRad(179.0), degToRad(-179.0))), kPi, 1e-12);
-  EXPECT_NEAR(std::abs(omni::paperBlendWrapSafe(degToRad(-179.0), degToRad(179.0))), kPi, 1e-12);
-  EXPECT_NEAR(omni::paperBlendWrapSafe(degToRad(170.0), degToRad(-176.0)), degToRad(177.0), 1e-12);
+  EXPECT_NEAR(omni::paper::blendWrapSafe(degToRad(10.0), degToRad(30.0)), degToRad(20.0), 1e-15);
+  EXPECT_NEAR(std::abs(omni::paper::blendWrapSafe(degToRad(179.0), degToRad(-179.0))), kPi, 1e-12);
+  EXPECT_NEAR(std::abs(omni::paper::blendWrapSafe(degToRad(-179.0), degToRad(179.0))), kPi, 1e-12);
+  EXPECT_NEAR(omni::paper::blendWrapSafe(degToRad(170.0), degToRad(-176.0)), degToRad(177.0), 1e-12);
 }
 
 // -------------------------------------------------- complementary filter ----

@@ -18,6 +18,7 @@
 
 #include "omni_core/angles.hpp"
 #include "omni_core/imu_attitude.hpp"
+#include "omni_core/paper/attitude_ned.hpp"
 
 namespace {
 

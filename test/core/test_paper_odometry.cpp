@@ -1,4 +1,4 @@
-// paper_odometry.hpp: the paper's literal eq. (12)-(19), and the size of its
+// paper/odometry.hpp: the paper's literal eq. (12)-(19), and the size of its
 // errors next to the exact follower odometry on the same counts.
 #include <gtest/gtest.h>
 
@@ -6,9 +6,11 @@
 
 #include "core/odometry_fixtures.hpp"
 #include "omni_core/follower_odometry.hpp"
-#include "omni_core/paper_odometry.hpp"
+#include "omni_core/paper/odometry.hpp"
 
 using namespace omni;
+using omni::paper::PaperOdometry;
+using omni::paper::PaperOdometryConfig;
 
 namespace {
 constexpr double kDenc = 0.2, kDiam = 0.058, kCpr = 2000.0;

@@ -1,7 +1,7 @@
 /// @file heading_fusion.hpp
-/// @brief Heading fusion: a complementary filter on the circle, the paper's
-///        fixed 0.5/0.5 blend of eq. (17) (literal and wrap-safe), and a
-///        stationary z-gyro bias estimator.
+/// @brief Heading fusion: a complementary filter on the circle and a
+///        stationary z-gyro bias estimator. (The paper's fixed 0.5/0.5 blend
+///        of eq. (17) is in paper/heading_blend.hpp.)
 ///
 /// All headings are ENU yaw in radians, CCW positive (REP-103), wrapped to
 /// [-pi, pi). Nothing here allocates; every update is O(1).
@@ -16,27 +16,6 @@
 #include "omni_core/validation.hpp"
 
 namespace omni {
-
-/// Weight of each source in the paper's eq. (17): psi = 0.5 a + 0.5 b.
-inline constexpr double kPaperBlendWeight = 0.5;
-
-/// Eq. (17) exactly as printed: 0.5 * rotary + 0.5 * imu, arithmetic.
-///
-/// Kept only so the paper's estimator can be reproduced. It is wrong near
-/// +-180 deg (docs/departures.md, eq. (17)): 179 deg and -179 deg give 0 deg instead
-/// of 180 deg, because the arithmetic mean of two angles is not their mean on
-/// the circle. Use paperBlendWrapSafe or ComplementaryHeadingFilter instead.
-inline double paperBlendLiteral(double rotary_yaw_rad, double imu_yaw_rad) {
-  return kPaperBlendWeight * rotary_yaw_rad + kPaperBlendWeight * imu_yaw_rad;
-}
-
-/// Eq. (17) on the circle: the point halfway along the shortest arc between
-/// the two headings (blendAngles with weight 0.5), wrapped to [-pi, pi).
-/// 179 deg and -179 deg give -180 deg (== 180 deg). Still a fixed 50/50 split,
-/// not a frequency-weighted complementary filter.
-inline double paperBlendWrapSafe(double rotary_yaw_rad, double imu_yaw_rad) {
-  return blendAngles(rotary_yaw_rad, imu_yaw_rad, kPaperBlendWeight);
-}
 
 /// Parameters of ComplementaryHeadingFilter.
 struct ComplementaryHeadingConfig {

@@ -12,7 +12,7 @@
 ///   3. heading = ComplementaryHeadingFilter(increment, absolute yaw);
 ///   4. position += R(yaw_before) * V(xi.dyaw) * (xi.dx, xi.dy): the exact
 ///      arc of the step, started at the fused heading.
-/// This replaces the paper's eq. (13)-(19) (see paper_odometry.hpp for the
+/// This replaces the paper's eq. (13)-(19) (see paper/odometry.hpp for the
 /// literal version and docs/departures.md for why).
 #pragma once
 

@@ -5,7 +5,7 @@
 ///
 /// Two estimators run side by side on the same samples: the project's
 /// PoseEstimator (exact follower odometry + calibrated gyro heading) and the
-/// paper's literal eq. (12)-(19) with the compass yaw (PaperOdometry). Which
+/// paper's literal eq. (12)-(19) with the compass yaw (paper::PaperOdometry). Which
 /// one drives the robot is the caller's choice; both are always reported.
 #pragma once
 
@@ -17,7 +17,7 @@
 #include "omni_core/imu_attitude.hpp"
 #include "omni_core/kinematics.hpp"
 #include "omni_core/limits.hpp"
-#include "omni_core/paper_odometry.hpp"
+#include "omni_core/paper/odometry.hpp"
 #include "omni_core/pose_estimator.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_io/robot_io.hpp"
@@ -102,7 +102,7 @@ class BaseController {
   OmniKinematics<kNumWheels> kinematics_;
   TwistLimiter limiter_;
   PoseEstimator estimator_;
-  PaperOdometry paper_;
+  paper::PaperOdometry paper_;
   TiltCompensatedCompass compass_;
   std::array<EncoderTracker, kNumWheels> motor_trackers_;
   std::array<EncoderTracker, kNumFollowers> follower_trackers_;

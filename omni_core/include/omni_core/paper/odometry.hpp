@@ -1,4 +1,4 @@
-/// @file paper_odometry.hpp
+/// @file odometry.hpp
 /// @brief The paper's literal odometry and fusion, eq. (12)-(19), kept as a
 ///        named alternative so its errors can be shown on the same data.
 ///
@@ -25,11 +25,12 @@
 #include <cstdint>
 
 #include "omni_core/angles.hpp"
-#include "omni_core/heading_fusion.hpp"
+#include "omni_core/paper/heading_blend.hpp"
 #include "omni_core/se2.hpp"
 #include "omni_core/validation.hpp"
 
 namespace omni {
+namespace paper {
 
 struct PaperOdometryConfig {
   std::array<double, 3> wheel_diameter_m{0.058, 0.058, 0.058};  ///< D_enc per encoder [m]
@@ -61,8 +62,8 @@ class PaperOdometry {
     const double enc2 = total_counts_[1] * circumference_per_count_[1];
     const double enc3 = total_counts_[2] * circumference_per_count_[2];
     const double theta = (enc2 + enc3) / (2.0 * cfg_.encoder_distance_m);       // (15)
-    const double psi = cfg_.wrap_safe_blend ? paperBlendWrapSafe(theta, imu_yaw_rad)
-                                            : paperBlendLiteral(theta, imu_yaw_rad);  // (17)
+    const double psi = cfg_.wrap_safe_blend ? blendWrapSafe(theta, imu_yaw_rad)
+                                            : blendLiteral(theta, imu_yaw_rad);  // (17)
     const double c = std::cos(start_.yaw_rad + psi);
     const double s = std::sin(start_.yaw_rad + psi);
     // (18)-(19) with psi_paper = -psi (clockwise-positive in the paper).
@@ -92,4 +93,5 @@ class PaperOdometry {
   double encoder_heading_rad_ = 0.0;
 };
 
+}  // namespace paper
 }  // namespace omni
