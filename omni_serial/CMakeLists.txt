@@ -7,6 +7,7 @@
 add_library(omni_serial
   src/protocol.cpp
   src/parser.cpp
+  src/link_session.cpp
   src/serial_robot.cpp
   src/mcu_emulator.cpp)
 target_include_directories(omni_serial PUBLIC

@@ -3,11 +3,13 @@
 ///        docs/serial_protocol.md, to the master microcontroller (or to
 ///        `omni mcu-emulator` on a pseudo-terminal).
 ///
-/// One I/O thread owns the port: it reads and parses, queues SensorSamples,
-/// sends heartbeats and handshakes, watches telemetry freshness and reopens the
-/// device with back-off. The control loop only touches a mutex-protected queue
-/// (waitForSample) and a non-blocking write (setWheelSpeeds): it never waits
-/// on the device.
+/// Two parts: this file is the port (termios, open and reopen with back-off,
+/// one I/O thread that polls the device); the protocol state -- handshake,
+/// re-basing, the stale/fault state machine, counters, RTT statistics -- is
+/// the pure LinkSession (link_session.hpp), which the port feeds with bytes
+/// and the time under one mutex. The control loop only touches the sample
+/// queue (waitForSample) and a non-blocking write (setWheelSpeeds): it never
+/// waits on the device.
 ///
 /// Failure behaviour (details in docs/serial_protocol.md, "Host behaviour"):
 /// - corrupt, split, merged, oversize or unknown frames: dropped and counted;
@@ -27,7 +29,7 @@
 #include <string>
 
 #include "omni_io/robot_io.hpp"
-#include "omni_serial/parser.hpp"
+#include "omni_serial/link_session.hpp"
 #include "omni_serial/protocol.hpp"
 
 namespace omni {
@@ -47,37 +49,6 @@ struct SerialOptions {
   bool low_latency = true;           ///< set ASYNC_LOW_LATENCY (FTDI latency timer 1 ms) if the driver allows
 };
 
-/// Everything the backend counts, for reports and /diagnostics.
-struct SerialStats {
-  bool connected = false;        ///< device open
-  bool session = false;          ///< handshake done (kInfo received)
-  bool fault = false;
-  bool stopped_by_host = false;  ///< the backend is holding the wheels at zero
-  std::string message;           ///< current fault, or the last recovery note
-  std::string port;
-  std::string low_latency;       ///< what the driver did about the adapter's latency timer
-  std::uint32_t boot_id = 0;
-  std::uint16_t mcu_flags = 0;   ///< flags of the last telemetry
-  std::uint64_t samples_received = 0;
-  std::uint64_t samples_lost = 0;      ///< telemetry periods with no sample (MCU clock gaps)
-  std::uint64_t frames_lost = 0;       ///< MCU frame sequence gaps (any type)
-  std::uint64_t queue_overruns = 0;    ///< samples dropped because the caller did not read them
-  std::uint64_t frames_tx = 0;
-  std::uint64_t tx_dropped = 0;        ///< frames not written (device buffer full or closed)
-  std::uint64_t setpoints_sent = 0;
-  std::uint64_t setpoints_overridden = 0;  ///< caller set points replaced by zeros during a fault
-  std::uint64_t reconnects = 0;        ///< successful reopens after a loss
-  std::uint64_t handshakes = 0;
-  std::uint64_t mcu_resets = 0;        ///< boot_id changes seen
-  std::uint64_t stale_events = 0;      ///< stale-telemetry faults raised
-  std::uint64_t device_losses = 0;
-  ParserCounters parser{};
-  double rtt_last_s = 0.0, rtt_min_s = 0.0, rtt_max_s = 0.0, rtt_mean_s = 0.0;  ///< heartbeat round trip
-  std::uint64_t rtt_count = 0;
-  bool have_mcu_status = false;
-  StatusMsg mcu_status{};              ///< last kStatus (the MCU's own counters)
-};
-
 class SerialRobot : public RobotIO {
  public:
   /// Opens the port and completes the handshake, or throws std::runtime_error
@@ -87,7 +58,8 @@ class SerialRobot : public RobotIO {
   SerialRobot(const SerialRobot&) = delete;
   SerialRobot& operator=(const SerialRobot&) = delete;
 
-  const RobotInfo& info() const override { return info_; }
+  /// Fixed once the constructor returns (the first handshake's facts).
+  const RobotInfo& info() const override;
   /// Non-blocking: encodes and writes (or queues) one kSetSpeeds. Non-finite
   /// values stop all wheels. During a fault, zeros are sent instead.
   void setWheelSpeeds(const std::array<double, kNumWheels>& setpoints_rad_s) override;
@@ -96,6 +68,8 @@ class SerialRobot : public RobotIO {
   LinkStatus status() const override;
 
   SerialStats stats() const;
+  /// What `omni probe` shows: versions, boot id, watchdog, RTT p50/p99, counters.
+  LinkProbe probe() const;
   /// Sends the wheel PID gains (ideal form: Kp [V per rad/s], Ti, Td [s]) and
   /// waits for the MCU's kAck. Returns false (and `error`) on rejection or
   /// time-out. The MCU accepts new gains only with the wheels at rest.
@@ -108,7 +82,6 @@ class SerialRobot : public RobotIO {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  RobotInfo info_;
 };
 
 /// termios speed constant for a standard rate; 0 if not standard.
