@@ -66,12 +66,27 @@ target_include_directories(omni_io INTERFACE
   $<INSTALL_INTERFACE:include>)
 install(DIRECTORY omni_io/include/omni_io DESTINATION include)
 
-# Later components (simulator, CLI, ROS driver) add their own directories.
-# Each can be switched off for a core-only build (-DOMNI_BUILD_OMNI_SIM=OFF, ...).
+# Later components (simulator, serial link, host layer, CLI, ROS driver) add
+# their own directories. Each can be switched off (-DOMNI_BUILD_OMNI_SIM=OFF,
+# ...); a component whose requirements are switched off is left out with a
+# warning naming them, so every combination configures and builds (omni_host
+# then refuses the missing backend by name at run time).
+set(OMNI_REQUIRES_omni_serial omni_sim)  # its MCU emulator still steps the simulator
+set(OMNI_REQUIRES_omni_host "")          # backends optional
+set(OMNI_REQUIRES_omni_cli omni_host omni_sim)  # motor-test, tune and arena checks use the simulator
+set(OMNI_REQUIRES_omni_ros omni_host omni_sim)  # ground truth and arena of the sim backend
 foreach(component omni_sim omni_serial omni_host omni_cli omni_ros)
   string(TOUPPER ${component} component_upper)
   option(OMNI_BUILD_${component_upper} "Build ${component}" ON)
-  if(OMNI_BUILD_${component_upper} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+  set(missing "")
+  foreach(required ${OMNI_REQUIRES_${component}})
+    if(NOT TARGET ${required})
+      list(APPEND missing ${required})
+    endif()
+  endforeach()
+  if(OMNI_BUILD_${component_upper} AND missing)
+    message(WARNING "${component} is not built: it needs ${missing}, which is switched off")
+  elseif(OMNI_BUILD_${component_upper} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
 endforeach()

@@ -15,9 +15,21 @@ add_test(NAME omni_core_install_consumer
     -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_build
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 
+# Each suite needs its component's target (a component switched off, or left
+# out for a missing requirement, takes its tests with it).
+set(OMNI_TEST_TARGET_sim omni_sim)
+set(OMNI_TEST_TARGET_serial omni_serial omni_host omni_sim)  # the route tests compare with the simulator
+set(OMNI_TEST_TARGET_host omni_host)
+set(OMNI_TEST_TARGET_cli omni_cli_lib)
+set(OMNI_TEST_TARGET_ros omni_ros_edge)
 foreach(subdir sim serial host cli ros)
-  string(TOUPPER omni_${subdir} component_upper)
-  if(OMNI_BUILD_${component_upper} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${subdir}/CMakeLists.txt)
+  set(have_targets TRUE)
+  foreach(target ${OMNI_TEST_TARGET_${subdir}})
+    if(NOT TARGET ${target})
+      set(have_targets FALSE)
+    endif()
+  endforeach()
+  if(have_targets AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${subdir}/CMakeLists.txt)
     add_subdirectory(${subdir})
   endif()
 endforeach()
