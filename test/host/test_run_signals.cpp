@@ -109,13 +109,14 @@ struct TempDir {
   }
 };
 
-/// A zig-zag of 20 legs of 60 cm at 2 cm/s: 10 minutes of robot time.
+/// A zig-zag of 30 legs of 60 cm at 1 cm/s: 30 minutes of robot time (more
+/// than 6 s of wall time even for an unpaced simulator at 300x real time).
 std::string writeLongRoute(const TempDir& dir) {
   const std::string file = (dir.path / "long.yaml").string();
   std::ofstream f(file);
-  f << "name: long-zigzag\nunits: cm\nmode: trajectory\nmax_speed: 2\nstart: {x: 0, y: 0, heading: 0}\n"
+  f << "name: long-zigzag\nunits: cm\nmode: trajectory\nmax_speed: 1\nstart: {x: 0, y: 0, heading: 0}\n"
        "waypoints:\n";
-  for (int i = 0; i < 20; ++i) f << "  - {x: " << (i % 2 == 0 ? 60 : 0) << ", y: 0}\n";
+  for (int i = 0; i < 30; ++i) f << "  - {x: " << (i % 2 == 0 ? 60 : 0) << ", y: 0}\n";
   return file;
 }
 
@@ -167,7 +168,7 @@ TEST(RunSignals, SigintMidRouteOnTheSimulatorStopsTheWheelsWritesOutputsAndExits
   const std::string route = writeLongRoute(dir);
   const fs::path out = dir.path / "out";
   Child run({OMNI_CLI_EXE, "run", route, "--noise", "ideal", "--out", out.string()}, (dir.path / "log").string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // calibrated and driving (unpaced simulator)
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // calibrated and driving (unpaced simulator)
   run.signal(SIGINT);
   const int rc = run.wait(60.0);
   const std::string log = slurp(dir.path / "log");
