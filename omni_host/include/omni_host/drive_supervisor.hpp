@@ -44,7 +44,11 @@
 ///
 /// Usage (front ends):
 ///
-///     omni::host::DriveSupervisor sup(host_config, *backend.io, sup_config, clock);
+///     omni::host::Backend backend = omni::host::openBackend(options);  // {io, sim view or nullptr}
+///     if (backend.sim) backend.sim->setPacing(false);   // the driver paces the loop itself
+///     omni::host::SupervisorConfig sup_config;           // cmd_timeout_s, watchdog_deceleration, ...
+///     omni::host::DriveSupervisor sup(host_config, *backend.io, sup_config,
+///                                     [] { return seconds(steady_clock::now()); });  // wall clock
 ///     // sample loop (one thread):
 ///     while (running) sup.step(timeout_s);             // wait + process + send
 ///     //   or, to wait outside a mutex: if (io.waitForSample(s, t)) sup.onSample(s);
@@ -57,6 +61,10 @@
 ///     // BaseState (estimates, wheel angles, IMU), the set points and the
 ///     // step's events; setSetpointObserver sees every set point sent.
 ///     sup.stopNow();                   // on shutdown: zero set points now
+///     // ground truth (simulation only): backend.sim->groundTruth().pose / .twist_body
+///     // diagnostics: state(), watchdogTrips(), rejectedCommands(), samples(),
+///     //   sampleTimeouts(), calibrationRemainingS(), lastSetpoints(), routeOutcome()
+///     // dynamic reconfigure: setLimits(), setCommandTimeout(), setWatchdogDeceleration()
 ///
 /// Thread safety: none inside (no locks in the update path). The ROS driver
 /// holds its own mutex around every call; on hardware it may wait for the
