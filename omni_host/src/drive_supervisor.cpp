@@ -145,7 +145,6 @@ const DriveStep& DriveSupervisor::onSample(const SensorSample& sample) {
   step_ = DriveStep{};
   step_.have_sample = true;
   last_stamp_s_ = sample.stamp_s;
-  have_stamp_ = true;
   const double t = now();
   ++samples_;
 

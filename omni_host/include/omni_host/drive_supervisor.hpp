@@ -285,12 +285,10 @@ class DriveSupervisor {
   bool use_gyro_ = true;
 
   DriveState state_ = DriveState::kCalibrating;
-  DriveState state_before_estop_ = DriveState::kIdle;
   bool calibrated_ = false;
   bool overdue_reported_ = false;
   int calibration_done_samples_ = 0;
   double last_stamp_s_ = 0.0;
-  bool have_stamp_ = false;
   double last_control_s_ = 0.0;
   bool have_control_ = false;
   Twist2 target_{};
