@@ -5,6 +5,7 @@
 # file the package lacks, and LibSerial 1.0's SerialPort aborts the process
 # from its destructor once the device has disappeared).
 add_library(omni_serial
+  src/link_session.cpp
   src/serial_robot.cpp)
 target_include_directories(omni_serial PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -5,24 +5,41 @@
 ///
 /// Two estimators run side by side on the same samples: the project's
 /// PoseEstimator (exact follower odometry + calibrated gyro heading) and the
-/// paper's literal eq. (12)-(19) with the compass yaw (PaperOdometry). Which
+/// paper's literal eq. (12)-(19) with the compass yaw (paper::PaperOdometry). Which
 /// one drives the robot is the caller's choice; both are always reported.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "omni_core/encoder.hpp"
 #include "omni_core/imu_attitude.hpp"
 #include "omni_core/kinematics.hpp"
 #include "omni_core/limits.hpp"
-#include "omni_core/paper_odometry.hpp"
+#include "omni_core/paper/odometry.hpp"
 #include "omni_core/pose_estimator.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_io/robot_io.hpp"
 
 namespace omni {
 namespace host {
+
+/// Per-axis deceleration of a controlled stop (the watchdog stop), in body
+/// axes. Each value > 0; infinity makes that axis stop in one step.
+struct Deceleration {
+  double ax_m_s2 = 2.0;       ///< |dvx/dt| while stopping [m/s^2]
+  double ay_m_s2 = 2.0;       ///< |dvy/dt| while stopping [m/s^2]
+  double alpha_rad_s2 = 6.0;  ///< |dwz/dt| while stopping [rad/s^2]
+};
+
+/// The deceleration equal to the configured acceleration limits.
+inline Deceleration decelerationOf(const TwistLimits& limits) {
+  return Deceleration{limits.max_ax_m_s2, limits.max_ay_m_s2, limits.max_alpha_rad_s2};
+}
+
+/// Throws std::invalid_argument naming `name`.field unless every value is > 0.
+void validateDeceleration(const std::string& name, const Deceleration& d);
 
 /// What the host knows after one sample.
 struct BaseState {
@@ -60,6 +77,17 @@ class BaseController {
   /// Immediate stop: zero set points and a limiter reset (no ramp).
   std::array<double, kNumWheels> stop();
 
+  /// Controlled stop: moves the last limited twist towards zero by at most
+  /// `decel` * dt_s per axis (independently of the acceleration limits, so a
+  /// deceleration stronger than them is honoured) and returns its set points.
+  /// Reaches exactly zero; dt_s <= 0 or non-finite repeats the last twist.
+  std::array<double, kNumWheels> decelerate(const Deceleration& decel, double dt_s);
+
+  /// Replaces the twist limits at run time (validated: throws
+  /// std::invalid_argument naming the field); the current twist is kept, so
+  /// the next command ramps from it under the new limits.
+  void setLimits(const TwistLimits& limits);
+
   /// Starts both estimators at `pose` (odom frame) and forgets encoder readings.
   void reset(const Pose2& pose);
 
@@ -74,7 +102,7 @@ class BaseController {
   OmniKinematics<kNumWheels> kinematics_;
   TwistLimiter limiter_;
   PoseEstimator estimator_;
-  PaperOdometry paper_;
+  paper::PaperOdometry paper_;
   TiltCompensatedCompass compass_;
   std::array<EncoderTracker, kNumWheels> motor_trackers_;
   std::array<EncoderTracker, kNumFollowers> follower_trackers_;
