@@ -26,8 +26,18 @@ set(CMAKE_INSTALL_RPATH "\$ORIGIN/..;\$ORIGIN")
 find_package(catkin REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# The driver's service types (omni_ros/srv): catkin requires
+# generate_messages() before catkin_package().
+if(NOT DEFINED OMNI_BUILD_OMNI_ROS OR OMNI_BUILD_OMNI_ROS)
+  find_package(catkin REQUIRED COMPONENTS message_generation geometry_msgs)
+  add_service_files(DIRECTORY omni_ros/srv FILES SetPose.srv)
+  generate_messages(DEPENDENCIES geometry_msgs)
+  set(OMNI_CATKIN_DEPENDS CATKIN_DEPENDS message_runtime)
+endif()
+
 catkin_package(
   INCLUDE_DIRS omni_core/include omni_io/include
+  ${OMNI_CATKIN_DEPENDS}
   CFG_EXTRAS
 )
 

@@ -9,7 +9,7 @@ control_config: ""         # control.yaml path ("" = the package's config/contro
 
 # Frames (tf2 ids, no leading '/'); distinct per robot when several share one master.
 odom_frame: odom           # odometry frame: parent of base_frame; odom pose starts at (0, 0, 0)
-base_frame: base_link      # robot body frame (REP-103: x forward, y left, z up)
+base_frame: base_footprint # robot frame on the floor (the URDF root; REP-103: x forward, y left, z up); robot_state_publisher adds base_link above it
 imu_frame: imu_link        # frame_id of imu/data and imu/mag (IMU axes = body axes)
 world_frame: world         # simulation only: frame of ground_truth/odom and the arena; world -> odom is latched on /tf_static
 publish_tf: true           # publish odom -> base_frame on /tf (false when an EKF publishes it)

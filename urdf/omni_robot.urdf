@@ -4,7 +4,11 @@
      chassis 0.55 x 0.55 x 0.10 m regular octagon (corner cut 0.161 m), 0.03 m ground clearance, 8 kg;
      wheels R = 0.05 m at d = 0.24 m on the paper's X layout (1 FR, 2 RR, 3 RL, 4 FL), 0.3 kg each;
      three 58 mm follower encoders; IMU at the centre, axes = body axes.
-     base_link: REP-103, at the chassis centre and wheel-axle height (0.05 m above the floor).
+     base_footprint: the root, on the floor below the chassis centre (REP-120); omni_driver publishes
+     odom -> base_footprint. base_link: REP-103, at the chassis centre and wheel-axle height
+     (0.05 m above base_footprint). The root has no inertia (KDL ignores a root link's inertia).
+     Several robots / a laser: scripts/omni_description prefixes every link NAME/ and adds a laser
+     mount (the launch files use it; no xacro in Debian 12).
      Joint names match omni_driver's joint_states. A joint's positive rotation drives its hub
      along the wheel's rolling direction r (axis = z x r). -->
 <robot name="omni_robot">
@@ -12,6 +16,13 @@
   <material name="wheel"><color rgba="0.15 0.15 0.15 1.0"/></material>
   <material name="follower"><color rgba="0.85 0.55 0.10 1.0"/></material>
   <material name="imu"><color rgba="0.8 0.1 0.1 1.0"/></material>
+
+  <link name="base_footprint"/>
+  <joint name="base_footprint_joint" type="fixed">
+    <parent link="base_footprint"/>
+    <child link="base_link"/>
+    <origin xyz="0 0 0.050" rpy="0 0 0"/>
+  </joint>
 
   <!-- Chassis: the octagon is the union of four 0.550 x 0.228 m boxes (width x side length) at 0, 45, 90, 135 deg. -->
   <link name="base_link">

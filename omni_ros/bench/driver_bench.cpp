@@ -1,5 +1,5 @@
 // omni_driver_bench: measures, next to a running omni_driver,
-//  - the odom and tf (odom -> base_link) rates and inter-arrival gaps,
+//  - the odom and tf (odom -> base_footprint) rates and inter-arrival gaps,
 //  - the CPU time of the driver process (from /proc/<pid>/stat) as % of one core,
 //  - cmd_vel -> wheel set point latency: cmd_vel is published at ~rate
 //    alternating between two yaw rates (the robot spins in place); the driver
@@ -53,7 +53,7 @@ bool measuring = false;
 std::vector<double> odom_gaps, latencies, odom_age;
 ros::WallTime last_odom;
 long odom_count = 0, tf_count = 0;
-std::string base_frame = "base_link";
+std::string base_frame = "base_footprint";
 // latency state
 bool pending = false;
 ros::Time sent_at;

@@ -1,7 +1,9 @@
 #include "omni_ros/conversions.hpp"
 
 #include <cmath>
+#include <sstream>
 
+#include "omni_core/angles.hpp"
 #include "omni_core/imu_attitude.hpp"
 
 namespace omni {
@@ -57,7 +59,7 @@ geometry_msgs::Quaternion rpyToQuaternion(double roll, double pitch, double yaw)
 bool quaternionToYaw(const geometry_msgs::Quaternion& q, double& yaw_rad) {
   if (!finite(q.x) || !finite(q.y) || !finite(q.z) || !finite(q.w)) return false;
   const double n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-  if (!(n2 > 1e-12)) return false;
+  if (!(n2 > 1e-12) || !std::isfinite(n2)) return false;
   // Yaw of the ZYX decomposition (scale-invariant in q).
   yaw_rad = std::atan2(2.0 * (q.w * q.z + q.x * q.y), n2 - 2.0 * (q.y * q.y + q.z * q.z));
   return true;
@@ -99,30 +101,51 @@ void fillTransform(const Pose2& pose, const std::string& parent, const std::stri
   msg.transform.rotation = yawToQuaternion(pose.yaw_rad);
 }
 
-void fillImu(const host::BaseState& s, const std::string& frame_id, const ImuNoise& noise,
-             sensor_msgs::Imu& msg) {
+namespace {
+
+void fillImuRates(const host::BaseState& s, const std::string& frame_id, const ImuNoise& noise,
+                  const std::array<double, 3>& bias, sensor_msgs::Imu& msg) {
   msg.header.frame_id = frame_id;
   const auto& a = s.imu.accel_m_s2;
   const auto& g = s.imu.gyro_rad_s;
   msg.linear_acceleration.x = a[0];
   msg.linear_acceleration.y = a[1];
   msg.linear_acceleration.z = a[2];
-  msg.angular_velocity.x = g[0];
-  msg.angular_velocity.y = g[1];
-  msg.angular_velocity.z = g[2];
-  const TiltAngles tilt = tiltFromAccel(Eigen::Vector3d(a[0], a[1], a[2]));
-  msg.orientation = rpyToQuaternion(tilt.roll_rad, tilt.pitch_rad, s.estimate.pose.yaw_rad);
-  msg.orientation_covariance.fill(0.0);
+  msg.angular_velocity.x = g[0] - bias[0];
+  msg.angular_velocity.y = g[1] - bias[1];
+  msg.angular_velocity.z = g[2] - bias[2];
   msg.angular_velocity_covariance.fill(0.0);
   msg.linear_acceleration_covariance.fill(0.0);
-  const double vo = noise.orientation_rad * noise.orientation_rad;
   const double vg = noise.angular_velocity_rad_s * noise.angular_velocity_rad_s;
   const double va = noise.linear_acceleration_m_s2 * noise.linear_acceleration_m_s2;
   for (int i = 0; i < 3; ++i) {
-    msg.orientation_covariance[i * 3 + i] = vo;
     msg.angular_velocity_covariance[i * 3 + i] = vg;
     msg.linear_acceleration_covariance[i * 3 + i] = va;
   }
+}
+
+}  // namespace
+
+void fillImuRaw(const host::BaseState& s, const std::string& frame_id, const ImuNoise& noise,
+                sensor_msgs::Imu& msg) {
+  fillImuRates(s, frame_id, noise, {0.0, 0.0, 0.0}, msg);
+  msg.orientation = geometry_msgs::Quaternion();
+  msg.orientation.w = 1.0;
+  msg.orientation_covariance.fill(0.0);
+  msg.orientation_covariance[0] = -1.0;  // REP-145: no orientation estimate
+}
+
+void fillImu(const host::BaseState& s, const std::string& frame_id, const ImuNoise& noise,
+             const std::array<double, 3>& gyro_bias_rad_s, double yaw_variance_rad2, sensor_msgs::Imu& msg) {
+  fillImuRates(s, frame_id, noise, gyro_bias_rad_s, msg);
+  const auto& a = s.imu.accel_m_s2;
+  const TiltAngles tilt = tiltFromAccel(Eigen::Vector3d(a[0], a[1], a[2]));
+  msg.orientation = rpyToQuaternion(tilt.roll_rad, tilt.pitch_rad, s.estimate.pose.yaw_rad);
+  msg.orientation_covariance.fill(0.0);
+  const double vo = noise.orientation_rad * noise.orientation_rad;
+  msg.orientation_covariance[0] = vo;
+  msg.orientation_covariance[4] = vo;
+  msg.orientation_covariance[8] = yaw_variance_rad2;
 }
 
 void fillMagneticField(const host::BaseState& s, const std::string& frame_id, const ImuNoise& noise,
@@ -166,11 +189,59 @@ bool goalToWaypoint(const geometry_msgs::PoseStamped& goal, const std::string& o
   const auto& p = goal.pose.position;
   double yaw = 0.0;
   if (!finite(p.x) || !finite(p.y) || !quaternionToYaw(goal.pose.orientation, yaw)) {
-    error = "goal has a non-finite position or an invalid orientation";
+    error = "goal has a non-finite position or an invalid orientation (non-finite, zero or overflowing quaternion)";
+    return false;
+  }
+  Pose2 checked;
+  if (!toPose2(p.x, p.y, yaw, checked, error)) {
+    error = "goal: " + error;
     return false;
   }
   out = Waypoint{p.x, p.y, true, yaw};
   return true;
+}
+
+bool checkReach(const std::vector<Waypoint>& wps, const Pose2& from, double max_distance_m, std::string& error) {
+  for (std::size_t i = 0; i < wps.size(); ++i) {
+    const double d = std::hypot(wps[i].x_m - from.x_m, wps[i].y_m - from.y_m);
+    if (!(d <= max_distance_m)) {
+      std::ostringstream m;
+      m << "waypoint " << i << " at (" << wps[i].x_m << ", " << wps[i].y_m << ") is " << d
+        << " m from the robot; at most ~max_goal_distance = " << max_distance_m << " m";
+      error = m.str();
+      return false;
+    }
+  }
+  return true;
+}
+
+bool toPose2(double x, double y, double yaw, Pose2& out, std::string& error) {
+  if (!finite(x) || !finite(y) || !finite(yaw)) {
+    error = "pose has a non-finite value";
+    return false;
+  }
+  if (std::abs(x) > kMaxCoordinateM || std::abs(y) > kMaxCoordinateM) {
+    std::ostringstream m;
+    m << "pose (" << x << ", " << y << ") is outside |x|, |y| <= " << kMaxCoordinateM << " m";
+    error = m.str();
+    return false;
+  }
+  out = Pose2{x, y, wrapToPi(yaw)};
+  return true;
+}
+
+bool initialPoseToPose2(const geometry_msgs::PoseWithCovarianceStamped& msg, const std::string& odom_frame,
+                        Pose2& out, std::string& error) {
+  if (!frameOk(msg.header.frame_id, odom_frame)) {
+    error = "pose is in frame '" + msg.header.frame_id + "', expected '" + odom_frame + "'";
+    return false;
+  }
+  double yaw = 0.0;
+  if (!quaternionToYaw(msg.pose.pose.orientation, yaw)) {
+    error = "pose has an invalid orientation (non-finite, zero or overflowing quaternion)";
+    return false;
+  }
+  return toPose2(msg.pose.pose.position.x, msg.pose.pose.position.y, yaw, out, error);
 }
 
 bool pathToWaypoints(const nav_msgs::Path& path, const std::string& odom_frame, int max_waypoints,
@@ -194,15 +265,16 @@ bool pathToWaypoints(const nav_msgs::Path& path, const std::string& odom_frame, 
     }
     const auto& p = ps.pose.position;
     const auto& q = ps.pose.orientation;
-    if (!finite(p.x) || !finite(p.y)) {
-      error = "poses[" + std::to_string(i) + "] has a non-finite position";
+    Pose2 checked;
+    if (!toPose2(p.x, p.y, 0.0, checked, error)) {
+      error = "poses[" + std::to_string(i) + "]: " + error;
       return false;
     }
     Waypoint w{p.x, p.y, false, 0.0};
     const bool no_heading = q.x == 0.0 && q.y == 0.0 && q.z == 0.0 && q.w == 0.0;
     if (!no_heading) {
       if (!quaternionToYaw(q, w.yaw_rad)) {
-        error = "poses[" + std::to_string(i) + "] has an invalid orientation";
+        error = "poses[" + std::to_string(i) + "] has an invalid orientation (non-finite or overflowing quaternion)";
         return false;
       }
       w.has_yaw = true;

@@ -88,6 +88,7 @@ void validate(const DriverParams& p) {
   if (p.odom_frame == p.base_frame) fail("base_frame", "'" + p.base_frame + "'", "must differ from ~odom_frame");
   if (p.world_frame == p.odom_frame) fail("world_frame", "'" + p.world_frame + "'", "must differ from ~odom_frame");
   requireRange("cmd_vel_timeout", p.cmd_vel_timeout_s, 0.0, 10.0);
+  requireRange("max_goal_distance", p.max_goal_distance_m, 0.01, 1e4);
   requireRange("sample_timeout", p.sample_timeout_s, 0.01, 10.0);
   requireRange("sample_wait_margin", p.sample_wait_margin_s, 0.0, 0.005);
   for (int i = 0; i < 6; ++i) {
@@ -126,6 +127,8 @@ DriverParams readDriverParams(const ros::NodeHandle& pnh) {
   readString(pnh, "imu_frame", p.imu_frame);
   readString(pnh, "world_frame", p.world_frame);
   readBool(pnh, "publish_tf", p.publish_tf);
+  readBool(pnh, "accept_goals", p.accept_goals);
+  readDouble(pnh, "max_goal_distance", p.max_goal_distance_m);
   readDouble(pnh, "cmd_vel_timeout", p.cmd_vel_timeout_s);
   readDouble(pnh, "sample_timeout", p.sample_timeout_s);
   readDouble(pnh, "sample_wait_margin", p.sample_wait_margin_s);
@@ -155,7 +158,61 @@ std::vector<std::string> knownParameterNames() {
           "pose_covariance_diagonal", "twist_covariance_diagonal", "imu/orientation_stddev",
           "imu/angular_velocity_stddev", "imu/linear_acceleration_stddev", "imu/magnetic_field_stddev",
           "sim/noise", "sim/seed", "sim/initial_pose", "serial/port", "serial/baud",
-          "diagnostic_period"};
+          "diagnostic_period", "accept_goals", "max_goal_distance", "max_vx_m_s", "max_vy_m_s", "max_wz_rad_s",
+          "max_ax_m_s2", "max_ay_m_s2", "max_alpha_rad_s2", "pose_covariance_x", "pose_covariance_y",
+          "pose_covariance_yaw", "twist_covariance_x", "twist_covariance_y", "twist_covariance_yaw"};
+}
+
+const std::vector<RuntimeRange>& runtimeRanges() {
+  static const std::vector<RuntimeRange> ranges{
+      {"max_vx_m_s", 0.001, 5.0},          {"max_vy_m_s", 0.001, 5.0},
+      {"max_wz_rad_s", 0.001, 20.0},       {"max_ax_m_s2", 0.001, 20.0},
+      {"max_ay_m_s2", 0.001, 20.0},        {"max_alpha_rad_s2", 0.001, 100.0},
+      {"cmd_vel_timeout", 0.0, 10.0},      {"pose_covariance_x", 0.0, 1e9},
+      {"pose_covariance_y", 0.0, 1e9},     {"pose_covariance_yaw", 0.0, 1e9},
+      {"twist_covariance_x", 0.0, 1e9},    {"twist_covariance_y", 0.0, 1e9},
+      {"twist_covariance_yaw", 0.0, 1e9}};
+  return ranges;
+}
+
+double* runtimeField(RuntimeParams& p, const std::string& n) {
+  if (n == "max_vx_m_s") return &p.limits.max_vx_m_s;
+  if (n == "max_vy_m_s") return &p.limits.max_vy_m_s;
+  if (n == "max_wz_rad_s") return &p.limits.max_wz_rad_s;
+  if (n == "max_ax_m_s2") return &p.limits.max_ax_m_s2;
+  if (n == "max_ay_m_s2") return &p.limits.max_ay_m_s2;
+  if (n == "max_alpha_rad_s2") return &p.limits.max_alpha_rad_s2;
+  if (n == "cmd_vel_timeout") return &p.cmd_vel_timeout_s;
+  if (n == "pose_covariance_x") return &p.pose_covariance_diagonal[0];
+  if (n == "pose_covariance_y") return &p.pose_covariance_diagonal[1];
+  if (n == "pose_covariance_yaw") return &p.pose_covariance_diagonal[5];
+  if (n == "twist_covariance_x") return &p.twist_covariance_diagonal[0];
+  if (n == "twist_covariance_y") return &p.twist_covariance_diagonal[1];
+  if (n == "twist_covariance_yaw") return &p.twist_covariance_diagonal[5];
+  return nullptr;
+}
+
+RuntimeParams initialRuntimeParams(const DriverParams& p, const TwistLimits& limits) {
+  RuntimeParams r;
+  r.limits = limits;
+  r.cmd_vel_timeout_s = p.cmd_vel_timeout_s;
+  r.publish_tf = p.publish_tf;
+  r.pose_covariance_diagonal = p.pose_covariance_diagonal;
+  r.twist_covariance_diagonal = p.twist_covariance_diagonal;
+  return r;
+}
+
+void validate(const RuntimeParams& r) {
+  RuntimeParams copy = r;
+  for (const RuntimeRange& range : runtimeRanges()) {
+    requireRange(range.name, *runtimeField(copy, range.name), range.lo, range.hi);
+  }
+}
+
+void readRuntimeOverrides(const ros::NodeHandle& pnh, RuntimeParams& r) {
+  for (const RuntimeRange& range : runtimeRanges()) readDouble(pnh, range.name, *runtimeField(r, range.name));
+  readBool(pnh, "publish_tf", r.publish_tf);
+  validate(r);
 }
 
 }  // namespace ros_driver

@@ -9,7 +9,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "omni_core/angles.hpp"
 #include "omni_host/backend.hpp"
+#include "omni_ros/reconfigure.hpp"
 #include "omni_sim/sim_robot.hpp"
 
 namespace omni {
@@ -72,12 +74,18 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
     sim_->resetPose(initial);
   }
   period_s_ = io_->info().sample_period_s;
+  // Launch-file overrides (~max_vx_m_s, ...) of control.yaml's limits and
+  // driver.yaml's values; later changed through dynamic_reconfigure.
+  runtime_ = initialRuntimeParams(params_, config_.limits);
+  readRuntimeOverrides(pnh_, runtime_);
+  config_.limits = runtime_.limits;
+  published_ = runtime_;
   controller_ = std::make_unique<host::BaseController>(config_, io_->info());
   controller_->reset(Pose2{});
   follower_ = std::make_unique<WaypointFollower<kMaxWaypoints>>(config_.route);
 
-  pose_cov_ = diagonalCovariance(params_.pose_covariance_diagonal);
-  twist_cov_ = diagonalCovariance(params_.twist_covariance_diagonal);
+  pose_cov_ = diagonalCovariance(published_.pose_covariance_diagonal);
+  twist_cov_ = diagonalCovariance(published_.twist_covariance_diagonal);
   imu_noise_ = ImuNoise{params_.imu_orientation_stddev_rad, params_.imu_angular_velocity_stddev_rad_s,
                         params_.imu_linear_acceleration_stddev_m_s2, params_.imu_magnetic_field_stddev_t};
   joint_msg_ = makeJointState();
@@ -87,6 +95,7 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   // Publishers (relative names: the node can be pushed into a namespace).
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
   imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data", 10);
+  imu_raw_pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data_raw", 10);
   mag_pub_ = nh_.advertise<sensor_msgs::MagneticField>("imu/mag", 10);
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("waypoint_markers", 1, true);
@@ -104,20 +113,33 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   const auto nodelay = ros::TransportHints().tcpNoDelay();
   cmd_vel_sub_ = nh_.subscribe("cmd_vel", 1, &OmniDriver::onCmdVel, this, nodelay);
-  goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &OmniDriver::onGoal, this, nodelay);
+  // With move_base running, move_base_simple/goal is move_base's: ~accept_goals false.
+  if (params_.accept_goals) goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &OmniDriver::onGoal, this, nodelay);
   path_sub_ = nh_.subscribe("waypoints", 1, &OmniDriver::onPath, this, nodelay);
+  initialpose_sub_ = nh_.subscribe("initialpose", 1, &OmniDriver::onInitialPose, this);
   reset_srv_ = pnh_.advertiseService("reset_odometry", &OmniDriver::onResetOdometry, this);
   estop_srv_ = pnh_.advertiseService("emergency_stop", &OmniDriver::onEmergencyStop, this);
+  set_pose_srv_ = pnh_.advertiseService("set_pose", &OmniDriver::onSetPose, this);
+  // dynamic_reconfigure's interface (the names dynparam and its Python client use).
+  reconfigure_descriptions_pub_ =
+      pnh_.advertise<dynamic_reconfigure::ConfigDescription>("parameter_descriptions", 1, true);
+  reconfigure_updates_pub_ = pnh_.advertise<dynamic_reconfigure::Config>("parameter_updates", 1, true);
+  reconfigure_descriptions_pub_.publish(reconfigureDescription(runtime_));
+  reconfigure_updates_pub_.publish(toConfigMessage(runtime_));
+  reconfigure_srv_ = pnh_.advertiseService("set_parameters", &OmniDriver::onReconfigure, this);
 
   updater_.setHardwareID(params_.backend == "sim" ? "omni_sim" : params_.serial_port);
   updater_.add("backend link", this, &OmniDriver::diagLink);
   updater_.add("sample loop", this, &OmniDriver::diagLoop);
   updater_.add("command", this, &OmniDriver::diagCommand);
+  updater_.add("imu", this, &OmniDriver::diagImu);
+  updater_.add("motors", this, &OmniDriver::diagMotors);
 
   ROS_INFO("omni_driver: backend %s, %.0f Hz samples, odom '%s' -> '%s' (tf %s), cmd_vel timeout %.3f s, "
            "gyro calibration %.1f s",
            params_.backend.c_str(), 1.0 / period_s_, params_.odom_frame.c_str(), params_.base_frame.c_str(),
-           params_.publish_tf ? "on" : "off", params_.cmd_vel_timeout_s, config_.calibration_time_s);
+           runtime_.publish_tf ? "on" : "off", runtime_.cmd_vel_timeout_s, config_.calibration_time_s);
+  if (!params_.accept_goals) ROS_INFO("omni_driver: ~accept_goals false: move_base_simple/goal is not subscribed");
 }
 
 OmniDriver::~OmniDriver() {
@@ -206,6 +228,11 @@ void OmniDriver::startRouteLocked(const std::vector<Waypoint>& wps, const char* 
     return;
   }
   const Pose2 start = controller_->state().estimate.pose;
+  std::string error;
+  if (!checkReach(wps, start, params_.max_goal_distance_m, error)) {
+    ROS_WARN("omni_driver: %s rejected: %s", what, error.c_str());
+    return;
+  }
   try {
     follower_->start(start, wps.data(), static_cast<int>(wps.size()));
   } catch (const std::invalid_argument& e) {
@@ -228,12 +255,76 @@ void OmniDriver::cancelRouteLocked(const char* why) {
   target_ = Twist2{};
 }
 
+// Service calls may come in bursts (scripts, a soak test): one log line per
+// second at most, with the running count.
+void OmniDriver::setPoseLocked(const Pose2& pose, const char* why) {
+  if (mode_ == Mode::kRoute) cancelRouteLocked(why);
+  controller_->reset(pose);
+  odom_reset_pending_ = true;  // the loop re-anchors world -> odom (simulation)
+  ++service_calls_;
+  ROS_INFO_THROTTLE(1.0, "omni_driver: %s: odometry at (%.3f, %.3f, %.1f deg) in '%s' (%llu pose calls so far)", why,
+                    pose.x_m, pose.y_m, pose.yaw_rad * 180.0 / kPi, params_.odom_frame.c_str(),
+                    static_cast<unsigned long long>(service_calls_));
+}
+
 bool OmniDriver::onResetOdometry(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (mode_ == Mode::kRoute) cancelRouteLocked("odometry reset");
-  controller_->reset(Pose2{});
-  odom_reset_pending_ = true;  // the loop re-anchors world -> odom (simulation)
-  ROS_INFO("omni_driver: odometry reset to the origin of '%s'", params_.odom_frame.c_str());
+  setPoseLocked(Pose2{}, "odometry reset");
+  return true;
+}
+
+bool OmniDriver::onSetPose(omni_robot::SetPose::Request& req, omni_robot::SetPose::Response& res) {
+  Pose2 pose;
+  std::string error;
+  if (!toPose2(req.x, req.y, req.yaw, pose, error)) {
+    res.success = false;
+    res.message = "refused: " + error;
+    ROS_WARN_THROTTLE(1.0, "omni_driver: ~set_pose %s", res.message.c_str());
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  setPoseLocked(pose, "~set_pose");
+  res.success = true;
+  res.message = "odometry pose set";
+  return true;
+}
+
+void OmniDriver::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+  Pose2 pose;
+  std::string error;
+  if (!initialPoseToPose2(*msg, params_.odom_frame, pose, error)) {
+    ROS_WARN_THROTTLE(1.0, "omni_driver: initialpose rejected: %s", error.c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  setPoseLocked(pose, "initialpose");
+}
+
+bool OmniDriver::onReconfigure(dynamic_reconfigure::Reconfigure::Request& req,
+                               dynamic_reconfigure::Reconfigure::Response& res) {
+  RuntimeParams next;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      next = applyReconfigure(runtime_, req.config);
+    } catch (const ParameterError& e) {
+      // roscpp returns the exception's text to the caller as the service
+      // error; the log says it too (dynparam prints only "couldn't set").
+      ROS_WARN("omni_driver: dynamic_reconfigure refused: %s", e.what());
+      throw;
+    }
+    controller_->setLimits(next.limits);  // the ranges above are inside TwistLimits' own
+    runtime_ = next;
+    runtime_dirty_ = true;
+  }
+  res.config = toConfigMessage(next);
+  reconfigure_updates_pub_.publish(res.config);
+  for (const RuntimeRange& r : runtimeRanges()) pnh_.setParam(r.name, *runtimeField(next, r.name));
+  pnh_.setParam("publish_tf", next.publish_tf);
+  ROS_INFO_THROTTLE(1.0, "omni_driver: reconfigured: max v (%.3g, %.3g) m/s, %.3g rad/s; max a (%.3g, %.3g) m/s^2, "
+                    "%.3g rad/s^2; cmd_vel timeout %.3g s; tf %s", next.limits.max_vx_m_s, next.limits.max_vy_m_s,
+                    next.limits.max_wz_rad_s, next.limits.max_ax_m_s2, next.limits.max_ay_m_s2,
+                    next.limits.max_alpha_rad_s2, next.cmd_vel_timeout_s, next.publish_tf ? "on" : "off");
   return true;
 }
 
@@ -277,8 +368,8 @@ void OmniDriver::controlLocked(Clock::time_point now) {
     sendLocked(controller_->stop(), now);
     return;
   }
-  if (mode_ == Mode::kVelocity && params_.cmd_vel_timeout_s > 0.0 &&
-      seconds(now - last_cmd_) > params_.cmd_vel_timeout_s) {
+  if (mode_ == Mode::kVelocity && runtime_.cmd_vel_timeout_s > 0.0 &&
+      seconds(now - last_cmd_) > runtime_.cmd_vel_timeout_s) {
     // A stream that ended on a zero command is a normal stop, not a trip.
     const bool moving = target_.vx_m_s != 0.0 || target_.vy_m_s != 0.0 || target_.wz_rad_s != 0.0;
     mode_ = Mode::kIdle;
@@ -287,7 +378,7 @@ void OmniDriver::controlLocked(Clock::time_point now) {
       watchdog_tripped_ = true;
       ++watchdog_trips_;
       ROS_WARN("omni_driver: no cmd_vel for %.3f s (timeout %.3f s): stopping the wheels",
-               seconds(now - last_cmd_), params_.cmd_vel_timeout_s);
+               seconds(now - last_cmd_), runtime_.cmd_vel_timeout_s);
     }
   }
   switch (mode_) {
@@ -321,7 +412,6 @@ void OmniDriver::run() {
   const auto margin = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(params_.sample_wait_margin_s));
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
-  bool have_sample = false;
   while (ros::ok()) {
     bool got = false;
     if (sim_ != nullptr) {
@@ -340,6 +430,7 @@ void OmniDriver::run() {
     bool publish_markers = false;
     visualization_msgs::MarkerArray markers;
     Clock::time_point t_sample;
+    bool runtime_changed = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (sim_ != nullptr) got = io_->waitForSample(sample, params_.sample_timeout_s);
@@ -348,7 +439,17 @@ void OmniDriver::run() {
       if (got) {
         ++samples_;
         state = controller_->update(sample);
-        if (calibratingLocked()) calibration_s_ += state.dt_s;
+        if (calibratingLocked()) {
+          calibration_s_ += state.dt_s;
+          if (state.imu_valid) {
+            for (int i = 0; i < 3; ++i) gyro_sum_rad_s_[i] += state.imu.gyro_rad_s[i];
+            ++gyro_samples_;
+          }
+        } else if (!gyro_bias_known_ && gyro_samples_ > 0) {
+          // imu/data's per-axis bias: the mean rate over the standstill calibration.
+          for (int i = 0; i < 3; ++i) gyro_bias_rad_s_[i] = gyro_sum_rad_s_[i] / static_cast<double>(gyro_samples_);
+          gyro_bias_known_ = true;
+        }
         if (mode_ == Mode::kRoute) {
           const FollowerOutput out = follower_->update(state.estimate.pose, state.dt_s);
           target_ = out.command;
@@ -356,7 +457,7 @@ void OmniDriver::run() {
             const bool ok = follower_->allReached();
             ROS_INFO("omni_driver: route finished, %s (at %.3f, %.3f, %.1f deg)",
                      ok ? "all waypoints reached" : "some waypoints NOT reached within tolerance",
-                     state.estimate.pose.x_m, state.estimate.pose.y_m, state.estimate.pose.yaw_rad * 180.0 / M_PI);
+                     state.estimate.pose.x_m, state.estimate.pose.y_m, state.estimate.pose.yaw_rad * 180.0 / kPi);
             route_.clear();
             markers_dirty_ = true;
             mode_ = Mode::kIdle;
@@ -374,6 +475,11 @@ void OmniDriver::run() {
         ++sample_timeouts_;
       }
       controlLocked(t_sample);
+      if (runtime_dirty_) {
+        published_ = runtime_;
+        runtime_dirty_ = false;
+        runtime_changed = true;
+      }
       if (markers_dirty_) {
         markers = waypointMarkers(route_start_, route_, params_.odom_frame);
         markers_dirty_ = false;
@@ -381,6 +487,10 @@ void OmniDriver::run() {
       }
     }
     // Publish outside the mutex.
+    if (runtime_changed) {
+      pose_cov_ = diagonalCovariance(published_.pose_covariance_diagonal);
+      twist_cov_ = diagonalCovariance(published_.twist_covariance_diagonal);
+    }
     if (got) {
       const ros::Time stamp = params_.sim_publish_clock ? ros::Time(sample.stamp_s) : ros::Time::now();
       if (params_.sim_publish_clock) {
@@ -394,10 +504,11 @@ void OmniDriver::run() {
                      boost::array<double, 36>{}, truth_msg_);
         truth_msg_.header.stamp = stamp;
         ground_truth_pub_.publish(truth_msg_);
-        if (reset_anchor) publishWorldToOdom(truth_pose);
+        // world -> odom such that world -> odom -> base = the true pose.
+        if (reset_anchor) publishWorldToOdom(compose(truth_pose, relativePose(state.estimate.pose, Pose2{})));
       }
       ++diag_samples_;
-      have_sample = true;
+      last_state_ = state;
     } else {
       ROS_WARN_THROTTLE(1.0, "omni_driver: no sample from the %s backend within %.3f s", params_.backend.c_str(),
                         params_.sample_timeout_s);
@@ -415,7 +526,6 @@ void OmniDriver::run() {
     grid += period;
     if (grid < t_sample - period) grid = t_sample;
     wake = grid - margin;
-    (void)have_sample;
   }
   spinner.stop();
   std::lock_guard<std::mutex> lock(mutex_);
@@ -427,7 +537,7 @@ void OmniDriver::publish(const host::BaseState& s, const ros::Time& stamp) {
                odom_msg_);
   odom_msg_.header.stamp = stamp;
   odom_pub_.publish(odom_msg_);
-  if (params_.publish_tf) {
+  if (published_.publish_tf) {
     fillTransform(s.estimate.pose, params_.odom_frame, params_.base_frame, tf_msg_);
     tf_msg_.header.stamp = stamp;
     tf_.sendTransform(tf_msg_);
@@ -436,9 +546,14 @@ void OmniDriver::publish(const host::BaseState& s, const ros::Time& stamp) {
   joint_msg_.header.stamp = stamp;
   joint_pub_.publish(joint_msg_);
   if (s.imu_valid) {
-    fillImu(s, params_.imu_frame, imu_noise_, imu_msg_);
-    imu_msg_.header.stamp = stamp;
-    imu_pub_.publish(imu_msg_);
+    fillImuRaw(s, params_.imu_frame, imu_noise_, imu_raw_msg_);
+    imu_raw_msg_.header.stamp = stamp;
+    imu_raw_pub_.publish(imu_raw_msg_);
+    if (gyro_bias_known_) {  // imu/data is bias-corrected: only once the bias is known
+      fillImu(s, params_.imu_frame, imu_noise_, gyro_bias_rad_s_, published_.pose_covariance_diagonal[5], imu_msg_);
+      imu_msg_.header.stamp = stamp;
+      imu_pub_.publish(imu_msg_);
+    }
     fillMagneticField(s, params_.imu_frame, imu_noise_, mag_msg_);
     mag_msg_.header.stamp = stamp;
     mag_pub_.publish(mag_msg_);
@@ -509,13 +624,58 @@ void OmniDriver::diagCommand(diagnostic_updater::DiagnosticStatusWrapper& stat) 
   stat.add("mode", mode);
   stat.add("emergency stop", estop_);
   stat.add("calibrating", calibratingLocked());
-  stat.add("cmd_vel timeout [s]", params_.cmd_vel_timeout_s);
+  stat.add("cmd_vel timeout [s]", runtime_.cmd_vel_timeout_s);
   stat.add("watchdog tripped", watchdog_tripped_);
   stat.add("watchdog trips", watchdog_trips_);
   stat.add("rejected non-finite commands", rejected_commands_);
   if (mode_ == Mode::kRoute) stat.add("route waypoints", route_.size());
   for (int i = 0; i < kNumWheels; ++i) {
     stat.add("wheel " + std::to_string(i + 1) + " set point [rad/s]", last_setpoints_[i]);
+  }
+}
+
+}  // namespace ros_driver
+}  // namespace omni
+
+namespace omni {
+namespace ros_driver {
+
+void OmniDriver::diagImu(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  using diagnostic_msgs::DiagnosticStatus;
+  const host::BaseState& s = last_state_;
+  if (!s.imu_valid) {
+    stat.summary(DiagnosticStatus::WARN, "no IMU reading yet");
+  } else if (!gyro_bias_known_) {
+    stat.summary(DiagnosticStatus::OK, "learning the gyro bias at standstill (imu/data starts after it)");
+  } else {
+    stat.summary(DiagnosticStatus::OK, "bias-corrected rates on imu/data");
+  }
+  static const char* const kAxis[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    stat.add(std::string("gyro bias ") + kAxis[i] + " [rad/s]", gyro_bias_rad_s_[i]);
+    stat.add(std::string("accel ") + kAxis[i] + " [m/s^2]", s.imu.accel_m_s2[i]);
+  }
+  stat.add("calibration samples", gyro_samples_);
+}
+
+void OmniDriver::diagMotors(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  using diagnostic_msgs::DiagnosticStatus;
+  std::array<double, kNumWheels> setpoints{};
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    setpoints = last_setpoints_;
+  }
+  double worst = 0.0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    worst = std::max(worst, std::abs(setpoints[i]) / config_.max_wheel_speed_rad_s);
+    stat.add("wheel " + std::to_string(i + 1) + " set point [rad/s]", setpoints[i]);
+    stat.add("wheel " + std::to_string(i + 1) + " measured [rad/s]", last_state_.wheel_speed_rad_s[i]);
+  }
+  stat.add("max wheel speed [rad/s]", config_.max_wheel_speed_rad_s);
+  if (worst >= 0.999) {
+    stat.summary(DiagnosticStatus::WARN, "a wheel set point is at the speed limit (commands are scaled down)");
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "peak set point %.0f %% of the limit", worst * 100.0);
   }
 }
 

@@ -5,8 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "omni_core/angles.hpp"
 #include "omni_ros/conversions.hpp"
 #include "omni_ros/driver_params.hpp"
+#include "omni_ros/reconfigure.hpp"
+
+#include <omni_robot/DriverConfig.h>
 
 using namespace omni;
 using namespace omni::ros_driver;
@@ -82,16 +86,28 @@ TEST(Conversions, ImuIsRep145) {
   s.imu.gyro_rad_s = {0.01, 0.02, 0.03};
   s.imu.mag_tesla = {3.8e-5, 0.0, -2.3e-5};
   s.estimate.pose.yaw_rad = 1.0;
+  sensor_msgs::Imu raw;
+  fillImuRaw(s, "imu_link", ImuNoise{0.1, 0.2, 0.3, 0.4}, raw);
+  EXPECT_EQ(raw.header.frame_id, "imu_link");
+  EXPECT_EQ(raw.angular_velocity.x, 0.01);  // raw: bias included
+  EXPECT_EQ(raw.angular_velocity.z, 0.03);
+  EXPECT_EQ(raw.orientation_covariance[0], -1.0);  // REP-145: no orientation
+  EXPECT_NEAR(raw.angular_velocity_covariance[4], 0.04, 1e-15);
   sensor_msgs::Imu m;
-  fillImu(s, "imu_link", ImuNoise{0.1, 0.2, 0.3, 0.4}, m);
+  // Bias of the standstill calibration: 0.01, 0.02, 0.025 rad/s; odom yaw variance 0.5 rad^2.
+  fillImu(s, "imu_link", ImuNoise{0.1, 0.2, 0.3, 0.4}, {0.01, 0.02, 0.025}, 0.5, m);
   EXPECT_EQ(m.header.frame_id, "imu_link");
   EXPECT_EQ(m.linear_acceleration.z, 9.81);
-  EXPECT_EQ(m.angular_velocity.z, 0.03);
+  EXPECT_EQ(m.angular_velocity.x, 0.0);
+  EXPECT_EQ(m.angular_velocity.y, 0.0);
+  EXPECT_NEAR(m.angular_velocity.z, 0.005, 1e-15);
   double yaw;
   ASSERT_TRUE(quaternionToYaw(m.orientation, yaw));
   EXPECT_NEAR(yaw, 1.0, 1e-12);
   EXPECT_NEAR(m.orientation.x, 0.0, 1e-12);  // level
-  EXPECT_NEAR(m.orientation_covariance[0], 0.01, 1e-15);
+  EXPECT_NEAR(m.orientation_covariance[0], 0.01, 1e-15);  // roll, pitch: the tilt's
+  EXPECT_NEAR(m.orientation_covariance[4], 0.01, 1e-15);
+  EXPECT_EQ(m.orientation_covariance[8], 0.5);  // yaw: odometry's own variance
   EXPECT_NEAR(m.angular_velocity_covariance[4], 0.04, 1e-15);
   EXPECT_NEAR(m.linear_acceleration_covariance[8], 0.09, 1e-15);
   sensor_msgs::MagneticField mf;
@@ -202,3 +218,135 @@ TEST(Parameters, MessagesNameParameterValueAndRange) {
   p.serial_baud = 115200;
   EXPECT_NO_THROW(validate(p));
 }
+
+// --- issue 12 item 6: absurd inputs are refused with a clear message ---
+
+TEST(Conversions, QuaternionWhoseSquaresOverflowIsRefused) {
+  geometry_msgs::Quaternion q;
+  q.z = 1e200;  // a direction in exact arithmetic, but z*z = inf
+  q.w = 1e200;
+  double yaw = 7.0;
+  EXPECT_FALSE(quaternionToYaw(q, yaw));
+  EXPECT_EQ(yaw, 7.0);
+  geometry_msgs::PoseStamped g;
+  g.header.frame_id = "odom";
+  g.pose.orientation = q;
+  Waypoint w;
+  std::string err;
+  EXPECT_FALSE(goalToWaypoint(g, "odom", w, err));
+  EXPECT_NE(err.find("overflowing quaternion"), std::string::npos) << err;
+}
+
+TEST(Conversions, GoalsFarAwayAreRefused) {
+  geometry_msgs::PoseStamped g;
+  g.header.frame_id = "odom";
+  g.pose.orientation.w = 1.0;
+  g.pose.position.x = 1e300;  // issue 12: "planned 3.3e299 s", then the wall
+  Waypoint w;
+  std::string err;
+  EXPECT_FALSE(goalToWaypoint(g, "odom", w, err));
+  EXPECT_NE(err.find("outside |x|, |y| <= 1e+06 m"), std::string::npos) << err;
+  nav_msgs::Path p;
+  geometry_msgs::PoseStamped ps;
+  ps.pose.position.y = -1e300;
+  p.poses.push_back(ps);
+  std::vector<Waypoint> wps;
+  EXPECT_FALSE(pathToWaypoints(p, "odom", 64, wps, err));
+  EXPECT_NE(err.find("poses[0]"), std::string::npos) << err;
+  // Inside the coordinate bound but beyond ~max_goal_distance from the robot at (1, 1):
+  // (101, 1) is 100 m away (accepted at 100 m), (1, 101.5) is 100.5 m away (refused).
+  EXPECT_TRUE(checkReach({Waypoint{101.0, 1.0, false, 0.0}}, Pose2{1.0, 1.0, 0.0}, 100.0, err));
+  EXPECT_FALSE(checkReach({Waypoint{0.0, 0.0, false, 0.0}, Waypoint{1.0, 101.5, false, 0.0}}, Pose2{1.0, 1.0, 0.0},
+                          100.0, err));
+  EXPECT_NE(err.find("waypoint 1 at (1, 101.5) is 100.5 m from the robot; at most ~max_goal_distance = 100 m"),
+            std::string::npos)
+      << err;
+}
+
+TEST(Conversions, PosesForSetPoseAndInitialPose) {
+  Pose2 p;
+  std::string err;
+  ASSERT_TRUE(toPose2(1.0, -2.0, 3.0 * kPi, p, err));  // yaw wrapped: 3 pi -> -pi
+  EXPECT_NEAR(p.yaw_rad, -kPi, 1e-12);
+  EXPECT_FALSE(toPose2(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, p, err));
+  EXPECT_NE(err.find("non-finite"), std::string::npos);
+  EXPECT_FALSE(toPose2(0.0, 0.0, std::numeric_limits<double>::infinity(), p, err));
+  EXPECT_FALSE(toPose2(0.0, 2e6, 0.0, p, err));
+  geometry_msgs::PoseWithCovarianceStamped ip;
+  ip.header.frame_id = "odom";
+  ip.pose.pose.position.x = 0.5;
+  ip.pose.pose.orientation = yawToQuaternion(0.7);
+  ASSERT_TRUE(initialPoseToPose2(ip, "odom", p, err)) << err;
+  EXPECT_NEAR(p.x_m, 0.5, 1e-15);
+  EXPECT_NEAR(p.yaw_rad, 0.7, 1e-12);
+  ip.header.frame_id = "map";
+  EXPECT_FALSE(initialPoseToPose2(ip, "odom", p, err));
+  EXPECT_NE(err.find("'map'"), std::string::npos);
+  ip.header.frame_id = "";
+  ip.pose.pose.orientation = geometry_msgs::Quaternion();
+  ip.pose.pose.orientation.w = 0.0;
+  EXPECT_FALSE(initialPoseToPose2(ip, "odom", p, err));  // zero quaternion: no heading
+}
+
+// --- dynamic_reconfigure (issue 13 item 5) ---
+
+TEST(Reconfigure, RangesAreTheGeneratedDescriptionsRanges) {
+  // Driver.cfg (the generated DriverConfig) and the driver's own checks
+  // must name the same parameters with the same ranges.
+  dynamic_reconfigure::Config lo, hi;
+  omni_robot::DriverConfig::__getMin__().__toMessage__(lo);
+  omni_robot::DriverConfig::__getMax__().__toMessage__(hi);
+  ASSERT_EQ(lo.doubles.size(), runtimeRanges().size());
+  for (std::size_t i = 0; i < lo.doubles.size(); ++i) {
+    EXPECT_EQ(lo.doubles[i].name, runtimeRanges()[i].name);
+    EXPECT_EQ(lo.doubles[i].value, runtimeRanges()[i].lo) << lo.doubles[i].name;
+    EXPECT_EQ(hi.doubles[i].value, runtimeRanges()[i].hi) << hi.doubles[i].name;
+  }
+  ASSERT_EQ(lo.bools.size(), 1u);
+  EXPECT_EQ(lo.bools[0].name, "publish_tf");
+}
+
+TEST(Reconfigure, AppliesValuesInRangeAndRefusesOthersWithTheRange) {
+  RuntimeParams cur;
+  cur.limits = TwistLimits{0.8, 0.8, 3.0, 1.5, 1.5, 6.0};
+  cur.pose_covariance_diagonal = {1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3};
+  cur.twist_covariance_diagonal = {1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-4};
+  dynamic_reconfigure::Config req;
+  dynamic_reconfigure::DoubleParameter d;
+  d.name = "max_vx_m_s";
+  d.value = 0.4;
+  req.doubles.push_back(d);
+  dynamic_reconfigure::BoolParameter b;
+  b.name = "publish_tf";
+  b.value = false;
+  req.bools.push_back(b);
+  const RuntimeParams next = applyReconfigure(cur, req);
+  EXPECT_EQ(next.limits.max_vx_m_s, 0.4);
+  EXPECT_EQ(next.limits.max_vy_m_s, 0.8);  // untouched
+  EXPECT_FALSE(next.publish_tf);
+  // The response carries every value.
+  const dynamic_reconfigure::Config msg = toConfigMessage(next);
+  bool found = false;
+  for (const auto& kv : msg.doubles) found = found || (kv.name == "max_vx_m_s" && kv.value == 0.4);
+  EXPECT_TRUE(found);
+
+  auto expectRefused = [&](const std::string& name, double value, const std::string& text) {
+    dynamic_reconfigure::Config r;
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    r.doubles.push_back(p);
+    try {
+      applyReconfigure(cur, r);
+      ADD_FAILURE() << name << " = " << value << " accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  expectRefused("max_vx_m_s", 9.0, "parameter '~max_vx_m_s' = 9: allowed range [0.001, 5]");
+  expectRefused("max_alpha_rad_s2", 0.0, "allowed range [0.001, 100]");
+  expectRefused("cmd_vel_timeout", std::numeric_limits<double>::quiet_NaN(), "'~cmd_vel_timeout' = nan");
+  expectRefused("pose_covariance_yaw", -1.0, "[0, 1e+09]");
+  expectRefused("max_speed", 1.0, "not a number parameter");
+}
+

@@ -7,6 +7,9 @@
 #include <sensor_msgs/Imu.h>
 #include <std_srvs/Empty.h>
 #include <std_srvs/SetBool.h>
+#include <dynamic_reconfigure/Reconfigure.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <omni_robot/SetPose.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <limits>
@@ -30,6 +33,7 @@ struct Fixture {
   ros::WallTime last_nonzero_setpoint;
   sensor_msgs::Imu imu;
   bool have_imu = false;
+  std::vector<sensor_msgs::Imu> imu_data, imu_raw;  // every message, for the standstill means
   ros::Subscriber sp_sub = nh.subscribe<sensor_msgs::JointState>(
       "omni_driver/wheel_setpoints", 200, [this](const sensor_msgs::JointState::ConstPtr& m) {
         std::lock_guard<std::mutex> l(mu);
@@ -47,7 +51,13 @@ struct Fixture {
     std::lock_guard<std::mutex> l(mu);
     imu = *m;
     have_imu = true;
+    if (imu_data.size() < 20000) imu_data.push_back(*m);
   });
+  ros::Subscriber imu_raw_sub = nh.subscribe<sensor_msgs::Imu>("imu/data_raw", 10, [this](const sensor_msgs::Imu::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu);
+    if (imu_raw.size() < 20000) imu_raw.push_back(*m);
+  });
+  ros::Publisher initialpose = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("initialpose", 1);
   tf2_ros::Buffer tf_buffer;
   tf2_ros::TransformListener tf_listener{tf_buffer};
 
@@ -82,7 +92,7 @@ TEST(DriverSim, PublishesAndFinishesCalibration) {
   ASSERT_TRUE(waitFor([] { return f->odom.count() > 300; }, 60.0));
   nav_msgs::Odometry o = f->lastOdom();
   EXPECT_EQ(o.header.frame_id, "odom");
-  EXPECT_EQ(o.child_frame_id, "base_link");
+  EXPECT_EQ(o.child_frame_id, "base_footprint");
   EXPECT_GT(o.pose.covariance[0], 0.0);
   EXPECT_GT(o.twist.covariance[35], 0.0);
 }
@@ -121,7 +131,8 @@ TEST(DriverSim, TfHasOdomBaseAndWheelFrames) {
   const char* frames[] = {"wheel_1_link", "wheel_2_link", "wheel_3_link", "wheel_4_link", "follower_1_link",
                           "follower_2_link", "follower_3_link", "imu_link"};
   std::string err;
-  EXPECT_TRUE(f->tf_buffer.canTransform("odom", "base_link", ros::Time(0), ros::Duration(20.0), &err)) << err;
+  EXPECT_TRUE(f->tf_buffer.canTransform("odom", "base_footprint", ros::Time(0), ros::Duration(20.0), &err)) << err;
+  EXPECT_TRUE(f->tf_buffer.canTransform("base_footprint", "base_link", ros::Time(0), ros::Duration(20.0), &err)) << err;
   for (const char* fr : frames) {
     EXPECT_TRUE(f->tf_buffer.canTransform("base_link", fr, ros::Time(0), ros::Duration(20.0), &err)) << fr << err;
   }
@@ -140,6 +151,34 @@ TEST(DriverSim, ImuIsRep145) {
   EXPECT_EQ(f->imu.header.frame_id, "imu_link");
   EXPECT_NEAR(f->imu.linear_acceleration.z, 9.81, 1.0);  // at rest: +g on z
   EXPECT_GT(f->imu.angular_velocity_covariance[0], 0.0);
+}
+
+// REP-145: imu/data_raw is raw (no orientation), imu/data is bias-corrected.
+// At standstill (the robot rests after the calibration) the mean of imu/data's
+// rates over >= 100 samples is within 2 mrad/s of zero on every axis; the
+// realistic profile's x bias alone is ~64 mrad/s, so raw rates would fail it.
+TEST(DriverSim, ImuDataIsBiasCorrectedAndDataRawIsRaw) {
+  f->stopAndSettle(0.5);
+  std::size_t n0 = 0;
+  {
+    std::lock_guard<std::mutex> l(f->mu);
+    n0 = f->imu_data.size();
+    ASSERT_FALSE(f->imu_raw.empty());
+    EXPECT_EQ(f->imu_raw.back().orientation_covariance[0], -1.0);
+    EXPECT_GT(f->imu.orientation_covariance[0], 0.0);
+  }
+  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(f->mu); return f->imu_data.size() > n0 + 100; }, 30.0));
+  std::lock_guard<std::mutex> l(f->mu);
+  double mean[3] = {0, 0, 0};
+  const std::size_t n = f->imu_data.size() - n0;
+  for (std::size_t i = n0; i < f->imu_data.size(); ++i) {
+    mean[0] += f->imu_data[i].angular_velocity.x / n;
+    mean[1] += f->imu_data[i].angular_velocity.y / n;
+    mean[2] += f->imu_data[i].angular_velocity.z / n;
+  }
+  EXPECT_NEAR(mean[0], 0.0, 2e-3);
+  EXPECT_NEAR(mean[1], 0.0, 2e-3);
+  EXPECT_NEAR(mean[2], 0.0, 2e-3);
 }
 
 TEST(DriverSim, WatchdogStopsTheWheels) {
@@ -255,6 +294,117 @@ TEST(DriverSim, NonFiniteCommandsAreRejected) {
   }
   EXPECT_TRUE(f->allSetpointsZero());
   EXPECT_LT(std::abs(f->lastOdom().twist.twist.angular.z), 0.05);
+}
+
+// issue 12 item 6: goals and paths absurdly far away are refused; nothing moves.
+TEST(DriverSim, FarGoalsAndOverflowingQuaternionsAreRefused) {
+  f->stopAndSettle(0.3);
+  geometry_msgs::PoseStamped g;
+  g.header.frame_id = "odom";
+  g.pose.position.x = 1e300;
+  g.pose.orientation.w = 1.0;
+  f->goal.publish(g);
+  g.pose.position.x = 500.0;  // inside the coordinate bound, beyond ~max_goal_distance (100 m)
+  f->goal.publish(g);
+  g.pose.position.x = 0.5;
+  g.pose.orientation.z = 1e200;  // squares overflow
+  g.pose.orientation.w = 1e200;
+  f->goal.publish(g);
+  nav_msgs::Path p;
+  p.header.frame_id = "odom";
+  geometry_msgs::PoseStamped ps;
+  ps.pose.position.y = -1e300;
+  p.poses.push_back(ps);
+  f->path.publish(p);
+  const ros::Time t0 = ros::Time::now();
+  ros::WallDuration(1.5).sleep();
+  const auto window = f->odom.stamped(t0, ros::Time::now());
+  ASSERT_GT(window.size(), 20u);
+  for (const auto& o : window) {
+    EXPECT_LT(std::hypot(o.msg.twist.twist.linear.x, o.msg.twist.twist.linear.y), 0.01);
+  }
+  EXPECT_TRUE(f->allSetpointsZero());
+}
+
+// ~set_pose and initialpose (rviz "2D Pose Estimate") set the odometry pose;
+// non-finite values are refused.
+TEST(DriverSim, SetPoseAndInitialPose) {
+  ros::ServiceClient set = f->nh.serviceClient<omni_robot::SetPose>("omni_driver/set_pose");
+  ASSERT_TRUE(set.waitForExistence(ros::Duration(30.0)));
+  f->stopAndSettle(0.3);
+  omni_robot::SetPose srv;
+  srv.request.x = 1.5;
+  srv.request.y = -0.5;
+  srv.request.yaw = 2.0;
+  ASSERT_TRUE(set.call(srv));
+  EXPECT_TRUE(srv.response.success) << srv.response.message;
+  ros::WallDuration(0.5).sleep();
+  auto o = f->lastOdom();
+  EXPECT_NEAR(o.pose.pose.position.x, 1.5, 0.005);
+  EXPECT_NEAR(o.pose.pose.position.y, -0.5, 0.005);
+  EXPECT_NEAR(yawOf(o), 2.0, 0.01);
+  srv.request.x = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(set.call(srv));
+  EXPECT_FALSE(srv.response.success);
+  EXPECT_NE(srv.response.message.find("non-finite"), std::string::npos) << srv.response.message;
+  ros::WallDuration(0.3).sleep();
+  EXPECT_NEAR(f->lastOdom().pose.pose.position.x, 1.5, 0.005);  // unchanged
+
+  geometry_msgs::PoseWithCovarianceStamped ip;
+  ip.header.frame_id = "odom";
+  ip.pose.pose.position.x = -0.25;
+  ip.pose.pose.position.y = 0.75;
+  ip.pose.pose.orientation.z = std::sin(-0.5);
+  ip.pose.pose.orientation.w = std::cos(-0.5);  // yaw -1 rad
+  waitForSubscribers(f->initialpose);
+  f->initialpose.publish(ip);
+  EXPECT_TRUE(waitFor([] {
+    const auto o = f->lastOdom();
+    return std::abs(o.pose.pose.position.x + 0.25) < 0.005 && std::abs(o.pose.pose.position.y - 0.75) < 0.005 &&
+           std::abs(yawOf(o) + 1.0) < 0.01;
+  }, 10.0));
+  // The simulated world is unchanged: world -> odom -> base_footprint is still the true pose.
+  nav_msgs::Odometry t;
+  ASSERT_TRUE(f->truth.last(t));
+  ros::WallDuration(0.5).sleep();
+  geometry_msgs::TransformStamped wb;
+  ASSERT_NO_THROW(wb = f->tf_buffer.lookupTransform("world", "base_footprint", ros::Time(0)));
+  ASSERT_TRUE(f->truth.last(t));
+  EXPECT_NEAR(wb.transform.translation.x, t.pose.pose.position.x, 0.01);
+  EXPECT_NEAR(wb.transform.translation.y, t.pose.pose.position.y, 0.01);
+}
+
+// dynamic_reconfigure (what `dynparam set` calls): a new max_vx_m_s takes
+// effect at once; a value outside its range is refused and changes nothing.
+TEST(DriverSim, ReconfigureLimitsAtRunTime) {
+  ros::ServiceClient rc = f->nh.serviceClient<dynamic_reconfigure::Reconfigure>("omni_driver/set_parameters");
+  ASSERT_TRUE(rc.waitForExistence(ros::Duration(30.0)));
+  auto setVx = [&](double v) {
+    dynamic_reconfigure::Reconfigure srv;
+    dynamic_reconfigure::DoubleParameter d;
+    d.name = "max_vx_m_s";
+    d.value = v;
+    srv.request.config.doubles.push_back(d);
+    return rc.call(srv);
+  };
+  ASSERT_TRUE(setVx(0.1));
+  EXPECT_FALSE(setVx(9.0));  // outside [0.001, 5]: refused
+  bool ok = false;
+  double vx = 0, vy = 0, wz = 0;
+  for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
+    drive(f->cmd, 0.3, 0.0, 0.0, 0.6);
+    const ros::Time t0 = ros::Time::now();
+    drive(f->cmd, 0.3, 0.0, 0.0, 0.6);
+    const ros::Time t1 = ros::Time::now();
+    ros::WallDuration(0.2).sleep();
+    const auto w = f->odom.stamped(t0, t1);
+    meanTwist(w, vx, vy, wz);
+    ok = w.size() > 20 && std::abs(vx - 0.1) < 0.01;
+    drive(f->cmd, -0.1, 0.0, 0.0, 1.2);  // back
+    f->stopAndSettle(0.3);
+  }
+  EXPECT_NEAR(vx, 0.1, 0.01) << "max_vx_m_s 0.1 (9 refused) but the robot drove " << vx;
+  ASSERT_TRUE(setVx(0.8));
 }
 
 TEST(DriverSim, ResetOdometry) {

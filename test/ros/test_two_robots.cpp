@@ -1,5 +1,9 @@
-// rostest (two_robots.test): two drivers in the namespaces robot1 and robot2,
-// with their own frames, on one master: topics, services and tf do not collide.
+// rostest (two_robots.test): driver.launch robot_name:=robot1 / robot2 on one
+// master: namespaces, prefixed frames and URDFs (robot_state_publisher's
+// trees), a command to one moves only that one, robot2 ignores goals
+// (accept_goals:=false), /diagnostics_agg groups the statuses.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/transform_listener.h>
@@ -21,15 +25,20 @@ TEST(TwoRobots, IndependentTopicsFramesAndCommands) {
   ASSERT_TRUE(odom1.last(o1));
   ASSERT_TRUE(odom2.last(o2));
   EXPECT_EQ(o1.header.frame_id, "robot1/odom");
-  EXPECT_EQ(o1.child_frame_id, "robot1/base_link");
+  EXPECT_EQ(o1.child_frame_id, "robot1/base_footprint");
   EXPECT_EQ(o2.header.frame_id, "robot2/odom");
-  EXPECT_EQ(o2.child_frame_id, "robot2/base_link");
+  EXPECT_EQ(o2.child_frame_id, "robot2/base_footprint");
 
-  const ros::WallTime t0 = ros::WallTime::now();
+  // Judged on the drivers' stamps: [t0 + 0.8 s, t1] for robot1 (after the ramp), [t0, t1 + 0.5 s] for robot2.
+  const ros::Time t0 = ros::Time::now();
   drive(cmd1, 0.0, 0.2, 0.0, 1.5);
+  const ros::Time t1 = ros::Time::now();
+  ros::WallDuration(0.5).sleep();
   double vx, vy, wz;
-  auto w1 = odom1.since(t0 + ros::WallDuration(0.8));
-  auto w2 = odom2.since(t0);
+  auto w1 = odom1.stamped(t0 + ros::Duration(0.8), t1);
+  auto w2 = odom2.stamped(t0, t1 + ros::Duration(0.5));
+  ASSERT_GT(w1.size(), 20u);
+  ASSERT_GT(w2.size(), 20u);
   meanTwist(w1, vx, vy, wz);
   EXPECT_NEAR(vy, 0.2, 0.02) << "robot1 did not follow its cmd_vel";
   meanTwist(w2, vx, vy, wz);
@@ -37,11 +46,43 @@ TEST(TwoRobots, IndependentTopicsFramesAndCommands) {
   drive(cmd1, 0.0, 0.0, 0.0, 0.1);
 
   std::string err;
-  for (const char* r : {"robot1", "robot2"}) {
-    const std::string odom = std::string(r) + "/odom", base = std::string(r) + "/base_link";
-    EXPECT_TRUE(tf.canTransform(odom, base, ros::Time(0), ros::Duration(20.0), &err)) << err;
-    EXPECT_TRUE(tf.canTransform("world", odom, ros::Time(0), ros::Duration(20.0), &err)) << err;
+  for (const std::string r : {"robot1", "robot2"}) {
+    // The whole tree of each robot, with its prefix: driver (odom -> base_footprint)
+    // and robot_state_publisher (base_footprint -> base_link -> wheels, followers, IMU).
+    for (const char* child : {"base_footprint", "base_link", "wheel_1_link", "wheel_4_link", "follower_3_link",
+                              "imu_link"}) {
+      EXPECT_TRUE(tf.canTransform(r + "/odom", r + "/" + child, ros::Time(0), ros::Duration(20.0), &err))
+          << r << "/" << child << ": " << err;
+    }
+    EXPECT_TRUE(tf.canTransform("world", r + "/odom", ros::Time(0), ros::Duration(20.0), &err)) << err;
   }
+  // laser:=true on robot1 only.
+  EXPECT_TRUE(tf.canTransform("robot1/base_link", "robot1/laser_link", ros::Time(0), ros::Duration(20.0), &err)) << err;
+  EXPECT_FALSE(tf._frameExists("robot2/laser_link"));
+  // No unprefixed frame: the trees do not share links.
+  EXPECT_FALSE(tf._frameExists("base_link"));
+  EXPECT_FALSE(tf._frameExists("odom"));
+
+  // robot2 has accept_goals false: nobody subscribes to its goal topic.
+  ros::Publisher goal1 = nh.advertise<geometry_msgs::PoseStamped>("robot1/move_base_simple/goal", 1);
+  ros::Publisher goal2 = nh.advertise<geometry_msgs::PoseStamped>("robot2/move_base_simple/goal", 1);
+  EXPECT_TRUE(waitFor([&] { return goal1.getNumSubscribers() > 0; }, 20.0));
+  ros::WallDuration(1.0).sleep();
+  EXPECT_EQ(goal2.getNumSubscribers(), 0u);
+
+  // /diagnostics_agg (one aggregator for both) has the analyzer groups with both robots' statuses.
+  const auto agg = ros::topic::waitForMessage<diagnostic_msgs::DiagnosticArray>("/diagnostics_agg", nh,
+                                                                                 ros::Duration(30.0));
+  ASSERT_TRUE(agg != nullptr) << "no /diagnostics_agg";
+  int found = 0;
+  for (const auto& st : agg->status) {
+    for (const char* want : {"/omni_robot/Link/robot1/omni_driver: backend link",
+                             "/omni_robot/Motors/robot2/omni_driver: motors", "/omni_robot/IMU/robot1/omni_driver: imu",
+                             "/omni_robot/Control loop/robot2/omni_driver: sample loop"}) {
+      if (st.name == want) ++found;
+    }
+  }
+  EXPECT_EQ(found, 4) << "analyzer paths missing in /diagnostics_agg";
   // world -> robotN/odom are the two start poses (x = -0.5 and +0.5).
   const auto a = tf.lookupTransform("world", "robot1/odom", ros::Time(0));
   const auto b = tf.lookupTransform("world", "robot2/odom", ros::Time(0));

@@ -45,7 +45,13 @@ Eigen::Vector3d originOf(const urdf::Joint& j) {
 
 TEST(UrdfMatchesConfig, JointNamesAreTheDriversJointStates) {
   const auto& m = loaded().model;
-  EXPECT_EQ(m.getRoot()->name, "base_link");
+  // base_footprint (no inertia: KDL would ignore it) on the floor, base_link R above it.
+  EXPECT_EQ(m.getRoot()->name, "base_footprint");
+  EXPECT_FALSE(m.getRoot()->inertial);
+  const auto fp = m.getJoint("base_footprint_joint");
+  ASSERT_TRUE(fp != nullptr);
+  EXPECT_EQ(fp->child_link_name, "base_link");
+  EXPECT_NEAR(fp->parent_to_joint_origin_transform.position.z, loaded().cfg.wheels.radius_m, 1e-9);
   for (const auto& name : omni::ros_driver::jointNames()) {
     const auto j = m.getJoint(name);
     ASSERT_TRUE(j != nullptr) << name;

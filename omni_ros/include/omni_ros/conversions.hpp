@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Quaternion.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
@@ -41,7 +42,8 @@ geometry_msgs::Quaternion yawToQuaternion(double yaw_rad);
 /// Roll, pitch, yaw (ZYX, REP-103) -> quaternion.
 geometry_msgs::Quaternion rpyToQuaternion(double roll_rad, double pitch_rad, double yaw_rad);
 /// Quaternion -> yaw of its z-axis rotation. Returns false if it is
-/// non-finite or (near) zero length.
+/// non-finite, (near) zero length, or so large that its squared norm
+/// overflows (no direction can be trusted from it).
 bool quaternionToYaw(const geometry_msgs::Quaternion& q, double& yaw_rad);
 
 /// 6-element diagonal -> row-major 6x6 covariance.
@@ -65,11 +67,18 @@ struct ImuNoise {
   double magnetic_field_t = 6.0e-7;
 };
 
-/// sensor_msgs/Imu (REP-145: raw rates and specific force in the IMU axes,
-/// +9.81 m/s^2 on z at rest). Orientation: roll and pitch from the
-/// accelerometer, yaw from the odometry heading (relative to the odom frame).
+/// imu/data_raw (REP-145): the raw rates and specific force (+9.81 m/s^2 on
+/// z at rest) in the IMU axes; no orientation (orientation_covariance[0] = -1).
+void fillImuRaw(const host::BaseState& state, const std::string& frame_id, const ImuNoise& noise,
+                sensor_msgs::Imu& msg);
+/// imu/data (REP-145): rates less `gyro_bias_rad_s` (the standstill bias of
+/// each axis), the raw specific force, and an orientation: roll and pitch
+/// from the accelerometer (variance noise.orientation_rad^2), yaw = the
+/// odometry heading with the odometry's own yaw variance `yaw_variance_rad2`
+/// (it is not an independent measurement: an EKF fusing odom must not fuse
+/// this yaw as well, docs/ros.md).
 void fillImu(const host::BaseState& state, const std::string& frame_id, const ImuNoise& noise,
-             sensor_msgs::Imu& msg);
+             const std::array<double, 3>& gyro_bias_rad_s, double yaw_variance_rad2, sensor_msgs::Imu& msg);
 void fillMagneticField(const host::BaseState& state, const std::string& frame_id, const ImuNoise& noise,
                        sensor_msgs::MagneticField& msg);
 
@@ -88,6 +97,25 @@ bool pathToWaypoints(const nav_msgs::Path& path, const std::string& odom_frame, 
 /// A goal (rviz "2D Nav Goal") -> one waypoint with heading.
 bool goalToWaypoint(const geometry_msgs::PoseStamped& goal, const std::string& odom_frame,
                     Waypoint& out, std::string& error);
+
+/// Largest |x| or |y| [m] of any pose, goal or waypoint the driver accepts:
+/// beyond it a pose is an input error, not a place (1e300 m "goals" planned
+/// 3.3e299 s and drove into the wall).
+constexpr double kMaxCoordinateM = 1.0e6;
+
+/// Refuses a route whose waypoints are farther than `max_distance_m` from
+/// `from` (the current odometry pose); `error` names the waypoint, its
+/// distance and the limit (~max_goal_distance).
+bool checkReach(const std::vector<Waypoint>& waypoints, const Pose2& from, double max_distance_m,
+                std::string& error);
+
+/// A planar pose from x, y and a yaw (~set_pose): finite, |x|, |y| within
+/// kMaxCoordinateM; the yaw wrapped to [-pi, pi).
+bool toPose2(double x_m, double y_m, double yaw_rad, Pose2& out, std::string& error);
+/// rviz "2D Pose Estimate" (initialpose) -> a pose in `odom_frame` (the
+/// header's frame must be `odom_frame` or empty; the quaternion must be valid).
+bool initialPoseToPose2(const geometry_msgs::PoseWithCovarianceStamped& msg, const std::string& odom_frame,
+                        Pose2& out, std::string& error);
 
 /// Markers of the active route: a line through the waypoints (from `start`)
 /// and a sphere per waypoint; an empty list gives a DELETEALL.

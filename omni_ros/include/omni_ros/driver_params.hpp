@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "omni_core/limits.hpp"
+
 namespace ros {
 class NodeHandle;
 }
@@ -33,10 +35,14 @@ struct DriverParams {
 
   // Frames
   std::string odom_frame = "odom";      ///< ~odom_frame
-  std::string base_frame = "base_link"; ///< ~base_frame
+  std::string base_frame = "base_footprint"; ///< ~base_frame (the URDF root)
   std::string imu_frame = "imu_link";   ///< ~imu_frame
   std::string world_frame = "world";    ///< ~world_frame (simulation only: ground truth, arena)
   bool publish_tf = true;               ///< ~publish_tf: odom -> base_link on /tf
+
+  // Goals and poses
+  bool accept_goals = true;             ///< ~accept_goals: subscribe to move_base_simple/goal (false with move_base)
+  double max_goal_distance_m = 100.0;   ///< ~max_goal_distance [m]: farthest goal/waypoint from the robot, [0.01, 1e4]
 
   // Safety and timing
   double cmd_vel_timeout_s = 0.25;      ///< ~cmd_vel_timeout [s], 0 disables, [0, 10]
@@ -61,6 +67,36 @@ struct DriverParams {
   std::string serial_port = "/dev/ttyUSB0";  ///< ~serial/port
   int serial_baud = 115200;                  ///< ~serial/baud [baud], one of the standard rates
 };
+
+/// The parameters that change at run time through dynamic_reconfigure
+/// (omni_ros/cfg/Driver.cfg) and that the launch files set as ~NAME at
+/// start-up. Starting values: config/control.yaml's limits and
+/// config/driver.yaml; ~NAME overrides them.
+struct RuntimeParams {
+  TwistLimits limits{};           ///< ~max_vx_m_s .. ~max_alpha_rad_s2
+  double cmd_vel_timeout_s = 0.25;  ///< ~cmd_vel_timeout [s]
+  bool publish_tf = true;         ///< ~publish_tf
+  std::array<double, 6> pose_covariance_diagonal{};   ///< entries 0, 1, 5: ~pose_covariance_x, _y, _yaw
+  std::array<double, 6> twist_covariance_diagonal{};  ///< entries 0, 1, 5: ~twist_covariance_x, _y, _yaw
+};
+
+/// A run-time parameter's name and allowed range (the same ranges as Driver.cfg).
+struct RuntimeRange {
+  const char* name;
+  double lo;
+  double hi;
+};
+/// Every numeric run-time parameter with its range, in Driver.cfg's order.
+const std::vector<RuntimeRange>& runtimeRanges();
+/// The numeric run-time parameter `name` of `p` (nullptr if there is none).
+double* runtimeField(RuntimeParams& p, const std::string& name);
+/// Starting values: the limits of control.yaml and the driver parameters.
+RuntimeParams initialRuntimeParams(const DriverParams& p, const TwistLimits& limits);
+/// Range checks of every run-time parameter (ParameterError naming it).
+void validate(const RuntimeParams& r);
+/// Start-up overrides: each set ~NAME of runtimeRanges() (and ~publish_tf,
+/// ~cmd_vel_timeout) replaces the value in `r`; then validate(r).
+void readRuntimeOverrides(const ros::NodeHandle& pnh, RuntimeParams& r);
 
 /// Range checks (pure; used by readDriverParams and by the unit tests).
 /// Each throws ParameterError naming `name`, `value` and the range.

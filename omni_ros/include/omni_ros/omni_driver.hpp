@@ -20,7 +20,9 @@
 #include <vector>
 
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
@@ -29,6 +31,7 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/MagneticField.h>
 #include <std_srvs/Empty.h>
+#include <omni_robot/SetPose.h>
 #include <std_srvs/SetBool.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -72,10 +75,16 @@ class OmniDriver {
   void onPath(const nav_msgs::Path::ConstPtr& msg);
   bool onResetOdometry(std_srvs::Empty::Request& req, std_srvs::Empty::Response& res);
   bool onEmergencyStop(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
+  bool onSetPose(omni_robot::SetPose::Request& req, omni_robot::SetPose::Response& res);
+  /// dynamic_reconfigure's ~set_parameters (reconfigure.hpp: why not the stock server).
+  bool onReconfigure(dynamic_reconfigure::Reconfigure::Request& req, dynamic_reconfigure::Reconfigure::Response& res);
 
   // With mutex_ held:
   void startRouteLocked(const std::vector<Waypoint>& waypoints, const char* what);
   void cancelRouteLocked(const char* why);
+  /// Odometry restarts at `pose` (odom frame); the loop re-anchors world -> odom.
+  void setPoseLocked(const Pose2& pose, const char* why);
   /// Sends the set points for the current mode (limiter over the time since
   /// the last send).
   void controlLocked(Clock::time_point now);
@@ -86,6 +95,8 @@ class OmniDriver {
   void diagLink(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void diagLoop(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void diagCommand(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagImu(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagMotors(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void publishWorldToOdom(const Pose2& world_pose_of_odom);
 
   ros::NodeHandle nh_;
@@ -104,6 +115,9 @@ class OmniDriver {
   Twist2 target_{};
   Clock::time_point last_cmd_{};
   Clock::time_point last_send_{};
+  RuntimeParams runtime_{};      // dynamic_reconfigure's values
+  bool runtime_dirty_ = true;    // the loop copies runtime_ into published_
+  std::uint64_t service_calls_ = 0;
   bool estop_ = false;
   bool watchdog_tripped_ = false;
   std::uint64_t watchdog_trips_ = 0;
@@ -124,12 +138,19 @@ class OmniDriver {
   double max_loop_s_ = 0.0;
   double diag_max_loop_s_ = 0.0;
   double diag_rate_hz_ = 0.0;
+  RuntimeParams published_{};    // covariances and publish_tf the publishers use
+  std::array<double, 3> gyro_sum_rad_s_{};  // gyro sum over the standstill calibration
+  std::uint64_t gyro_samples_ = 0;
+  std::array<double, 3> gyro_bias_rad_s_{}; // per-axis bias subtracted in imu/data
+  bool gyro_bias_known_ = false;
+  host::BaseState last_state_{};            // for the IMU and motor diagnostics
 
   // ROS interfaces
-  ros::Subscriber cmd_vel_sub_, goal_sub_, path_sub_;
-  ros::Publisher odom_pub_, imu_pub_, mag_pub_, joint_pub_, ground_truth_pub_, clock_pub_;
+  ros::Subscriber cmd_vel_sub_, goal_sub_, path_sub_, initialpose_sub_;
+  ros::Publisher odom_pub_, imu_pub_, imu_raw_pub_, mag_pub_, joint_pub_, ground_truth_pub_, clock_pub_;
   ros::Publisher markers_pub_, arena_pub_, setpoints_pub_;
-  ros::ServiceServer reset_srv_, estop_srv_;
+  ros::Publisher reconfigure_descriptions_pub_, reconfigure_updates_pub_;
+  ros::ServiceServer reset_srv_, estop_srv_, set_pose_srv_, reconfigure_srv_;
   tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
   diagnostic_updater::Updater updater_;
@@ -139,7 +160,7 @@ class OmniDriver {
   ImuNoise imu_noise_{};
   nav_msgs::Odometry odom_msg_, truth_msg_;
   geometry_msgs::TransformStamped tf_msg_;
-  sensor_msgs::Imu imu_msg_;
+  sensor_msgs::Imu imu_msg_, imu_raw_msg_;
   sensor_msgs::MagneticField mag_msg_;
   sensor_msgs::JointState joint_msg_;
   sensor_msgs::JointState setpoint_msg_;
