@@ -110,11 +110,6 @@ std::array<double, kNumWheels> BaseController::command(const Twist2& body_twist,
   return {w[0], w[1], w[2], w[3]};
 }
 
-void BaseController::setLimits(const TwistLimits& limits) {
-  limiter_.setLimits(limits);
-  cfg_.limits = limits;
-}
-
 std::array<double, kNumWheels> BaseController::stop() {
   limiter_.reset();
   return {0.0, 0.0, 0.0, 0.0};

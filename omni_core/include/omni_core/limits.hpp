@@ -81,12 +81,6 @@ class TwistLimiter {
   const Twist2& last() const { return last_; }
   long rejectedCommands() const { return rejected_commands_; }
   const TwistLimits& limits() const { return limits_; }
-  /// Replaces the limits (run-time reconfiguration); validated like the
-  /// constructor's. The memory is kept, so the next step ramps from it.
-  void setLimits(const TwistLimits& limits) {
-    validateTwistLimits(limits);
-    limits_ = limits;
-  }
 
  private:
   static double step(double previous, double target, double max_abs, double max_rate,

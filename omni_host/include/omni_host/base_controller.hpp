@@ -57,10 +57,6 @@ class BaseController {
   /// Non-finite commands give zero wheel speeds.
   std::array<double, kNumWheels> command(const Twist2& body_twist, double dt_s);
 
-  /// New velocity/acceleration limits at run time (validated; throws
-  /// std::invalid_argument naming the field). The current output is kept.
-  void setLimits(const TwistLimits& limits);
-
   /// Immediate stop: zero set points and a limiter reset (no ramp).
   std::array<double, kNumWheels> stop();
 
