@@ -160,7 +160,8 @@ std::vector<std::string> knownParameterNames() {
           "sim/noise", "sim/seed", "sim/initial_pose", "serial/port", "serial/baud",
           "diagnostic_period", "accept_goals", "max_goal_distance", "max_vx_m_s", "max_vy_m_s", "max_wz_rad_s",
           "max_ax_m_s2", "max_ay_m_s2", "max_alpha_rad_s2", "pose_covariance_x", "pose_covariance_y",
-          "pose_covariance_yaw", "twist_covariance_x", "twist_covariance_y", "twist_covariance_yaw"};
+          "pose_covariance_yaw", "twist_covariance_x", "twist_covariance_y", "twist_covariance_yaw",
+          "watchdog_ax_m_s2", "watchdog_ay_m_s2", "watchdog_alpha_rad_s2"};
 }
 
 const std::vector<RuntimeRange>& runtimeRanges() {
@@ -171,7 +172,8 @@ const std::vector<RuntimeRange>& runtimeRanges() {
       {"cmd_vel_timeout", 0.0, 10.0},      {"pose_covariance_x", 0.0, 1e9},
       {"pose_covariance_y", 0.0, 1e9},     {"pose_covariance_yaw", 0.0, 1e9},
       {"twist_covariance_x", 0.0, 1e9},    {"twist_covariance_y", 0.0, 1e9},
-      {"twist_covariance_yaw", 0.0, 1e9}};
+      {"twist_covariance_yaw", 0.0, 1e9},  {"watchdog_ax_m_s2", 0.0, 20.0},
+      {"watchdog_ay_m_s2", 0.0, 20.0},     {"watchdog_alpha_rad_s2", 0.0, 100.0}};
   return ranges;
 }
 
@@ -189,6 +191,9 @@ double* runtimeField(RuntimeParams& p, const std::string& n) {
   if (n == "twist_covariance_x") return &p.twist_covariance_diagonal[0];
   if (n == "twist_covariance_y") return &p.twist_covariance_diagonal[1];
   if (n == "twist_covariance_yaw") return &p.twist_covariance_diagonal[5];
+  if (n == "watchdog_ax_m_s2") return &p.watchdog_ax_m_s2;
+  if (n == "watchdog_ay_m_s2") return &p.watchdog_ay_m_s2;
+  if (n == "watchdog_alpha_rad_s2") return &p.watchdog_alpha_rad_s2;
   return nullptr;
 }
 

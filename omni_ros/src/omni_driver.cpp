@@ -12,7 +12,6 @@
 #include "omni_core/angles.hpp"
 #include "omni_host/backend.hpp"
 #include "omni_ros/reconfigure.hpp"
-#include "omni_sim/sim_robot.hpp"
 
 namespace omni {
 namespace ros_driver {
@@ -39,6 +38,44 @@ void warnUnknownParameters(const ros::NodeHandle& pnh) {
   }
 }
 
+/// The simulator is not thread-safe: this RobotIO serialises its calls, so
+/// the loop can step it (waitForSample, ~0.1 ms unpaced) outside the
+/// driver's mutex while a callback sends set points.
+class LockedRobotIO final : public RobotIO {
+ public:
+  explicit LockedRobotIO(RobotIO& io) : io_(io) {}
+  const RobotInfo& info() const override { return io_.info(); }
+  void setWheelSpeeds(const std::array<double, kNumWheels>& w) override {
+    std::lock_guard<std::mutex> l(m_);
+    io_.setWheelSpeeds(w);
+  }
+  bool waitForSample(SensorSample& out, double timeout_s) override {
+    std::lock_guard<std::mutex> l(m_);
+    return io_.waitForSample(out, timeout_s);
+  }
+  LinkStatus status() const override {
+    std::lock_guard<std::mutex> l(m_);
+    return io_.status();
+  }
+
+ private:
+  RobotIO& io_;
+  mutable std::mutex m_;
+};
+
+/// Forwards to a RobotIO that is thread-safe itself (the serial backend).
+class ForwardRobotIO final : public RobotIO {
+ public:
+  explicit ForwardRobotIO(RobotIO& io) : io_(io) {}
+  const RobotInfo& info() const override { return io_.info(); }
+  void setWheelSpeeds(const std::array<double, kNumWheels>& w) override { io_.setWheelSpeeds(w); }
+  bool waitForSample(SensorSample& out, double timeout_s) override { return io_.waitForSample(out, timeout_s); }
+  LinkStatus status() const override { return io_.status(); }
+
+ private:
+  RobotIO& io_;
+};
+
 }  // namespace
 
 OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -53,16 +90,16 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   options.robot_yaml = robot_yaml;
   options.noise = params_.sim_noise;
   options.seed = static_cast<std::uint64_t>(params_.sim_seed);
-  // The driver paces the simulator itself (run(): it sleeps outside its
-  // mutex, then steps one sample period), so the simulator's own pacing,
-  // which would sleep inside the mutex and starve the cmd_vel callbacks, is off.
+  // The driver paces the simulator itself (run(): it sleeps on a fixed grid
+  // outside its mutex, then steps one sample period); the simulator's own
+  // pacing would sleep inside waitForSample, i.e. inside the lock below.
   options.realtime = false;
   options.port = params_.serial_port;
   options.baud = params_.serial_baud;
-  io_ = host::openBackend(options, &sim_);
+  backend_ = host::openBackend(options);
   const Pose2 initial{params_.sim_initial_pose[0], params_.sim_initial_pose[1], params_.sim_initial_pose[2]};
-  if (sim_ != nullptr) {
-    const sim::ArenaBounds a = sim_->arena();
+  if (backend_.sim) {
+    const host::SimArena a = backend_.sim->arena();
     if (std::abs(initial.x_m) > a.half_x_m || std::abs(initial.y_m) > a.half_y_m) {
       throw ParameterError("parameter '~sim/initial_pose' = [" + std::to_string(initial.x_m) + ", " +
                            std::to_string(initial.y_m) + ", " + std::to_string(initial.yaw_rad) +
@@ -70,8 +107,12 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
                            ", " + std::to_string(a.half_x_m) + "], y in [" + std::to_string(-a.half_y_m) +
                            ", " + std::to_string(a.half_y_m) + "]");
     }
-    sim_->setPacing(false);
-    sim_->resetPose(initial);
+    backend_.sim->setPacing(false);
+    backend_.sim->resetPose(initial);
+    io_ = std::make_unique<LockedRobotIO>(*backend_.io);
+    pace_on_wall_grid_ = true;
+  } else {
+    io_ = std::make_unique<ForwardRobotIO>(*backend_.io);
   }
   period_s_ = io_->info().sample_period_s;
   // Launch-file overrides (~max_vx_m_s, ...) of control.yaml's limits and
@@ -80,9 +121,16 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   readRuntimeOverrides(pnh_, runtime_);
   config_.limits = runtime_.limits;
   published_ = runtime_;
-  controller_ = std::make_unique<host::BaseController>(config_, io_->info());
-  controller_->reset(Pose2{});
-  follower_ = std::make_unique<WaypointFollower<kMaxWaypoints>>(config_.route);
+  // The supervisor's clock: the wall clock (steady), so the command timeout
+  // and the limiter's dt are real time for a ROS user.
+  epoch_ = Clock::now();
+  const Clock::time_point epoch = epoch_;
+  host::SupervisorConfig sup_cfg;
+  sup_cfg.cmd_timeout_s = runtime_.cmd_vel_timeout_s;
+  sup_ = std::make_unique<host::DriveSupervisor>(config_, *io_, sup_cfg,
+                                                 [epoch] { return seconds(Clock::now() - epoch); });
+  applyRuntimeLocked(runtime_);  // no other thread yet
+  sup_->setSetpointObserver([this](const std::array<double, kNumWheels>& w) { publishSetpoints(w); });
 
   pose_cov_ = diagonalCovariance(published_.pose_covariance_diagonal);
   twist_cov_ = diagonalCovariance(published_.twist_covariance_diagonal);
@@ -100,13 +148,13 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("waypoint_markers", 1, true);
   setpoints_pub_ = pnh_.advertise<sensor_msgs::JointState>("wheel_setpoints", 10);
-  if (sim_ != nullptr) {
+  if (backend_.sim) {  // simulation only: truth, the arena, world -> odom, /clock
     ground_truth_pub_ = nh_.advertise<nav_msgs::Odometry>("ground_truth/odom", 10);
     arena_pub_ = nh_.advertise<visualization_msgs::Marker>("arena", 1, true);
     if (params_.sim_publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
     publishWorldToOdom(initial);
-    const sim::ArenaBounds a = sim_->arena();
+    const host::SimArena a = backend_.sim->arena();
     arena_pub_.publish(arenaMarker(a.half_x_m, a.half_y_m, params_.world_frame));
   }
   markers_pub_.publish(waypointMarkers(Pose2{}, {}, params_.odom_frame));
@@ -143,9 +191,9 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
 }
 
 OmniDriver::~OmniDriver() {
-  if (io_) {
+  if (sup_) {
     std::lock_guard<std::mutex> lock(mutex_);
-    io_->setWheelSpeeds(controller_->stop());
+    sup_->stopNow();
   }
 }
 
@@ -156,7 +204,24 @@ void OmniDriver::publishWorldToOdom(const Pose2& world_pose_of_odom) {
   static_tf_->sendTransform(t);
 }
 
-bool OmniDriver::calibratingLocked() const { return calibration_s_ < config_.calibration_time_s; }
+void OmniDriver::applyRuntimeLocked(const RuntimeParams& r) {
+  sup_->setLimits(r.limits);
+  sup_->setCommandTimeout(r.cmd_vel_timeout_s);
+  // 0 on an axis: that axis's acceleration limit (the supervisor's default).
+  host::Deceleration d = host::decelerationOf(r.limits);
+  if (r.watchdog_ax_m_s2 > 0.0) d.ax_m_s2 = r.watchdog_ax_m_s2;
+  if (r.watchdog_ay_m_s2 > 0.0) d.ay_m_s2 = r.watchdog_ay_m_s2;
+  if (r.watchdog_alpha_rad_s2 > 0.0) d.alpha_rad_s2 = r.watchdog_alpha_rad_s2;
+  sup_->setWatchdogDeceleration(d);
+}
+
+// Called by the supervisor for every set point sent (under mutex_).
+void OmniDriver::publishSetpoints(const std::array<double, kNumWheels>& wheels) {
+  if (setpoints_pub_.getNumSubscribers() == 0) return;
+  setpoint_msg_.header.stamp = ros::Time::now();
+  for (int i = 0; i < kNumWheels; ++i) setpoint_msg_.velocity[i] = wheels[i];
+  setpoints_pub_.publish(setpoint_msg_);
+}
 
 // --------------------------------------------------------------------------
 // Callbacks (spinner thread)
@@ -171,25 +236,25 @@ void OmniDriver::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
     return;
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  if (estop_) {
-    ROS_WARN_THROTTLE(2.0, "omni_driver: emergency stop is set; cmd_vel ignored");
+  const bool was_route = sup_->routeActive();
+  const host::CommandResult r = sup_->velocity(twist);  // set points out now, not at the next sample
+  if (!r.accepted()) {
+    if (r.status == host::CommandStatus::kCalibrating) {
+      ROS_WARN_THROTTLE(1.0, "omni_driver: learning the gyro bias at standstill (%.1f s left); cmd_vel ignored",
+                        sup_->calibrationRemainingS());
+    } else {
+      ROS_WARN_THROTTLE(2.0, "omni_driver: cmd_vel ignored: %s", host::toString(r.status));
+    }
     return;
   }
-  if (calibratingLocked()) {
-    ROS_WARN_THROTTLE(1.0, "omni_driver: learning the gyro bias at standstill (%.1f s left); cmd_vel ignored",
-                      config_.calibration_time_s - calibration_s_);
-    return;
+  if (was_route) {
+    ROS_INFO("omni_driver: route cancelled (cmd_vel received)");
+    markers_dirty_ = true;
   }
-  if (mode_ == Mode::kRoute) cancelRouteLocked("cmd_vel received");
-  const Clock::time_point now = Clock::now();
-  mode_ = Mode::kVelocity;
-  target_ = twist;
-  last_cmd_ = now;
   if (watchdog_tripped_) {
     ROS_INFO("omni_driver: cmd_vel resumed");
     watchdog_tripped_ = false;
   }
-  controlLocked(now);  // set points out now, not at the next sample
 }
 
 void OmniDriver::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
@@ -212,61 +277,43 @@ void OmniDriver::onPath(const nav_msgs::Path::ConstPtr& msg) {
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (wps.empty()) {
-    if (mode_ == Mode::kRoute) cancelRouteLocked("empty waypoint list received");
+    if (sup_->cancelRoute()) {
+      ROS_INFO("omni_driver: route cancelled (empty waypoint list received)");
+      markers_dirty_ = true;
+    }
     return;
   }
   startRouteLocked(wps, "waypoint route");
 }
 
 void OmniDriver::startRouteLocked(const std::vector<Waypoint>& wps, const char* what) {
-  if (estop_) {
-    ROS_WARN("omni_driver: emergency stop is set; %s ignored", what);
-    return;
-  }
-  if (calibratingLocked()) {
-    ROS_WARN("omni_driver: still learning the gyro bias; %s ignored", what);
-    return;
-  }
-  const Pose2 start = controller_->state().estimate.pose;
   std::string error;
-  if (!checkReach(wps, start, params_.max_goal_distance_m, error)) {
+  if (!checkReach(wps, sup_->drivingEstimate(), params_.max_goal_distance_m, error)) {
     ROS_WARN("omni_driver: %s rejected: %s", what, error.c_str());
     return;
   }
-  try {
-    follower_->start(start, wps.data(), static_cast<int>(wps.size()));
-  } catch (const std::invalid_argument& e) {
-    ROS_WARN("omni_driver: %s rejected: %s", what, e.what());
+  const host::CommandResult r = sup_->startRoute(wps);
+  if (!r.accepted()) {
+    ROS_WARN("omni_driver: %s ignored: %s%s%s", what, host::toString(r.status), r.detail.empty() ? "" : ": ",
+             r.detail.c_str());
     return;
   }
-  mode_ = Mode::kRoute;
-  route_ = wps;
-  route_start_ = start;
   markers_dirty_ = true;
   ROS_INFO("omni_driver: %s started: %zu waypoint(s), last (%.3f, %.3f), planned %.1f s", what, wps.size(),
-           wps.back().x_m, wps.back().y_m, follower_->plannedDurationS());
-}
-
-void OmniDriver::cancelRouteLocked(const char* why) {
-  ROS_INFO("omni_driver: route cancelled (%s)", why);
-  route_.clear();
-  markers_dirty_ = true;
-  mode_ = Mode::kIdle;
-  target_ = Twist2{};
+           wps.back().x_m, wps.back().y_m, sup_->follower()->plannedDurationS());
 }
 
 // Service calls may come in bursts (scripts, a soak test): one log line per
 // second at most, with the running count.
 void OmniDriver::setPoseLocked(const Pose2& pose, const char* why) {
-  if (mode_ == Mode::kRoute) cancelRouteLocked(why);
-  controller_->reset(pose);
+  if (sup_->routeActive()) markers_dirty_ = true;
+  sup_->resetOdometry(pose);  // cancels a route
   odom_reset_pending_ = true;  // the loop re-anchors world -> odom (simulation)
   ++service_calls_;
   ROS_INFO_THROTTLE(1.0, "omni_driver: %s: odometry at (%.3f, %.3f, %.1f deg) in '%s' (%llu pose calls so far)", why,
                     pose.x_m, pose.y_m, pose.yaw_rad * 180.0 / kPi, params_.odom_frame.c_str(),
                     static_cast<unsigned long long>(service_calls_));
 }
-
 bool OmniDriver::onResetOdometry(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
   std::lock_guard<std::mutex> lock(mutex_);
   setPoseLocked(Pose2{}, "odometry reset");
@@ -313,7 +360,7 @@ bool OmniDriver::onReconfigure(dynamic_reconfigure::Reconfigure::Request& req,
       ROS_WARN("omni_driver: dynamic_reconfigure refused: %s", e.what());
       throw;
     }
-    controller_->setLimits(next.limits);  // the ranges above are inside TwistLimits' own
+    applyRuntimeLocked(next);  // the ranges above are inside the supervisor's own
     runtime_ = next;
     runtime_dirty_ = true;
   }
@@ -328,74 +375,50 @@ bool OmniDriver::onReconfigure(dynamic_reconfigure::Reconfigure::Request& req,
   return true;
 }
 
+
+
+
+
 bool OmniDriver::onEmergencyStop(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (req.data && !estop_) {
-    if (mode_ == Mode::kRoute) cancelRouteLocked("emergency stop");
-    mode_ = Mode::kIdle;
-    target_ = Twist2{};
-    estop_ = true;
-    sendLocked(controller_->stop(), Clock::now());
+  const bool was = sup_->emergencyStop();
+  if (req.data && !was) {
+    if (sup_->routeActive()) markers_dirty_ = true;
+    sup_->setEmergencyStop(true);  // immediate zero set points, route cancelled
     ROS_WARN("omni_driver: EMERGENCY STOP set: wheels held at zero, every command ignored");
-  } else if (!req.data && estop_) {
-    estop_ = false;
+  } else if (!req.data && was) {
+    sup_->setEmergencyStop(false);
     ROS_WARN("omni_driver: emergency stop released");
   }
   res.success = true;
-  res.message = estop_ ? "emergency stop set" : "emergency stop released";
+  res.message = sup_->emergencyStop() ? "emergency stop set" : "emergency stop released";
   return true;
 }
 
 // --------------------------------------------------------------------------
-// Control (mutex_ held)
-
-void OmniDriver::sendLocked(const std::array<double, kNumWheels>& wheels, Clock::time_point now) {
-  io_->setWheelSpeeds(wheels);
-  last_send_ = now;
-  last_setpoints_ = wheels;
-  if (setpoints_pub_.getNumSubscribers() > 0) {
-    setpoint_msg_.header.stamp = ros::Time::now();
-    for (int i = 0; i < kNumWheels; ++i) setpoint_msg_.velocity[i] = wheels[i];
-    setpoints_pub_.publish(setpoint_msg_);
-  }
-}
-
-void OmniDriver::controlLocked(Clock::time_point now) {
-  // The limiter's step: time since the last send, at most two sample periods
-  // (a long pause must not allow a jump).
-  const double dt = std::min(seconds(now - last_send_), 2.0 * period_s_);
-  if (estop_ || calibratingLocked()) {
-    sendLocked(controller_->stop(), now);
-    return;
-  }
-  if (mode_ == Mode::kVelocity && runtime_.cmd_vel_timeout_s > 0.0 &&
-      seconds(now - last_cmd_) > runtime_.cmd_vel_timeout_s) {
-    // A stream that ended on a zero command is a normal stop, not a trip.
-    const bool moving = target_.vx_m_s != 0.0 || target_.vy_m_s != 0.0 || target_.wz_rad_s != 0.0;
-    mode_ = Mode::kIdle;
-    target_ = Twist2{};
-    if (moving) {
-      watchdog_tripped_ = true;
-      ++watchdog_trips_;
-      ROS_WARN("omni_driver: no cmd_vel for %.3f s (timeout %.3f s): stopping the wheels",
-               seconds(now - last_cmd_), runtime_.cmd_vel_timeout_s);
-    }
-  }
-  switch (mode_) {
-    case Mode::kIdle:
-      sendLocked(controller_->stop(), now);
-      break;
-    case Mode::kVelocity:
-      sendLocked(controller_->command(target_, dt), now);
-      break;
-    case Mode::kRoute:
-      sendLocked(controller_->command(target_, dt), now);
-      break;
-  }
-}
-
-// --------------------------------------------------------------------------
 // Sample loop
+
+void OmniDriver::logEventsLocked(const host::DriveStep& step) {
+  const host::DriveEvents& e = step.events;
+  if (e.calibration_done) ROS_INFO("omni_driver: gyro bias learnt; commands accepted");
+  if (e.calibration_overdue) {
+    ROS_ERROR("omni_driver: the calibration time is over but the gyro bias is still not valid: the robot stays "
+              "held still (check estimator.calibration_time_s and the IMU)");
+  }
+  if (e.watchdog_tripped) {
+    watchdog_tripped_ = true;
+    ROS_WARN("omni_driver: no cmd_vel for %.3f s (timeout %.3f s): ramping the wheels down",
+             sup_->secondsSinceCommand(), runtime_.cmd_vel_timeout_s);
+  }
+  if (e.route_finished) {
+    const host::RouteOutcome& o = sup_->routeOutcome();
+    ROS_INFO("omni_driver: route %s, %s (at %.3f, %.3f, %.1f deg; %.4f m from the target)",
+             o.timed_out ? "abandoned after its time budget" : "finished",
+             o.reached ? "all waypoints reached" : "NOT reached within tolerance", o.end_estimate.x_m,
+             o.end_estimate.y_m, o.end_estimate.yaw_rad * 180.0 / kPi, o.end_position_error_m);
+    markers_dirty_ = true;
+  }
+}
 
 void OmniDriver::run() {
   ros::AsyncSpinner spinner(1);
@@ -404,86 +427,59 @@ void OmniDriver::run() {
   host::BaseState state;
   Clock::time_point grid = Clock::now();
   Clock::time_point wake = grid;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    last_send_ = Clock::now();
-  }
   diag_since_ = Clock::now();
   const auto margin = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(params_.sample_wait_margin_s));
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
   while (ros::ok()) {
-    bool got = false;
-    if (sim_ != nullptr) {
-      // Simulation: sleep without the mutex until the next sample is due on
-      // the wall clock, then step the (unpaced) simulator under the mutex;
-      // a step of one sample period takes about 0.1 ms.
-      std::this_thread::sleep_until(wake);
-    } else {
-      // Hardware: the backend is thread-safe and blocks until telemetry
-      // arrives; wait for it without the mutex so callbacks are never held up.
-      got = io_->waitForSample(sample, params_.sample_timeout_s);
-    }
+    // The unpaced simulator has no clock of its own: sleep until the next
+    // sample is due on a fixed wall-clock grid. A hardware backend's
+    // waitForSample blocks until its telemetry arrives.
+    if (pace_on_wall_grid_) std::this_thread::sleep_until(wake);
+    // Wait outside the mutex (the io is thread-safe), then one supervisor step.
+    const bool got = io_->waitForSample(sample, params_.sample_timeout_s);
+    const Clock::time_point t_sample = Clock::now();
     bool reset_anchor = false;
-    Pose2 truth_pose{};
-    Twist2 truth_twist{};
+    host::SimTruth truth{};
     bool publish_markers = false;
     visualization_msgs::MarkerArray markers;
-    Clock::time_point t_sample;
     bool runtime_changed = false;
+    bool calibrating = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (sim_ != nullptr) got = io_->waitForSample(sample, params_.sample_timeout_s);
-      t_sample = Clock::now();
+      const host::DriveStep& step = got ? sup_->onSample(sample) : sup_->onSampleTimeout();
       link_ = io_->status();
+      logEventsLocked(step);
       if (got) {
-        ++samples_;
-        state = controller_->update(sample);
-        if (calibratingLocked()) {
-          calibration_s_ += state.dt_s;
-          if (state.imu_valid) {
-            for (int i = 0; i < 3; ++i) gyro_sum_rad_s_[i] += state.imu.gyro_rad_s[i];
-            ++gyro_samples_;
-          }
-        } else if (!gyro_bias_known_ && gyro_samples_ > 0) {
-          // imu/data's per-axis bias: the mean rate over the standstill calibration.
-          for (int i = 0; i < 3; ++i) gyro_bias_rad_s_[i] = gyro_sum_rad_s_[i] / static_cast<double>(gyro_samples_);
-          gyro_bias_known_ = true;
-        }
-        if (mode_ == Mode::kRoute) {
-          const FollowerOutput out = follower_->update(state.estimate.pose, state.dt_s);
-          target_ = out.command;
-          if (out.done) {
-            const bool ok = follower_->allReached();
-            ROS_INFO("omni_driver: route finished, %s (at %.3f, %.3f, %.1f deg)",
-                     ok ? "all waypoints reached" : "some waypoints NOT reached within tolerance",
-                     state.estimate.pose.x_m, state.estimate.pose.y_m, state.estimate.pose.yaw_rad * 180.0 / kPi);
-            route_.clear();
-            markers_dirty_ = true;
-            mode_ = Mode::kIdle;
-            target_ = Twist2{};
-          }
-        }
-        if (sim_ != nullptr) {
-          const sim::GroundTruth g = sim_->groundTruth();
-          truth_pose = g.pose;
-          truth_twist = g.twist_body;
-          reset_anchor = odom_reset_pending_;
-          odom_reset_pending_ = false;
-        }
-      } else {
-        ++sample_timeouts_;
+        state = *step.base;
+        calibrating = step.state == host::DriveState::kCalibrating;
+        reset_anchor = odom_reset_pending_;
+        odom_reset_pending_ = false;
+        // Under mutex_: every other call into the simulator (set points from
+        // the callbacks) is made under it too; this thread steps it.
+        if (backend_.sim) truth = backend_.sim->groundTruth();
       }
-      controlLocked(t_sample);
       if (runtime_dirty_) {
         published_ = runtime_;
         runtime_dirty_ = false;
         runtime_changed = true;
       }
       if (markers_dirty_) {
-        markers = waypointMarkers(route_start_, route_, params_.odom_frame);
+        markers = waypointMarkers(sup_->routeStart(), sup_->routeActive() ? sup_->routeWaypoints()
+                                                                          : std::vector<Waypoint>{},
+                                  params_.odom_frame);
         markers_dirty_ = false;
         publish_markers = true;
+      }
+    }
+    if (got) {
+      // imu/data's per-axis gyro bias: the mean rate over the standstill calibration.
+      if (calibrating && state.imu_valid) {
+        for (int i = 0; i < 3; ++i) gyro_sum_rad_s_[i] += state.imu.gyro_rad_s[i];
+        ++gyro_samples_;
+      } else if (!calibrating && !gyro_bias_known_ && gyro_samples_ > 0) {
+        for (int i = 0; i < 3; ++i) gyro_bias_rad_s_[i] = gyro_sum_rad_s_[i] / static_cast<double>(gyro_samples_);
+        gyro_bias_known_ = true;
       }
     }
     // Publish outside the mutex.
@@ -499,13 +495,13 @@ void OmniDriver::run() {
         clock_pub_.publish(c);
       }
       publish(state, stamp);
-      if (sim_ != nullptr) {
-        fillOdometry(truth_pose, truth_twist, params_.world_frame, params_.base_frame, boost::array<double, 36>{},
-                     boost::array<double, 36>{}, truth_msg_);
+      if (backend_.sim) {
+        fillOdometry(truth.pose, truth.twist_body, params_.world_frame, params_.base_frame,
+                     boost::array<double, 36>{}, boost::array<double, 36>{}, truth_msg_);
         truth_msg_.header.stamp = stamp;
         ground_truth_pub_.publish(truth_msg_);
         // world -> odom such that world -> odom -> base = the true pose.
-        if (reset_anchor) publishWorldToOdom(compose(truth_pose, relativePose(state.estimate.pose, Pose2{})));
+        if (reset_anchor) publishWorldToOdom(compose(truth.pose, relativePose(state.estimate.pose, Pose2{})));
       }
       ++diag_samples_;
       last_state_ = state;
@@ -529,7 +525,7 @@ void OmniDriver::run() {
   }
   spinner.stop();
   std::lock_guard<std::mutex> lock(mutex_);
-  io_->setWheelSpeeds(controller_->stop());
+  sup_->stopNow();  // a stopped driver leaves the robot still (SIGINT, SIGTERM, rosnode kill)
 }
 
 void OmniDriver::publish(const host::BaseState& s, const ros::Time& stamp) {
@@ -569,7 +565,7 @@ void OmniDriver::diagLink(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     link = link_;
-    timeouts = sample_timeouts_;
+    timeouts = sup_->sampleTimeouts();
   }
   using diagnostic_msgs::DiagnosticStatus;
   if (!link.connected) {
@@ -611,27 +607,27 @@ void OmniDriver::diagLoop(diagnostic_updater::DiagnosticStatusWrapper& stat) {
 void OmniDriver::diagCommand(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::lock_guard<std::mutex> lock(mutex_);
   using diagnostic_msgs::DiagnosticStatus;
-  const char* mode = mode_ == Mode::kIdle ? "idle" : mode_ == Mode::kVelocity ? "cmd_vel" : "route";
-  if (estop_) {
+  const host::DriveState st = sup_->state();
+  const char* mode = host::toString(st);
+  if (st == host::DriveState::kEmergencyStop) {
     stat.summary(DiagnosticStatus::WARN, "emergency stop set");
-  } else if (calibratingLocked()) {
+  } else if (st == host::DriveState::kCalibrating) {
     stat.summary(DiagnosticStatus::OK, "learning the gyro bias at standstill");
   } else if (watchdog_tripped_) {
-    stat.summary(DiagnosticStatus::WARN, "cmd_vel watchdog tripped: wheels stopped");
+    stat.summary(DiagnosticStatus::WARN, "cmd_vel watchdog tripped: wheels ramped to zero");
   } else {
     stat.summaryf(DiagnosticStatus::OK, "%s", mode);
   }
+  const host::Deceleration& d = sup_->watchdogDeceleration();
   stat.add("mode", mode);
-  stat.add("emergency stop", estop_);
-  stat.add("calibrating", calibratingLocked());
+  stat.add("emergency stop", sup_->emergencyStop());
+  stat.add("calibrating", st == host::DriveState::kCalibrating);
   stat.add("cmd_vel timeout [s]", runtime_.cmd_vel_timeout_s);
+  stat.addf("watchdog deceleration [m/s^2, m/s^2, rad/s^2]", "%g, %g, %g", d.ax_m_s2, d.ay_m_s2, d.alpha_rad_s2);
   stat.add("watchdog tripped", watchdog_tripped_);
-  stat.add("watchdog trips", watchdog_trips_);
+  stat.add("watchdog trips", sup_->watchdogTrips());
   stat.add("rejected non-finite commands", rejected_commands_);
-  if (mode_ == Mode::kRoute) stat.add("route waypoints", route_.size());
-  for (int i = 0; i < kNumWheels; ++i) {
-    stat.add("wheel " + std::to_string(i + 1) + " set point [rad/s]", last_setpoints_[i]);
-  }
+  if (sup_->routeActive()) stat.add("route waypoints", sup_->routeWaypoints().size());
 }
 
 }  // namespace ros_driver
@@ -663,7 +659,7 @@ void OmniDriver::diagMotors(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::array<double, kNumWheels> setpoints{};
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    setpoints = last_setpoints_;
+    setpoints = sup_->lastSetpoints();
   }
   double worst = 0.0;
   for (int i = 0; i < kNumWheels; ++i) {

@@ -25,6 +25,9 @@ omni_robot::DriverConfig toDriverConfig(const RuntimeParams& p) {
   c.twist_covariance_x = p.twist_covariance_diagonal[0];
   c.twist_covariance_y = p.twist_covariance_diagonal[1];
   c.twist_covariance_yaw = p.twist_covariance_diagonal[5];
+  c.watchdog_ax_m_s2 = p.watchdog_ax_m_s2;
+  c.watchdog_ay_m_s2 = p.watchdog_ay_m_s2;
+  c.watchdog_alpha_rad_s2 = p.watchdog_alpha_rad_s2;
   return c;
 }
 

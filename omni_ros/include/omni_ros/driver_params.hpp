@@ -78,6 +78,11 @@ struct RuntimeParams {
   bool publish_tf = true;         ///< ~publish_tf
   std::array<double, 6> pose_covariance_diagonal{};   ///< entries 0, 1, 5: ~pose_covariance_x, _y, _yaw
   std::array<double, 6> twist_covariance_diagonal{};  ///< entries 0, 1, 5: ~twist_covariance_x, _y, _yaw
+  /// Deceleration of the cmd_vel-timeout stop (~watchdog_ax_m_s2, ~watchdog_ay_m_s2,
+  /// ~watchdog_alpha_rad_s2); 0 = the acceleration limit of that axis.
+  double watchdog_ax_m_s2 = 0.0;
+  double watchdog_ay_m_s2 = 0.0;
+  double watchdog_alpha_rad_s2 = 0.0;
 };
 
 /// A run-time parameter's name and allowed range (the same ranges as Driver.cfg).

@@ -1,15 +1,18 @@
 /// @file omni_driver.hpp
 /// @brief omni_driver: the ROS 1 edge of the robot. It opens the backend
-///        (omni_host::openBackend), runs omni_host::BaseController on every
-///        sample and converts between ROS messages and omni structs; all
-///        estimation, limiting and kinematics live in omni_host / omni_core.
+///        (omni_host::openBackend), runs the one drive loop
+///        (omni_host::DriveSupervisor: calibration, velocity with its ramped
+///        timeout stop, routes, e-stop) and converts between ROS messages
+///        and omni structs; all estimation, limiting, kinematics and drive
+///        rules live in omni_host / omni_core.
 ///
 /// Threads: the sample loop runs in run() (the caller's thread); callbacks
 /// (cmd_vel, goals, services) run on one AsyncSpinner thread. One mutex
-/// guards the backend and the controller. The loop sleeps *outside* the
-/// mutex until ~sample_wait_margin before the next sample is due, so a
-/// cmd_vel callback waits at most that margin plus one simulation step
-/// before its set points reach the backend.
+/// guards the supervisor. The loop waits for each sample *outside* that
+/// mutex, so a cmd_vel callback waits at most for one supervisor step
+/// before its set points reach the backend. The simulator is not
+/// thread-safe and unpaced here: the driver wraps it in a locking RobotIO
+/// and paces the loop itself on a fixed grid of sample periods.
 #pragma once
 
 #include <chrono>
@@ -37,21 +40,19 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "omni_core/waypoint_follower.hpp"
-#include "omni_host/base_controller.hpp"
+#include "omni_host/backend.hpp"
+#include "omni_host/drive_supervisor.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_io/robot_io.hpp"
 #include "omni_ros/conversions.hpp"
 #include "omni_ros/driver_params.hpp"
 
 namespace omni {
-namespace sim {
-class SimRobot;
-}
 namespace ros_driver {
 
 class OmniDriver {
  public:
-  static constexpr int kMaxWaypoints = 64;
+  static constexpr int kMaxWaypoints = host::DriveSupervisor::kMaxWaypoints;
   using Clock = std::chrono::steady_clock;
 
   /// Reads and validates the parameters, opens the backend, advertises.
@@ -68,8 +69,6 @@ class OmniDriver {
   const DriverParams& params() const { return params_; }
 
  private:
-  enum class Mode { kIdle, kVelocity, kRoute };
-
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
   void onPath(const nav_msgs::Path::ConstPtr& msg);
@@ -82,14 +81,13 @@ class OmniDriver {
 
   // With mutex_ held:
   void startRouteLocked(const std::vector<Waypoint>& waypoints, const char* what);
-  void cancelRouteLocked(const char* why);
   /// Odometry restarts at `pose` (odom frame); the loop re-anchors world -> odom.
   void setPoseLocked(const Pose2& pose, const char* why);
-  /// Sends the set points for the current mode (limiter over the time since
-  /// the last send).
-  void controlLocked(Clock::time_point now);
-  void sendLocked(const std::array<double, kNumWheels>& wheels, Clock::time_point now);
-  bool calibratingLocked() const;
+  /// Applies run-time parameters to the supervisor (limits, timeout, watchdog deceleration).
+  void applyRuntimeLocked(const RuntimeParams& r);
+  /// Logs the events of one supervisor step (calibration, watchdog, route end).
+  void logEventsLocked(const host::DriveStep& step);
+  void publishSetpoints(const std::array<double, kNumWheels>& wheels);
 
   void publish(const host::BaseState& state, const ros::Time& stamp);
   void diagLink(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -103,36 +101,25 @@ class OmniDriver {
   ros::NodeHandle pnh_;
   DriverParams params_;
   host::HostConfig config_;
-  std::unique_ptr<RobotIO> io_;
-  sim::SimRobot* sim_ = nullptr;  // non-null with the sim backend (ground truth only)
-  std::unique_ptr<host::BaseController> controller_;
-  std::unique_ptr<WaypointFollower<kMaxWaypoints>> follower_;
+  host::Backend backend_;          // io (and sim view: ground truth, placing, arena)
+  std::unique_ptr<RobotIO> io_;    // what the supervisor drives (the simulator behind a lock)
+  bool pace_on_wall_grid_ = false; // the backend does not pace itself (the unpaced simulator)
+  std::unique_ptr<host::DriveSupervisor> sup_;
   double period_s_ = 0.01;
+  Clock::time_point epoch_{};      // the supervisor's clock: seconds since epoch_
 
   // Guarded by mutex_.
   std::mutex mutex_;
-  Mode mode_ = Mode::kIdle;
-  Twist2 target_{};
-  Clock::time_point last_cmd_{};
-  Clock::time_point last_send_{};
   RuntimeParams runtime_{};      // dynamic_reconfigure's values
   bool runtime_dirty_ = true;    // the loop copies runtime_ into published_
   std::uint64_t service_calls_ = 0;
-  bool estop_ = false;
-  bool watchdog_tripped_ = false;
-  std::uint64_t watchdog_trips_ = 0;
+  bool watchdog_tripped_ = false;  // since the last accepted cmd_vel (diagnostics)
   std::uint64_t rejected_commands_ = 0;
-  std::uint64_t samples_ = 0;
-  std::uint64_t sample_timeouts_ = 0;
-  std::vector<Waypoint> route_;
   bool markers_dirty_ = false;
-  Pose2 route_start_{};
   bool odom_reset_pending_ = false;
   LinkStatus link_{};
-  std::array<double, kNumWheels> last_setpoints_{};
 
   // Loop-thread only.
-  double calibration_s_ = 0.0;
   std::uint64_t diag_samples_ = 0;
   Clock::time_point diag_since_{};
   double max_loop_s_ = 0.0;
