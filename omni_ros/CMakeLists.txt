@@ -47,8 +47,11 @@ target_link_libraries(omni_driver_bench PRIVATE ${catkin_LIBRARIES})
 
 install(TARGETS omni_driver omni_driver_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(PROGRAMS scripts/bench_driver.sh scripts/omni_teleop scripts/omni_diagnostics scripts/omni_description
+install(PROGRAMS scripts/bench_driver.sh scripts/omni_teleop scripts/omni_diagnostics
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Next to launch/ (the launch files run it as $(dirname)/../scripts/omni_description,
+# in the source tree and installed alike; rosrun still finds it).
+install(PROGRAMS scripts/omni_description DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES ${PROJECT_SOURCE_DIR}/urdf/omni_robot.urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/urdf)

@@ -55,7 +55,7 @@
        value="$(eval ('--prefix ' + robot_name if robot_name else '') + (' --laser %s %s %s %s' % (laser_x, laser_y, laser_z, laser_yaw) if laser else ''))"/>
 
   <group ns="$(eval robot_name if robot_name else '/')">
-    <param name="robot_description" command="rosrun omni_robot omni_description $(arg description_args)"/>
+    <param name="robot_description" command="$(dirname)/../scripts/omni_description $(arg description_args)"/>
 
     <node pkg="omni_robot" type="omni_driver" name="omni_driver" output="screen" required="true">
       <rosparam command="load" file="$(arg driver_config)"/>

@@ -111,7 +111,7 @@ TEST(Teleop, LettingGoStopsTheRobot) {
   OdomRecorder odom(nh, "odom");
   ASSERT_TRUE(waitFor([&] { return odom.count() > 10; }, 30.0));
   // Default ~key_timeout (0.6 s): one press of 'j' turns until 0.6 s after it, then stops.
-  Teleop t("_turn:=1.0");
+  Teleop t("_turn:=1.0 _key_timeout:=0.6");  // private parameters persist on the master: set it again
   ASSERT_TRUE(waitFor([] { return screen().find("currently:") != std::string::npos; }, 60.0)) << screen();
   key("j");
   const ros::Time t0 = ros::Time::now();
@@ -120,7 +120,7 @@ TEST(Teleop, LettingGoStopsTheRobot) {
   double peak = 0.0;
   for (const auto& o : w) peak = std::max(peak, o.msg.twist.twist.angular.z);
   EXPECT_GT(peak, 0.9) << "'j' did not turn the robot";
-  EXPECT_NEAR(meanOver(odom, t0 + ros::Duration(1.4), t0 + ros::Duration(2.0), 2), 0.0, 0.02) << "still turning";
+  EXPECT_NEAR(meanOver(odom, t0 + ros::Duration(1.4), t0 + ros::Duration(2.0), 2), 0.0, 0.02) << "still turning:\n" << screen();
   key("\x03");  // Ctrl-C quits the teleop (raw terminal)
   EXPECT_TRUE(waitFor([] { return screen().find("currently:") == std::string::npos; }, 10.0)) << screen();
 }

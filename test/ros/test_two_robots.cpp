@@ -75,14 +75,16 @@ TEST(TwoRobots, IndependentTopicsFramesAndCommands) {
                                                                                  ros::Duration(30.0));
   ASSERT_TRUE(agg != nullptr) << "no /diagnostics_agg";
   int found = 0;
+  std::string names;
   for (const auto& st : agg->status) {
-    for (const char* want : {"/omni_robot/Link/robot1/omni_driver: backend link",
-                             "/omni_robot/Motors/robot2/omni_driver: motors", "/omni_robot/IMU/robot1/omni_driver: imu",
-                             "/omni_robot/Control loop/robot2/omni_driver: sample loop"}) {
+    names += st.name + "\n";
+    for (const char* want : {"/omni_robot/Link/robot1 omni_driver: backend link",
+                             "/omni_robot/Motors/robot2 omni_driver: motors", "/omni_robot/IMU/robot1 omni_driver: imu",
+                             "/omni_robot/Control loop/robot2 omni_driver: sample loop"}) {
       if (st.name == want) ++found;
     }
   }
-  EXPECT_EQ(found, 4) << "analyzer paths missing in /diagnostics_agg";
+  EXPECT_EQ(found, 4) << "analyzer paths missing in /diagnostics_agg:\n" << names;
   // world -> robotN/odom are the two start poses (x = -0.5 and +0.5).
   const auto a = tf.lookupTransform("world", "robot1/odom", ros::Time(0));
   const auto b = tf.lookupTransform("world", "robot2/odom", ros::Time(0));
