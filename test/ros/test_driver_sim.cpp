@@ -14,6 +14,8 @@
 
 #include <limits>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "ros_test_util.hpp"
 
@@ -31,6 +33,7 @@ struct Fixture {
   std::mutex mu;
   sensor_msgs::JointState setpoints, joints;
   ros::WallTime last_nonzero_setpoint;
+  std::vector<std::pair<ros::WallTime, double>> setpoint_peaks;  // (received, max |set point|)
   sensor_msgs::Imu imu;
   bool have_imu = false;
   std::vector<sensor_msgs::Imu> imu_data, imu_raw;  // every message, for the standstill means
@@ -38,9 +41,12 @@ struct Fixture {
       "omni_driver/wheel_setpoints", 200, [this](const sensor_msgs::JointState::ConstPtr& m) {
         std::lock_guard<std::mutex> l(mu);
         setpoints = *m;
+        double peak = 0.0;
         for (double v : m->velocity) {
           if (v != 0.0) last_nonzero_setpoint = ros::WallTime::now();
+          peak = std::max(peak, std::abs(v));
         }
+        if (setpoint_peaks.size() < 100000) setpoint_peaks.emplace_back(ros::WallTime::now(), peak);
       });
   ros::Subscriber js_sub = nh.subscribe<sensor_msgs::JointState>(
       "joint_states", 10, [this](const sensor_msgs::JointState::ConstPtr& m) {
@@ -195,7 +201,22 @@ TEST(DriverSim, WatchdogStopsTheWheels) {
       std::lock_guard<std::mutex> l(f->mu);
       after_last = (f->last_nonzero_setpoint - t_last).toSec();
     }
-    ok = stopped && after_last >= 0.3;
+    // The timeout stop ramps (issue 13: at the acceleration limits, 1.5 m/s^2
+    // from 0.3 m/s takes 0.2 s, ~20 set points): set points between 10 % and
+    // 90 % of the cruising value after the last command; a step to zero has none.
+    int ramp_steps = 0;
+    {
+      std::lock_guard<std::mutex> l(f->mu);
+      double cruise = 0.0;
+      for (const auto& e : f->setpoint_peaks) {
+        if (e.first < t_last) cruise = e.second;
+      }
+      for (const auto& e : f->setpoint_peaks) {
+        if (e.first > t_last && e.second > 0.1 * cruise && e.second < 0.9 * cruise) ++ramp_steps;
+      }
+    }
+    if (ramp_steps < 3) ROS_WARN("watchdog attempt %d: %d intermediate set points", attempt + 1, ramp_steps);
+    ok = stopped && after_last >= 0.3 && ramp_steps >= 3;
     // ... and the robot comes to rest.
     ok = ok && waitFor([] { return std::abs(f->lastOdom().twist.twist.linear.x) < 0.01; }, 5.0);
     if (!ok) ROS_WARN("watchdog attempt %d: stopped %d, last non-zero set point %.3f s after the last cmd_vel",
