@@ -76,14 +76,5 @@ Backend openBackend(const BackendOptions& o) {
   throw std::runtime_error("omni: unknown backend '" + o.kind + "' (expected sim or serial)");
 }
 
-std::unique_ptr<RobotIO> openBackend(const BackendOptions& o, sim::SimRobot** sim_out) {
-  if (sim_out != nullptr) *sim_out = nullptr;
-  Backend b = openBackend(o);
-#ifdef OMNI_HOST_HAVE_SIM
-  if (sim_out != nullptr && b.sim) *sim_out = static_cast<sim::SimRobot*>(b.io.get());
-#endif
-  return std::move(b.io);
-}
-
 }  // namespace host
 }  // namespace omni

@@ -17,10 +17,6 @@
 #include "omni_io/robot_io.hpp"
 
 namespace omni {
-namespace sim {
-class SimRobot;
-struct SimConfig;
-}  // namespace sim
 namespace host {
 
 struct BackendOptions {
@@ -72,10 +68,6 @@ struct Backend {
 /// Opens the backend. Throws std::runtime_error with a message naming the
 /// bad option (also for a backend left out of this build).
 Backend openBackend(const BackendOptions& options);
-
-/// Transitional form for the ROS driver until it is ported onto
-/// DriveSupervisor + Backend (then removed): `sim_out` receives the simulator.
-std::unique_ptr<RobotIO> openBackend(const BackendOptions& options, sim::SimRobot** sim_out);
 
 }  // namespace host
 }  // namespace omni
