@@ -66,6 +66,10 @@ target_include_directories(omni_io INTERFACE
   $<INSTALL_INTERFACE:include>)
 install(DIRECTORY omni_io/include/omni_io DESTINATION include)
 
+# omni_config: the one YAML reader (robot.yaml, control.yaml, noise profiles,
+# waypoint files), below every component that reads a file.
+add_subdirectory(omni_config)
+
 # Later components (simulator, CLI, ROS driver) add their own directories.
 # Each can be switched off for a core-only build (-DOMNI_BUILD_OMNI_SIM=OFF, ...).
 foreach(component omni_sim omni_serial omni_host omni_cli omni_ros)

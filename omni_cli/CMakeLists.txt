@@ -3,7 +3,8 @@ add_library(omni_cli_lib STATIC
   src/route.cpp
   src/metrics.cpp
   src/runner.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/output_file.cpp)
 target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_cli_lib PUBLIC omni_host)
 

@@ -26,7 +26,7 @@ target_include_directories(omni_sim SYSTEM PRIVATE ${OMNI_SIM_BULLET_INCLUDE_DIR
 target_link_directories(omni_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
 target_link_libraries(omni_sim
   PUBLIC omni_core omni_io
-  PRIVATE yaml-cpp ${OMNI_SIM_BULLET_LIBRARIES})
+  PRIVATE omni_config ${OMNI_SIM_BULLET_LIBRARIES})
 target_compile_definitions(omni_sim PUBLIC
   OMNI_SIM_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 set_target_properties(omni_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

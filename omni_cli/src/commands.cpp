@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "args.hpp"
+#include "omni_cli/report.hpp"
 #include "omni_cli/runner.hpp"
 #include "omni_core/kinematics.hpp"
 #include "omni_core/presets.hpp"
-#include "omni_core/relay_autotune.hpp"
 #include "omni_core/units.hpp"
 #include "omni_core/ziegler_nichols.hpp"
 #include "omni_host/host_config.hpp"
@@ -42,17 +42,68 @@ sim::SimConfig simConfig(const Args& a, const std::string& noise) {
   }
 }
 
-OmniKinematics<4> kinematicsFrom(const Args& a) {
-  const sim::SimConfig c = simConfig(a, "ideal");
-  return OmniKinematics<4>(presets::paperXBase(c.wheels.radius_m, c.wheels.distance_m));
+/// Only the wheel geometry of robot.yaml: kinematics needs nothing else.
+host::WheelGeometry geometry(const Args& a) {
+  try {
+    return host::loadWheelGeometry(robotYaml(a));
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
 }
 
-std::string jsonArray(const double* v, int n, int prec = 9) {
-  std::ostringstream s;
-  s << "[" << std::setprecision(prec);
-  for (int i = 0; i < n; ++i) s << (i ? ", " : "") << v[i];
-  s << "]";
-  return s.str();
+OmniKinematics<4> kinematicsFor(const host::WheelGeometry& g) {
+  return OmniKinematics<4>(presets::paperXBase(g.radius_m, g.distance_m));
+}
+
+std::string jsonArray(const double* v, int n) {
+  std::string s = "[";
+  for (int i = 0; i < n; ++i) s += (i ? ", " : "") + jsonNumber(v[i]);
+  return s + "]";
+}
+
+/// Least-squares twist computed in long double and rounded once, so that the
+/// wheel speeds printed by `omni ik` give back the twist it was asked for
+/// (the double product J+ w is off by an ulp: 0.25 came back as 0.25000000000000006).
+Twist2 forwardRounded(const OmniKinematics<4>& kin, const WheelVector<4>& w) {
+  using Mat43 = Eigen::Matrix<long double, 4, 3>;
+  const Mat43 j = kin.ikMatrix().cast<long double>();
+  const Eigen::Matrix<long double, 3, 3> normal = j.transpose() * j;
+  const Eigen::Matrix<long double, 3, 1> t = normal.inverse() * (j.transpose() * w.cast<long double>());
+  return Twist2{static_cast<double>(t[0]), static_cast<double>(t[1]), static_cast<double>(t[2])};
+}
+
+/// The four wheel speeds of `omni fk -`: standard input holding either the
+/// JSON of `omni ik --json` (its wheel_speeds_rad_s) or four numbers.
+WheelVector<4> wheelSpeedsFromStdin() {
+  std::string text;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, stdin)) > 0) {
+    text.append(buf, n);
+    if (text.size() > 65536) throw UsageError("fk -: standard input is longer than 64 kB");
+  }
+  const std::string key = "\"wheel_speeds_rad_s\"";
+  const auto k = text.find(key);
+  if (k != std::string::npos) {
+    const auto open = text.find('[', k);
+    const auto close = open == std::string::npos ? open : text.find(']', open);
+    if (close == std::string::npos) throw UsageError("fk -: no list after " + key + " on standard input");
+    text = text.substr(open + 1, close - open - 1);
+  }
+  for (char& c : text) {
+    if (c == ',') c = ' ';
+  }
+  std::istringstream in(text);
+  std::vector<std::string> words;
+  std::string w;
+  while (in >> w) words.push_back(w);
+  if (words.size() != 4) {
+    throw UsageError("fk -: expected four wheel speeds (or the JSON of omni ik --json) on standard input, got " +
+                     std::to_string(words.size()) + " values");
+  }
+  WheelVector<4> v;
+  for (int i = 0; i < 4; ++i) v[i] = Args::number("W" + std::to_string(i + 1), words[static_cast<std::size_t>(i)]);
+  return v;
 }
 
 }  // namespace
@@ -69,24 +120,27 @@ int cmdIk(int argc, char** argv) {
   if (a.positional().size() != 3) throw UsageError("ik: expected VX VY WZ (m/s, m/s, rad/s)");
   const Twist2 t{Args::number("VX", a.positional()[0]), Args::number("VY", a.positional()[1]),
                  Args::number("WZ", a.positional()[2])};
-  const sim::SimConfig c = simConfig(a, "ideal");
-  const OmniKinematics<4> kin(presets::paperXBase(c.wheels.radius_m, c.wheels.distance_m));
-  const WheelVector<4> w = kin.inverse(t);
+  const host::WheelGeometry g = geometry(a);
+  const WheelVector<4> w = kinematicsFor(g).inverse(t);
   double rads[4], rpm[4];
   for (int i = 0; i < 4; ++i) {
     rads[i] = w[i];
     rpm[i] = radPerSecToRpm(w[i]);
+    if (!std::isfinite(rpm[i])) {
+      throw UsageError("ik: the twist (" + a.positional()[0] + ", " + a.positional()[1] + ", " +
+                       a.positional()[2] + ") gives wheel speeds beyond the range of a double");
+    }
   }
   if (a.flag("json")) {
     std::cout << "{\"wheel_speeds_rad_s\": " << jsonArray(rads, 4)
               << ", \"wheel_speeds_rpm\": " << jsonArray(rpm, 4)
-              << ", \"wheel_radius_m\": " << c.wheels.radius_m
-              << ", \"wheel_distance_m\": " << c.wheels.distance_m
+              << ", \"wheel_radius_m\": " << jsonNumber(g.radius_m)
+              << ", \"wheel_distance_m\": " << jsonNumber(g.distance_m)
               << ", \"wheel_angles_deg\": " << jsonArray(presets::kPaperAlphaDeg.data(), 4) << "}\n";
     return 0;
   }
   std::printf("twist: vx %.4f m/s, vy %.4f m/s, wz %.4f rad/s (R = %.4f m, d = %.4f m)\n", t.vx_m_s,
-              t.vy_m_s, t.wz_rad_s, c.wheels.radius_m, c.wheels.distance_m);
+              t.vy_m_s, t.wz_rad_s, g.radius_m, g.distance_m);
   const char* names[4] = {"1 front-right", "2 rear-right", "3 rear-left", "4 front-left"};
   for (int i = 0; i < 4; ++i) {
     std::printf("  wheel %-14s a = %5.1f deg  %9.4f rad/s  %9.3f rpm\n", names[i],
@@ -98,19 +152,28 @@ int cmdIk(int argc, char** argv) {
 int cmdFk(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config"});
   if (a.flag("help")) {
-    std::cout << "usage: omni fk W1 W2 W3 W4 [--json] [--config FILE]\n\n"
-                 "Least-squares body twist for four wheel speeds [rad/s] (wheel order as in omni ik).\n";
+    std::cout << "usage: omni fk W1 W2 W3 W4 [--json] [--config FILE]\n"
+                 "       omni fk - [--json] [--config FILE]\n\n"
+                 "Least-squares body twist for four wheel speeds [rad/s] (wheel order as in omni ik).\n"
+                 "With '-' the speeds are read from standard input: four numbers, or the output of\n"
+                 "'omni ik ... --json' (so that 'omni ik VX VY WZ --json | omni fk - --json' gives the\n"
+                 "twist back; JSON numbers are printed so that they read back to the same double).\n";
     return 0;
   }
-  if (a.positional().size() != 4) throw UsageError("fk: expected W1 W2 W3 W4 (rad/s)");
   WheelVector<4> w;
-  for (int i = 0; i < 4; ++i) w[i] = Args::number("W" + std::to_string(i + 1), a.positional()[i]);
-  const OmniKinematics<4> kin = kinematicsFrom(a);
-  const Twist2 t = kin.forward(w);
+  if (a.positional().size() == 1 && a.positional()[0] == "-") {
+    w = wheelSpeedsFromStdin();
+  } else if (a.positional().size() == 4) {
+    for (int i = 0; i < 4; ++i) w[i] = Args::number("W" + std::to_string(i + 1), a.positional()[i]);
+  } else {
+    throw UsageError("fk: expected W1 W2 W3 W4 (rad/s), or - to read them from standard input");
+  }
+  const OmniKinematics<4> kin = kinematicsFor(geometry(a));
+  const Twist2 t = forwardRounded(kin, w);
   const WheelVector<4> r = kin.residual(w);
   if (a.flag("json")) {
-    std::cout << std::setprecision(9) << "{\"vx_m_s\": " << t.vx_m_s << ", \"vy_m_s\": " << t.vy_m_s
-              << ", \"wz_rad_s\": " << t.wz_rad_s << "}\n";
+    std::cout << "{\"vx_m_s\": " << jsonNumber(t.vx_m_s) << ", \"vy_m_s\": " << jsonNumber(t.vy_m_s)
+              << ", \"wz_rad_s\": " << jsonNumber(t.wz_rad_s) << "}\n";
     return 0;
   }
   std::printf("twist: vx %.5f m/s, vy %.5f m/s, wz %.5f rad/s\n", t.vx_m_s, t.vy_m_s, t.wz_rad_s);
@@ -164,9 +227,9 @@ int cmdMotorTest(int argc, char** argv) {
     means.push_back(mean);
   }
   if (a.flag("json")) {
-    std::cout << "{\"setpoints_rpm\": " << jsonArray(setpoints.data(), 10, 6) << ", \"mean_rpm\": [";
-    for (int k = 0; k < 10; ++k) std::cout << (k ? ", " : "") << jsonArray(means[k].data(), 4, 7);
-    std::cout << "], \"max_abs_error_rpm\": " << std::setprecision(6) << worst << "}\n";
+    std::cout << "{\"setpoints_rpm\": " << jsonArray(setpoints.data(), 10) << ", \"mean_rpm\": [";
+    for (int k = 0; k < 10; ++k) std::cout << (k ? ", " : "") << jsonArray(means[k].data(), 4);
+    std::cout << "], \"max_abs_error_rpm\": " << jsonNumber(worst) << "}\n";
     return 0;
   }
   std::printf("Table II in the simulator (noise %s, %d runs x %d samples, seeds %llu..)\n",
@@ -181,49 +244,6 @@ int cmdMotorTest(int argc, char** argv) {
   std::printf("  largest |mean - set point|: %.3f rpm (paper: 0.7 rpm)\n", worst);
   return 0;
 }
-
-namespace {
-
-/// Relay feedback on one motor of the model, outside Bullet: DcMotor driving
-/// the inertia one wheel sees when the robot spins in place (its own, the
-/// rotor's through the gearbox, and a quarter of the chassis yaw inertia
-/// referred to the rim), measured as the wheel loops measure it (encoder
-/// counts differenced over the speed window).
-RelayAutotuneResult relayExperiment(const sim::SimConfig& c, double setpoint_rad_s, double amplitude_v) {
-  sim::DcMotor motor(c.motor);
-  const double r = c.wheels.radius_m, d = c.wheels.distance_m;
-  const double inertia = 0.5 * c.wheels.mass_kg * r * r + motor.reflectedInertia() +
-                         c.chassis.inertia_kg_m2[2] * r * r / (4.0 * d * d);
-  const double dt = 1.0 / c.simulation.control_rate_hz;
-  const int window = std::max(1, static_cast<int>(std::lround(c.wheel_pid.speed_window_s / dt)));
-  // Bias: the steady voltage for the set point (back-EMF plus friction torque).
-  const double motor_speed = c.motor.gear_ratio * setpoint_rad_s;
-  const double friction_nm = c.motor.coulomb_friction_nm + c.motor.viscous_friction_nm_s_per_rad * motor_speed;
-  const double bias_v = c.motor.back_emf_v_s_per_rad * motor_speed +
-                        c.motor.winding_resistance_ohm * friction_nm / c.motor.torque_constant_nm_per_a;
-  RelayAutotuneConfig rc;
-  rc.relay_amplitude = amplitude_v;
-  rc.output_bias = bias_v;
-  rc.hysteresis = 0.0;
-  rc.cycles_to_average = 6;
-  RelayAutotuner relay(rc);
-  double w = setpoint_rad_s, angle = 0.0;
-  std::vector<double> angle_hist(window + 1, 0.0);
-  const double counts_per_rad = c.motor.encoder_counts_per_wheel_rev / kTwoPi;
-  double measured = setpoint_rad_s;
-  for (int k = 0; k < 20000 && !relay.done(); ++k) {
-    const double u = relay.update(setpoint_rad_s, measured, dt);
-    const double torque = motor.step(u, w, dt);
-    w += torque / inertia * dt;
-    angle += w * dt;
-    for (int i = window; i > 0; --i) angle_hist[i] = angle_hist[i - 1];
-    angle_hist[0] = std::floor(angle * counts_per_rad) / counts_per_rad;
-    if (k >= window) measured = (angle_hist[0] - angle_hist[window]) / (window * dt);
-  }
-  return relay.result();
-}
-
-}  // namespace
 
 int cmdTune(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config", "setpoint-rpm", "relay-amplitude-v"});
@@ -246,16 +266,17 @@ int cmdTune(int argc, char** argv) {
   const double sp = rpmToRadPerSec(sp_rpm);
   const sim::UltimateGain u = sim::findUltimateGain(cfg, sp, 0.5, 200.0, 20);
   const PidIdealGains zn = sim::zieglerNicholsPid(u);
-  const RelayAutotuneResult rel = relayExperiment(cfg, sp, amp);
+  const RelayAutotuneResult rel = sim::relayFeedbackExperiment(cfg, sp, amp);
   const PidIdealGains rz = zieglerNichols(ZieglerNicholsRule::kClassicPid, rel.ku, rel.pu_s);
   if (a.flag("json")) {
-    std::cout << std::setprecision(6) << "{\"ziegler_nichols\": {\"ku_v_per_rad_s\": " << u.ku_v_per_rad_s
-              << ", \"pu_s\": " << u.pu_s << ", \"kp\": " << zn.kp << ", \"ti_s\": " << zn.ti_s
-              << ", \"td_s\": " << zn.td_s << ", \"simulations\": " << u.runs << "}, \"relay\": {\"ku_v_per_rad_s\": "
-              << rel.ku << ", \"pu_s\": " << rel.pu_s << ", \"kp\": " << rz.kp << ", \"ti_s\": " << rz.ti_s
-              << ", \"td_s\": " << rz.td_s << ", \"cycles\": " << rel.cycles << "}, \"configured\": {\"kp\": "
-              << cfg.wheel_pid.kp_v_per_rad_s << ", \"ti_s\": " << cfg.wheel_pid.ti_s << ", \"td_s\": "
-              << cfg.wheel_pid.td_s << "}}\n";
+    const auto j = [](double v) { return jsonNumber(v); };
+    std::cout << "{\"ziegler_nichols\": {\"ku_v_per_rad_s\": " << j(u.ku_v_per_rad_s) << ", \"pu_s\": "
+              << j(u.pu_s) << ", \"kp\": " << j(zn.kp) << ", \"ti_s\": " << j(zn.ti_s) << ", \"td_s\": "
+              << j(zn.td_s) << ", \"simulations\": " << u.runs << "}, \"relay\": {\"ku_v_per_rad_s\": "
+              << j(rel.ku) << ", \"pu_s\": " << j(rel.pu_s) << ", \"kp\": " << j(rz.kp) << ", \"ti_s\": "
+              << j(rz.ti_s) << ", \"td_s\": " << j(rz.td_s) << ", \"cycles\": " << rel.cycles
+              << "}, \"configured\": {\"kp\": " << j(cfg.wheel_pid.kp_v_per_rad_s) << ", \"ti_s\": "
+              << j(cfg.wheel_pid.ti_s) << ", \"td_s\": " << j(cfg.wheel_pid.td_s) << "}}\n";
     return 0;
   }
   std::printf("Wheel speed loop tuning at %.0f rpm (robot spinning in place)\n", sp_rpm);
@@ -278,6 +299,10 @@ int cmdMcuEmulator(int argc, char** argv) {
   (void)argv;
   throw UsageError("mcu-emulator: this build has no serial support");
 #endif
+}
+
+void checkRoutesRunTime(const std::vector<Route>& routes, const host::HostConfig& host) {
+  for (const Route& r : routes) checkRunTime(r, host.route);
 }
 
 void checkRoutesFit(const std::vector<Route>& routes, const host::BackendOptions& backend) {

@@ -6,6 +6,7 @@
 
 #include "omni_cli/route.hpp"
 #include "omni_host/backend.hpp"
+#include "omni_host/host_config.hpp"
 
 namespace omni {
 namespace cli {
@@ -15,6 +16,9 @@ int cmdFk(int argc, char** argv);
 int cmdMotorTest(int argc, char** argv);
 int cmdTune(int argc, char** argv);
 int cmdMcuEmulator(int argc, char** argv);
+
+/// Throws RouteError for the first route whose run could exceed kMaxRunTimeS.
+void checkRoutesRunTime(const std::vector<Route>& routes, const host::HostConfig& host);
 
 /// Throws RouteError for the first route that does not fit the simulator's arena.
 void checkRoutesFit(const std::vector<Route>& routes, const host::BackendOptions& backend);

@@ -4,14 +4,18 @@
 // 3 a run completed but some waypoint was not reached.
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "omni_cli/output_file.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_cli/route.hpp"
 #include "omni_cli/runner.hpp"
@@ -53,7 +57,8 @@ constexpr const char* kRunUsage =
     "  --seed N               seed of every random source (default 1)\n"
     "  --trials N             Monte Carlo over seeds N, N+1, ... (default 1)\n"
     "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
-    "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg\n"
+    "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg (checked before\n"
+    "                         the runs; an unwritable DIR is exit 1)\n"
     "  --json                 print one JSON object per file (an array for several)\n"
     "  --quiet                no progress bar\n"
     "\n"
@@ -111,33 +116,51 @@ int cmdRun(int argc, char** argv) {
   const std::string out_dir = a.value("out", "");
   opt.record = !out_dir.empty();
 
-  // Parse and place every file before running anything: a bad file writes nothing.
+  // Parse, place and time every file before running anything: a bad file writes nothing.
   std::vector<Route> routes;
-  for (const std::string& f : a.positional()) {
-    try {
-      routes.push_back(loadRoute(f));
-    } catch (const RouteError& e) {
-      throw UsageError(e.what());
-    }
+  try {
+    for (const std::string& f : a.positional()) routes.push_back(loadRoute(f));
+    checkRoutesRunTime(routes, opt.host);
+    if (opt.backend.kind == "sim") checkRoutesFit(routes, opt.backend);
+  } catch (const RouteError& e) {
+    throw UsageError(e.what());
   }
-  if (opt.backend.kind == "sim") {
-    try {
-      checkRoutesFit(routes, opt.backend);
-    } catch (const RouteError& e) {
-      throw UsageError(e.what());
-    }
-  }
+  // An unwritable --out fails now, not after the runs (exit 1, WriteError).
+  if (!out_dir.empty()) checkOutputDirectory(out_dir);
 
   const bool bar = !a.flag("quiet") && isatty(STDERR_FILENO) && trials > 1;
   std::vector<FileResults> results;
+  std::vector<std::string> written;
   int done = 0;
   const int total = trials * static_cast<int>(routes.size());
   for (const Route& r : routes) {
     FileResults fr;
+    const std::string stem = artefactStem(r.name);
+    std::vector<RunRow> plotted;  // the first trial's rows, for the plot
     for (int t = 0; t < trials; ++t) {
       opt.backend.seed = seed + static_cast<std::uint64_t>(t);
+      std::optional<CsvArtefact> csv;
+      if (opt.record) {
+        RunResult header;
+        header.name = r.name;
+        header.mode = r.mode_name;
+        header.noise = opt.backend.kind == "sim" ? opt.backend.noise : "n/a";
+        header.seed = opt.backend.seed;
+        header.estimator = opt.paper_estimator ? "paper" : "omni";
+        const std::string name = trials > 1 ? stem + "-seed" + std::to_string(header.seed) : stem;
+        csv.emplace((std::filesystem::path(out_dir) / (name + ".csv")).string(), header);
+        opt.row_sink = [&csv, &plotted, t](const RunRow& row) {
+          csv->add(row);
+          if (t == 0) plotted.push_back(row);
+        };
+      }
       fr.trials.push_back(runRoute(r, opt));
+      if (csv) written.push_back(csv->close());
       progress(bar, ++done, total);
+    }
+    if (opt.record) {
+      written.push_back(writeSvgPlot((std::filesystem::path(out_dir) / (stem + ".svg")).string(),
+                                     fr.first(), plotted));
     }
     results.push_back(std::move(fr));
   }
@@ -146,13 +169,7 @@ int cmdRun(int argc, char** argv) {
     printJson(std::cout, results);
   } else {
     printReport(std::cout, results);
-  }
-  if (!out_dir.empty()) {
-    for (const FileResults& fr : results) {
-      for (const std::string& f : writeArtefacts(out_dir, fr)) {
-        if (!a.flag("json")) std::cout << "  wrote " << f << "\n";
-      }
-    }
+    for (const std::string& f : written) std::cout << "  wrote " << f << "\n";
   }
   for (const FileResults& fr : results) {
     for (const RunResult& r : fr.trials) {
@@ -186,8 +203,9 @@ int dispatch(int argc, char** argv) {
 }  // namespace omni
 
 int main(int argc, char** argv) {
+  int rc = 0;
   try {
-    return omni::cli::dispatch(argc, argv);
+    rc = omni::cli::dispatch(argc, argv);
   } catch (const omni::cli::UsageError& e) {
     std::cerr << "omni: " << e.what() << "\n";
     return 2;
@@ -195,4 +213,11 @@ int main(int argc, char** argv) {
     std::cerr << "omni: " << e.what() << "\n";
     return 1;
   }
+  // A report that did not reach its reader is a failure (stdout on a full disk, a closed pipe).
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "omni: cannot write the standard output: " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  return rc;
 }

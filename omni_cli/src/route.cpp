@@ -1,13 +1,13 @@
 #include "omni_cli/route.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 
+#include "omni_config/yaml_file.hpp"
 #include "omni_core/angles.hpp"
+#include "omni_host/host_config.hpp"
 
 namespace omni {
 namespace cli {
@@ -15,143 +15,106 @@ namespace cli {
 namespace {
 
 constexpr int kMaxWaypoints = 64;  // WaypointFollower<64>
+/// Waypoint coordinates [m]: far beyond any arena, small enough that squares
+/// and sums of them stay finite.
+constexpr config::Range kCoordinateM = config::closed(-1e4, 1e4);
+constexpr config::Range kHeadingDeg = config::closed(-1e4, 1e4);
 
-std::string at(const std::string& file, const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  if (m.line < 0) return file + ":1:1";
-  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+config::Range scaled(const config::Range& r, double per_file_unit) {
+  return {r.lo / per_file_unit, r.lo_kind, r.hi / per_file_unit, r.hi_kind};
 }
 
-[[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& what) {
-  throw RouteError(at(file, n) + ": " + what);
-}
-
-void onlyKeys(const std::string& file, const YAML::Node& map, const std::string& where,
-              std::initializer_list<const char*> allowed) {
-  if (!map.IsMap()) fail(file, map, where + ": expected a map");
-  for (const auto& kv : map) {
-    const std::string k = kv.first.Scalar();
-    if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; })) {
-      std::string list;
-      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-      fail(file, kv.first, "unknown key '" + k + "' in " + where + " (expected one of: " + list + ")");
+Route readRoute(config::Section& root, const std::string& path) {
+  Route r;
+  r.file = path;
+  r.name = std::filesystem::path(path).stem().string();
+  if (root.has("name")) r.name = root.text("name");
+  double scale = 0.01;
+  r.units = root.has("units") ? root.choice("units", {"cm", "m"}) : "cm";
+  scale = r.units == "m" ? 1.0 : 0.01;
+  if (root.has("mode")) {
+    r.mode_name = root.choice("mode", {"trajectory", "centered_turn", "drive_forward"});
+    r.mode = r.mode_name == "centered_turn"   ? MotionMode::kCenteredTurn
+             : r.mode_name == "drive_forward" ? MotionMode::kDriveForward
+                                              : MotionMode::kTrajectory;
+  }
+  const config::Range coord = scaled(kCoordinateM, scale);
+  if (std::optional<config::Section> s = root.optionalSection("start")) {
+    r.start.x_m = s->number("x", coord) * scale;
+    r.start.y_m = s->number("y", coord) * scale;
+    r.start.yaw_rad = wrapToPi(degToRad(s->optionalNumber("heading", kHeadingDeg).value_or(0.0)));
+    s->finish();
+  }
+  if (std::optional<config::Section> t = root.optionalSection("tolerance")) {
+    if (auto p = t->optionalNumber("position", scaled(host::kPositionToleranceM, scale))) {
+      r.position_tolerance_m = *p * scale;
     }
+    if (auto h = t->optionalNumber("heading", host::kHeadingToleranceDeg)) {
+      r.heading_tolerance_rad = degToRad(*h);
+    }
+    t->finish();
   }
-}
-
-double number(const std::string& file, const YAML::Node& map, const char* key, const std::string& where) {
-  const YAML::Node n = map[key];
-  if (!n.IsDefined() || n.IsNull()) fail(file, map, where + ": missing '" + key + "' (a number)");
-  if (!n.IsScalar()) fail(file, n, where + "." + key + ": expected a number");
-  double v = 0.0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(file, n, where + "." + key + ": expected a number, got '" + n.Scalar() + "'");
+  if (auto v = root.optionalNumber("max_speed", scaled(host::kRouteSpeedMS, scale))) {
+    r.max_speed_m_s = *v * scale;
   }
-  if (!std::isfinite(v)) fail(file, n, where + "." + key + ": expected a finite number, got '" + n.Scalar() + "'");
-  return v;
-}
-
-std::optional<double> optionalNumber(const std::string& file, const YAML::Node& map, const char* key,
-                                     const std::string& where) {
-  const YAML::Node n = map[key];
-  if (!n.IsDefined()) return std::nullopt;
-  return number(file, map, key, where);
+  std::vector<config::Section> list = root.list("waypoints", 1, kMaxWaypoints);
+  for (config::Section& w : list) {
+    Waypoint wp;
+    wp.x_m = w.number("x", coord) * scale;
+    wp.y_m = w.number("y", coord) * scale;
+    if (auto h = w.optionalNumber("heading", kHeadingDeg)) {
+      wp.has_yaw = true;
+      wp.yaw_rad = wrapToPi(degToRad(*h));
+    }
+    w.finish();
+    r.waypoints.push_back(wp);
+    const config::Mark m = w.mark();
+    r.waypoint_marks.push_back({m.line, m.column});
+  }
+  root.finish();
+  return r;
 }
 
 }  // namespace
 
 Route loadRoute(const std::string& path) {
-  Route r;
-  r.file = path;
-  r.name = std::filesystem::path(path).stem().string();
-  YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw RouteError(path + ":1:1: cannot open the file");
-  } catch (const YAML::ParserException& e) {
-    throw RouteError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                     std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+    config::Section root = config::Section::load(path);
+    return readRoute(root, path);
+  } catch (const config::ConfigError& e) {
+    throw RouteError(e.what());
   }
-  if (!root.IsMap()) fail(path, root, "expected a map with a 'waypoints' list");
-  onlyKeys(path, root, "the file",
-           {"name", "units", "mode", "start", "tolerance", "max_speed", "waypoints"});
+}
 
-  if (root["name"]) {
-    if (!root["name"].IsScalar()) fail(path, root["name"], "name: expected a string");
-    r.name = root["name"].Scalar();
+WaypointFollowerConfig followerConfigFor(const Route& route, const WaypointFollowerConfig& defaults) {
+  WaypointFollowerConfig fc = defaults;
+  fc.mode = route.mode;
+  if (route.position_tolerance_m) fc.position_tolerance_m = *route.position_tolerance_m;
+  if (route.heading_tolerance_rad) fc.heading_tolerance_rad = *route.heading_tolerance_rad;
+  if (route.max_speed_m_s) fc.max_speed_m_s = *route.max_speed_m_s;
+  return fc;
+}
+
+double runTimeBudgetS(double planned_s, int primitives, double settle_timeout_s) {
+  return planned_s + 3.0 * primitives * settle_timeout_s + 10.0;
+}
+
+void checkRunTime(const Route& route, const WaypointFollowerConfig& defaults) {
+  const WaypointFollowerConfig fc = followerConfigFor(route, defaults);
+  WaypointFollower<64> follower(fc);
+  follower.start(route.start, route.waypoints.data(), static_cast<int>(route.waypoints.size()));
+  const double budget =
+      runTimeBudgetS(follower.plannedDurationS(), follower.numPrimitives(), fc.settle_timeout_s);
+  if (budget > kMaxRunTimeS) {
+    std::ostringstream s;
+    s.precision(4);
+    const FileMark m = route.waypoint_marks.empty() ? FileMark{1, 1} : route.waypoint_marks.front();
+    s << route.file << ":" << m.line << ":" << m.column << ": the route would run for up to " << budget
+      << " s (planned " << follower.plannedDurationS() << " s at max_speed " << fc.max_speed_m_s
+      << " m/s, plus settle time); allowed at most " << kMaxRunTimeS
+      << " s: raise max_speed or shorten the route";
+    throw RouteError(s.str());
   }
-  double scale = 0.01;
-  if (root["units"]) {
-    r.units = root["units"].Scalar();
-    if (r.units == "cm") {
-      scale = 0.01;
-    } else if (r.units == "m") {
-      scale = 1.0;
-    } else {
-      fail(path, root["units"], "units: expected cm or m, got '" + r.units + "'");
-    }
-  }
-  if (root["mode"]) {
-    r.mode_name = root["mode"].Scalar();
-    if (r.mode_name == "trajectory") {
-      r.mode = MotionMode::kTrajectory;
-    } else if (r.mode_name == "centered_turn") {
-      r.mode = MotionMode::kCenteredTurn;
-    } else if (r.mode_name == "drive_forward") {
-      r.mode = MotionMode::kDriveForward;
-    } else {
-      fail(path, root["mode"],
-           "mode: expected trajectory, centered_turn or drive_forward, got '" + r.mode_name + "'");
-    }
-  }
-  if (const YAML::Node s = root["start"]) {
-    onlyKeys(path, s, "start", {"x", "y", "heading"});
-    r.start.x_m = number(path, s, "x", "start") * scale;
-    r.start.y_m = number(path, s, "y", "start") * scale;
-    r.start.yaw_rad = wrapToPi(degToRad(optionalNumber(path, s, "heading", "start").value_or(0.0)));
-  }
-  if (const YAML::Node t = root["tolerance"]) {
-    onlyKeys(path, t, "tolerance", {"position", "heading"});
-    if (auto p = optionalNumber(path, t, "position", "tolerance")) {
-      if (!(*p > 0.0)) fail(path, t["position"], "tolerance.position: expected a number > 0");
-      r.position_tolerance_m = *p * scale;
-    }
-    if (auto h = optionalNumber(path, t, "heading", "tolerance")) {
-      if (!(*h > 0.0)) fail(path, t["heading"], "tolerance.heading: expected a number > 0 (degrees)");
-      r.heading_tolerance_rad = degToRad(*h);
-    }
-  }
-  if (root["max_speed"]) {
-    const double v = number(path, root, "max_speed", "the file");
-    if (!(v > 0.0)) fail(path, root["max_speed"], "max_speed: expected a number > 0 (" + r.units + "/s)");
-    r.max_speed_m_s = v * scale;
-  }
-  const YAML::Node list = root["waypoints"];
-  if (!list.IsDefined() || list.IsNull()) fail(path, root, "missing 'waypoints' (a list of {x, y[, heading]})");
-  if (!list.IsSequence()) fail(path, list, "waypoints: expected a list of {x, y[, heading]}");
-  if (list.size() == 0) fail(path, list, "waypoints: the list is empty; expected at least one waypoint");
-  if (list.size() > static_cast<std::size_t>(kMaxWaypoints)) {
-    fail(path, list, "waypoints: " + std::to_string(list.size()) + " waypoints; at most " +
-                         std::to_string(kMaxWaypoints) + " are supported");
-  }
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const YAML::Node w = list[i];
-    const std::string where = "waypoints[" + std::to_string(i) + "]";
-    onlyKeys(path, w, where, {"x", "y", "heading"});
-    Waypoint wp;
-    wp.x_m = number(path, w, "x", where) * scale;
-    wp.y_m = number(path, w, "y", where) * scale;
-    if (auto h = optionalNumber(path, w, "heading", where)) {
-      wp.has_yaw = true;
-      wp.yaw_rad = wrapToPi(degToRad(*h));
-    }
-    r.waypoints.push_back(wp);
-    r.waypoint_marks.push_back({w.Mark().line + 1, w.Mark().column + 1});
-  }
-  return r;
 }
 
 std::vector<Pose2> referencePolyline(const Route& route) {

@@ -61,11 +61,7 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   host::BaseController base(opt.host, io->info());
   base.reset(route.start);
 
-  WaypointFollowerConfig fc = opt.host.route;
-  fc.mode = route.mode;
-  if (route.position_tolerance_m) fc.position_tolerance_m = *route.position_tolerance_m;
-  if (route.heading_tolerance_rad) fc.heading_tolerance_rad = *route.heading_tolerance_rad;
-  if (route.max_speed_m_s) fc.max_speed_m_s = *route.max_speed_m_s;
+  const WaypointFollowerConfig fc = followerConfigFor(route, opt.host.route);
   WaypointFollower<64> follower(fc);
 
   const double period = io->info().sample_period_s;
@@ -94,8 +90,8 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   const double t0 = base.state().stamp_s;
 
   follower.start(route.start, route.waypoints.data(), static_cast<int>(route.waypoints.size()));
-  const double budget_s = follower.plannedDurationS() +
-                          3.0 * follower.numPrimitives() * fc.settle_timeout_s + 10.0;
+  const double budget_s =
+      runTimeBudgetS(follower.plannedDurationS(), follower.numPrimitives(), fc.settle_timeout_s);
   TrackStatistics stats(referencePolyline(route));
   if (res.has_truth) stats.add(truthInRoute());
 
@@ -120,7 +116,11 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
       row.other_estimate = other;
       row.setpoint_rad_s = w;
       row.wheel_speed_rad_s = st.wheel_speed_rad_s;
-      res.rows.push_back(row);
+      if (opt.row_sink) {
+        opt.row_sink(row);
+      } else {
+        res.rows.push_back(row);
+      }
     }
     if (out.done) {
       hold_left_s -= dt;

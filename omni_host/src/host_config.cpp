@@ -2,115 +2,125 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 
+#include "omni_config/yaml_file.hpp"
 #include "omni_core/angles.hpp"
-#include "omni_host/yaml_util.hpp"
+#include "omni_io/robot_io.hpp"
 
 namespace omni {
 namespace host {
 
 namespace {
 
+using config::aboveUpTo;
+using config::closed;
+using config::Section;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Upper ends are generous for any robot of this kind; the lower ends keep
+// every accepted value from giving a run that never ends (a 1e-9 m/s cruise
+// speed or a 1e-9 m tolerance would plan for centuries).
+constexpr config::Range kSpeedMS = kRouteSpeedMS;              // [m/s]
+constexpr config::Range kRateRadS = closed(1e-3, 100.0);      // [rad/s]
+constexpr config::Range kAccel = closed(1e-3, kInf);          // [m/s^2], [rad/s^2]; .inf = no limit
+constexpr config::Range kGainPerS = aboveUpTo(0.0, 100.0);    // proportional gains [1/s]: > 0 (negative is positive feedback)
+constexpr config::Range kIntegralTimeS = aboveUpTo(0.0, kInf);  // .inf disables the I term
+constexpr config::Range kTimeS = closed(0.0, 600.0);          // standstill and settle times [s]
+
+void readGeometry(Section& root, WheelGeometry& g) {
+  Section wheels = root.section("wheels");
+  g.radius_m = wheels.number("radius_m", aboveUpTo(0.0, 1.0));
+  g.distance_m = wheels.number("distance_m", aboveUpTo(0.0, 10.0));
+}
+
 void loadGeometry(const std::string& file, HostConfig& c) {
-  const YAML::Node root = yamlLoadFile(file);
-  const YAML::Node wheels = yamlChild(file, root, "", "wheels");
-  c.wheel_radius_m = yamlNumber(file, wheels, "wheels", "radius_m");
-  c.wheel_distance_m = yamlNumber(file, wheels, "wheels", "distance_m");
-  const YAML::Node motor = yamlChild(file, root, "", "motor");
-  c.motor_counts_per_wheel_rev = yamlNumber(file, motor, "motor", "encoder_counts_per_wheel_rev");
-  c.motor_counter_bits = yamlInt(file, motor, "motor", "counter_bits");
-  const YAML::Node fol = yamlChild(file, root, "", "followers");
-  c.follower_counter_bits = yamlInt(file, fol, "followers", "counter_bits");
-  const YAML::Node list = yamlChild(file, fol, "followers", "list");
-  if (!list.IsSequence() || list.size() != 3) {
-    yamlFail(file, list, "followers.list", "expected a list of exactly 3 followers");
+  Section root = Section::load(file);
+  WheelGeometry g;
+  readGeometry(root, g);
+  c.wheel_radius_m = g.radius_m;
+  c.wheel_distance_m = g.distance_m;
+  Section motor = root.section("motor");
+  c.motor_counts_per_wheel_rev = motor.number("encoder_counts_per_wheel_rev", closed(1.0, 1e9));
+  c.motor_counter_bits = motor.integer("counter_bits", 8, 32);
+  Section fol = root.section("followers");
+  c.follower_counter_bits = fol.integer("counter_bits", 8, 32);
+  std::vector<Section> list = fol.list("list", kNumFollowers, kNumFollowers);
+  for (int k = 0; k < kNumFollowers; ++k) {
+    Section& f = list[static_cast<std::size_t>(k)];
+    const auto pos = f.numbers<2>("position_m", closed(-10.0, 10.0));
+    const auto dir = f.numbers<2>("rolling_direction", closed(-1.0, 1.0));
+    c.followers[k].position_m = {pos[0], pos[1]};
+    c.followers[k].rolling_direction = {dir[0], dir[1]};
+    c.followers[k].wheel_diameter_m = f.number("wheel_diameter_m", aboveUpTo(0.0, 1.0));
+    c.followers[k].counts_per_rev = f.number("counts_per_rev", closed(1.0, 1e9));
   }
-  for (int k = 0; k < 3; ++k) {
-    const std::string p = "followers.list[" + std::to_string(k) + "]";
-    const YAML::Node f = list[k];
-    const YAML::Node pos = yamlChild(file, f, p, "position_m");
-    const YAML::Node dir = yamlChild(file, f, p, "rolling_direction");
-    if (!pos.IsSequence() || pos.size() != 2) yamlFail(file, pos, p + ".position_m", "expected [x, y]");
-    if (!dir.IsSequence() || dir.size() != 2) yamlFail(file, dir, p + ".rolling_direction", "expected [x, y]");
-    c.followers[k].position_m = {yamlNumberAt(file, pos[0], p + ".position_m[0]"),
-                                 yamlNumberAt(file, pos[1], p + ".position_m[1]")};
-    c.followers[k].rolling_direction = {yamlNumberAt(file, dir[0], p + ".rolling_direction[0]"),
-                                        yamlNumberAt(file, dir[1], p + ".rolling_direction[1]")};
-    c.followers[k].wheel_diameter_m = yamlNumber(file, f, p, "wheel_diameter_m");
-    c.followers[k].counts_per_rev = yamlNumber(file, f, p, "counts_per_rev");
-  }
-  yamlValidated(file, fol, "followers", [&] { return FollowerOdometry(c.followers), 0; });
+  fol.validated([&] { return FollowerOdometry(c.followers), 0; });
 }
 
 void loadControl(const std::string& file, HostConfig& c) {
-  const YAML::Node root = yamlLoadFile(file);
-  yamlOnlyKeys(file, root, "", {"limits", "estimator", "position_controller", "route"});
+  Section root = Section::load(file);
 
-  const YAML::Node lim = yamlChild(file, root, "", "limits");
-  yamlOnlyKeys(file, lim, "limits",
-               {"max_wheel_speed_rad_s", "max_vx_m_s", "max_vy_m_s", "max_wz_rad_s", "max_ax_m_s2",
-                "max_ay_m_s2", "max_alpha_rad_s2"});
-  c.max_wheel_speed_rad_s = yamlNumber(file, lim, "limits", "max_wheel_speed_rad_s");
-  if (!(c.max_wheel_speed_rad_s > 0.0)) {
-    yamlFail(file, lim["max_wheel_speed_rad_s"], "limits.max_wheel_speed_rad_s", "must be > 0");
-  }
-  c.limits.max_vx_m_s = yamlNumber(file, lim, "limits", "max_vx_m_s");
-  c.limits.max_vy_m_s = yamlNumber(file, lim, "limits", "max_vy_m_s");
-  c.limits.max_wz_rad_s = yamlNumber(file, lim, "limits", "max_wz_rad_s");
-  c.limits.max_ax_m_s2 = yamlNumber(file, lim, "limits", "max_ax_m_s2", true);
-  c.limits.max_ay_m_s2 = yamlNumber(file, lim, "limits", "max_ay_m_s2", true);
-  c.limits.max_alpha_rad_s2 = yamlNumber(file, lim, "limits", "max_alpha_rad_s2", true);
-  yamlValidated(file, lim, "limits", [&] { return validateTwistLimits(c.limits), 0; });
+  Section lim = root.section("limits");
+  c.max_wheel_speed_rad_s = lim.number("max_wheel_speed_rad_s", aboveUpTo(0.0, 1000.0));
+  c.limits.max_vx_m_s = lim.number("max_vx_m_s", kSpeedMS);
+  c.limits.max_vy_m_s = lim.number("max_vy_m_s", kSpeedMS);
+  c.limits.max_wz_rad_s = lim.number("max_wz_rad_s", kRateRadS);
+  c.limits.max_ax_m_s2 = lim.number("max_ax_m_s2", kAccel);
+  c.limits.max_ay_m_s2 = lim.number("max_ay_m_s2", kAccel);
+  c.limits.max_alpha_rad_s2 = lim.number("max_alpha_rad_s2", kAccel);
+  lim.finish();
+  lim.validated([&] { return validateTwistLimits(c.limits), 0; });
 
-  const YAML::Node est = yamlChild(file, root, "", "estimator");
-  yamlOnlyKeys(file, est, "estimator",
-               {"gyro_weight", "use_magnetometer", "heading_time_constant_s", "gyro_bias_tau_s",
-                "gyro_bias_settle_s", "calibration_time_s"});
+  Section est = root.section("estimator");
   c.estimator.followers = c.followers;
   c.estimator.follower_counter_bits = c.follower_counter_bits;
-  c.estimator.gyro_weight = yamlNumber(file, est, "estimator", "gyro_weight");
-  c.use_magnetometer = yamlBool(file, est, "estimator", "use_magnetometer");
-  c.estimator.heading_time_constant_s = yamlNumber(file, est, "estimator", "heading_time_constant_s");
-  c.estimator.gyro_bias.tau_s = yamlNumber(file, est, "estimator", "gyro_bias_tau_s");
-  c.estimator.gyro_bias.settle_time_s = yamlNumber(file, est, "estimator", "gyro_bias_settle_s");
-  c.calibration_time_s = yamlNumber(file, est, "estimator", "calibration_time_s");
-  if (c.calibration_time_s < 0.0) {
-    yamlFail(file, est["calibration_time_s"], "estimator.calibration_time_s", "must be >= 0");
-  }
-  yamlValidated(file, est, "estimator", [&] { return PoseEstimator(c.estimator), 0; });
+  c.estimator.gyro_weight = est.number("gyro_weight", closed(0.0, 1.0));
+  c.use_magnetometer = est.boolean("use_magnetometer");
+  c.estimator.heading_time_constant_s = est.number("heading_time_constant_s", aboveUpTo(0.0, 1e6));
+  c.estimator.gyro_bias.tau_s = est.number("gyro_bias_tau_s", aboveUpTo(0.0, 600.0));
+  c.estimator.gyro_bias.settle_time_s = est.number("gyro_bias_settle_s", kTimeS);
+  c.calibration_time_s = est.number("calibration_time_s", kTimeS);
+  est.finish();
+  est.validated([&] { return PoseEstimator(c.estimator), 0; });
 
-  const YAML::Node pc = yamlChild(file, root, "", "position_controller");
-  yamlOnlyKeys(file, pc, "position_controller",
-               {"kp_xy_per_s", "ti_xy_s", "kp_yaw_per_s", "ti_yaw_s", "max_correction_m_s",
-                "max_correction_rad_s"});
-  const double kp_xy = yamlNumber(file, pc, "position_controller", "kp_xy_per_s");
-  const double ti_xy = yamlNumber(file, pc, "position_controller", "ti_xy_s", true);
-  const double kp_yaw = yamlNumber(file, pc, "position_controller", "kp_yaw_per_s");
-  const double ti_yaw = yamlNumber(file, pc, "position_controller", "ti_yaw_s", true);
-  const double max_xy = yamlNumber(file, pc, "position_controller", "max_correction_m_s");
-  const double max_yaw = yamlNumber(file, pc, "position_controller", "max_correction_rad_s");
+  Section pc = root.section("position_controller");
+  const double kp_xy = pc.number("kp_xy_per_s", kGainPerS);
+  const double ti_xy = pc.number("ti_xy_s", kIntegralTimeS);
+  const double kp_yaw = pc.number("kp_yaw_per_s", kGainPerS);
+  const double ti_yaw = pc.number("ti_yaw_s", kIntegralTimeS);
+  const double max_xy = pc.number("max_correction_m_s", aboveUpTo(0.0, 10.0));
+  const double max_yaw = pc.number("max_correction_rad_s", aboveUpTo(0.0, 100.0));
+  pc.finish();
   PositionControllerConfig& ctl = c.route.controller;
   ctl.x = PidConfig{{kp_xy, ti_xy, 0.0}, 0.0, -max_xy, max_xy, AntiWindup::kClamping, 0.0};
   ctl.y = ctl.x;
   ctl.yaw = PidConfig{{kp_yaw, ti_yaw, 0.0}, 0.0, -max_yaw, max_yaw, AntiWindup::kClamping, 0.0};
   ctl.limits = c.limits;
-  yamlValidated(file, pc, "position_controller", [&] { return PositionController(ctl), 0; });
+  pc.validated([&] { return PositionController(ctl), 0; });
 
-  const YAML::Node r = yamlChild(file, root, "", "route");
-  yamlOnlyKeys(file, r, "route",
-               {"max_speed_m_s", "max_accel_m_s2", "max_yaw_rate_rad_s", "max_yaw_accel_rad_s2",
-                "position_tolerance_m", "heading_tolerance_deg", "settle_timeout_s"});
-  c.route.max_speed_m_s = yamlNumber(file, r, "route", "max_speed_m_s");
-  c.route.max_accel_m_s2 = yamlNumber(file, r, "route", "max_accel_m_s2");
-  c.route.max_yaw_rate_rad_s = yamlNumber(file, r, "route", "max_yaw_rate_rad_s");
-  c.route.max_yaw_accel_rad_s2 = yamlNumber(file, r, "route", "max_yaw_accel_rad_s2");
-  c.route.position_tolerance_m = yamlNumber(file, r, "route", "position_tolerance_m");
-  c.route.heading_tolerance_rad = degToRad(yamlNumber(file, r, "route", "heading_tolerance_deg"));
-  c.route.settle_timeout_s = yamlNumber(file, r, "route", "settle_timeout_s");
-  yamlValidated(file, r, "route", [&] { return validateFollowerConfig(c.route), 0; });
+  Section r = root.section("route");
+  c.route.max_speed_m_s = r.number("max_speed_m_s", kSpeedMS);
+  c.route.max_accel_m_s2 = r.number("max_accel_m_s2", closed(1e-3, 100.0));
+  c.route.max_yaw_rate_rad_s = r.number("max_yaw_rate_rad_s", kRateRadS);
+  c.route.max_yaw_accel_rad_s2 = r.number("max_yaw_accel_rad_s2", closed(1e-3, 1000.0));
+  c.route.position_tolerance_m = r.number("position_tolerance_m", kPositionToleranceM);
+  c.route.heading_tolerance_rad = degToRad(r.number("heading_tolerance_deg", kHeadingToleranceDeg));
+  c.route.settle_timeout_s = r.number("settle_timeout_s", kTimeS);
+  r.finish();
+  r.validated([&] { return validateFollowerConfig(c.route), 0; });
+  root.finish();
 }
 
 }  // namespace
+
+WheelGeometry loadWheelGeometry(const std::string& robot_yaml) {
+  Section root = Section::load(robot_yaml);
+  WheelGeometry g;
+  readGeometry(root, g);
+  return g;
+}
 
 HostConfig loadHostConfig(const std::string& robot_yaml, const std::string& control_yaml) {
   HostConfig c;

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "omni_core/angles.hpp"
+#include "omni_sim/dc_motor.hpp"
 #include "omni_sim/sim_robot.hpp"
 
 namespace omni {
@@ -93,6 +95,43 @@ UltimateGain findUltimateGain(const SimConfig& config, double setpoint_rad_s, do
   u.pu_s = pu_stable;
   if (!(u.pu_s > 0.0)) throw std::runtime_error("omni_sim: no oscillation period measured below Ku");
   return u;
+}
+
+RelayAutotuneResult relayFeedbackExperiment(const SimConfig& c, double setpoint_rad_s, double amplitude_v) {
+  DcMotor motor(c.motor);
+  const double r = c.wheels.radius_m, d = c.wheels.distance_m;
+  // The wheel's own inertia, the rotor's through the gearbox, and a quarter of
+  // the chassis yaw inertia referred to the rim.
+  const double inertia = 0.5 * c.wheels.mass_kg * r * r + motor.reflectedInertia() +
+                         c.chassis.inertia_kg_m2[2] * r * r / (4.0 * d * d);
+  const double dt = 1.0 / c.simulation.control_rate_hz;
+  // speed_window_s * control_rate_hz is a whole number >= 1 (validateSimConfig).
+  const int window = std::max(1, static_cast<int>(std::lround(c.wheel_pid.speed_window_s / dt)));
+  // Bias: the steady voltage for the set point (back-EMF plus friction torque).
+  const double motor_speed = c.motor.gear_ratio * setpoint_rad_s;
+  const double friction_nm = c.motor.coulomb_friction_nm + c.motor.viscous_friction_nm_s_per_rad * motor_speed;
+  const double bias_v = c.motor.back_emf_v_s_per_rad * motor_speed +
+                        c.motor.winding_resistance_ohm * friction_nm / c.motor.torque_constant_nm_per_a;
+  RelayAutotuneConfig rc;
+  rc.relay_amplitude = amplitude_v;
+  rc.output_bias = bias_v;
+  rc.hysteresis = 0.0;
+  rc.cycles_to_average = 6;
+  RelayAutotuner relay(rc);
+  double w = setpoint_rad_s, angle = 0.0;
+  std::vector<double> angle_hist(static_cast<std::size_t>(window) + 1, 0.0);
+  const double counts_per_rad = c.motor.encoder_counts_per_wheel_rev / kTwoPi;
+  double measured = setpoint_rad_s;
+  for (int k = 0; k < 20000 && !relay.done(); ++k) {
+    const double u = relay.update(setpoint_rad_s, measured, dt);
+    const double torque = motor.step(u, w, dt);
+    w += torque / inertia * dt;
+    angle += w * dt;
+    for (std::size_t i = static_cast<std::size_t>(window); i > 0; --i) angle_hist[i] = angle_hist[i - 1];
+    angle_hist[0] = std::floor(angle * counts_per_rad) / counts_per_rad;
+    if (k >= window) measured = (angle_hist[0] - angle_hist[static_cast<std::size_t>(window)]) / (window * dt);
+  }
+  return relay.result();
 }
 
 }  // namespace sim

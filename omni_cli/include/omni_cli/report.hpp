@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "omni_cli/output_file.hpp"
 #include "omni_cli/runner.hpp"
 
 namespace omni {
@@ -40,9 +41,32 @@ void printReport(std::ostream& out, const std::vector<FileResults>& files);
 /// every trial.
 void printJson(std::ostream& out, const std::vector<FileResults>& files);
 
-/// Writes DIR/<name>[-seedN].csv and, with gnuplot present, DIR/<name>.svg
-/// (path and error over time). Returns the files written.
-std::vector<std::string> writeArtefacts(const std::string& dir, const FileResults& file);
+/// File stem of a route's artefacts: its name with every character other
+/// than letters, digits, '-' and '_' replaced by '_'.
+std::string artefactStem(const std::string& route_name);
+
+/// DIR/<stem>.csv of one trial, written row by row while it runs (nothing is
+/// kept in memory) and renamed into place by close(). Throws WriteError.
+class CsvArtefact {
+ public:
+  CsvArtefact(const std::string& path, const RunResult& header);
+  void add(const RunRow& row);
+  /// Returns the path written.
+  std::string close();
+
+ private:
+  OutputFile file_;
+  std::string buf_;
+};
+
+/// DIR/<stem>.svg: the path (reference, ground truth, estimate) and the error
+/// over time of one run, written directly as SVG (no plotting program, no
+/// generated script). Text from the route is escaped for XML. Throws WriteError.
+std::string writeSvgPlot(const std::string& path, const RunResult& run, const std::vector<RunRow>& rows);
+
+/// A JSON number that reads back to the same double (shortest round-trip
+/// form); null for NaN and infinities, which JSON does not have.
+std::string jsonNumber(double v);
 
 }  // namespace cli
 }  // namespace omni

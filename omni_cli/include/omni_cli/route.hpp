@@ -45,6 +45,22 @@ class RouteError : public std::runtime_error {
 /// empty or too long waypoint list.
 Route loadRoute(const std::string& path);
 
+/// The longest run a route may ask for [s of robot time]: every accepted
+/// route ends within this (the shipped routes take under 40 s).
+inline constexpr double kMaxRunTimeS = 3600.0;
+
+/// The follower configuration of a route: `defaults` (control.yaml route.*)
+/// with the file's max_speed and tolerances.
+WaypointFollowerConfig followerConfigFor(const Route& route, const WaypointFollowerConfig& defaults);
+
+/// How long a run may take before it is given up: the planned duration, three
+/// settle timeouts per motion primitive, and 10 s [s].
+double runTimeBudgetS(double planned_s, int primitives, double settle_timeout_s);
+
+/// Throws RouteError (FILE:LINE:COL of the waypoint list) if the route's time
+/// budget exceeds kMaxRunTimeS, e.g. a tiny max_speed over a long route.
+void checkRunTime(const Route& route, const WaypointFollowerConfig& defaults);
+
 /// The reference polyline the robot should follow, in the route frame:
 /// start, then the corners each mode passes through (drive_forward adds the
 /// corner (x_i, y_{i-1}) before each waypoint).

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,16 @@
 namespace omni {
 namespace cli {
 
+struct RunRow;
+
 struct RunOptions {
   host::HostConfig host{};
   host::BackendOptions backend{};
   bool paper_estimator = false;  ///< drive with the paper's eq. (13)-(19) instead of ours
   bool record = false;           ///< keep the time series (for --out)
+  /// With record: each row goes here instead of RunResult::rows (streamed to
+  /// disk by --out; rows of many trials are never all held in memory).
+  std::function<void(const RunRow&)> row_sink;
   double settle_after_s = 0.5;   ///< hold time after the last waypoint before measuring [s]
 };
 

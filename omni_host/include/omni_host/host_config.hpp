@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "omni_config/range.hpp"
 #include "omni_core/follower_odometry.hpp"
 #include "omni_core/limits.hpp"
 #include "omni_core/pose_estimator.hpp"
@@ -13,6 +14,19 @@
 
 namespace omni {
 namespace host {
+
+/// Arrival tolerances, shared by control.yaml (route.*) and waypoint files
+/// (tolerance.*): below these no run would settle in bounded time.
+inline constexpr config::Range kPositionToleranceM = config::closed(1e-4, 1.0);   // [m]
+inline constexpr config::Range kHeadingToleranceDeg = config::closed(0.01, 180.0);  // [deg]
+/// Cruise speed of a route [m/s] (control.yaml route.max_speed_m_s, a waypoint file's max_speed).
+inline constexpr config::Range kRouteSpeedMS = config::closed(1e-3, 10.0);
+
+/// The wheel geometry of robot.yaml, all that kinematics needs.
+struct WheelGeometry {
+  double radius_m = 0.05;    ///< wheels.radius_m
+  double distance_m = 0.24;  ///< wheels.distance_m
+};
 
 struct HostConfig {
   std::string robot_file;    ///< robot.yaml it came from
@@ -35,9 +49,14 @@ struct HostConfig {
   WaypointFollowerConfig route{};       ///< route.* + position_controller.*
 };
 
-/// Loads both files. Throws std::runtime_error naming the key, the file and
-/// (where known) the line: missing files or keys, unknown keys in
-/// control.yaml, wrong types, non-finite or out-of-range values.
+/// Reads only wheels.radius_m and wheels.distance_m of robot.yaml (for omni ik/fk).
+/// Throws config::ConfigError.
+WheelGeometry loadWheelGeometry(const std::string& robot_yaml);
+
+/// Loads both files. Throws config::ConfigError (a std::runtime_error)
+/// "FILE:LINE:COL: key 'a.b' = VALUE: allowed RANGE": missing files or keys,
+/// unknown or duplicate keys in control.yaml, wrong types, non-finite or
+/// out-of-range values.
 HostConfig loadHostConfig(const std::string& robot_yaml, const std::string& control_yaml);
 
 /// The package's config directory: $OMNI_ROBOT_CONFIG_DIR if set, else the

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "omni_core/pid.hpp"
+#include "omni_core/relay_autotune.hpp"
 #include "omni_core/ziegler_nichols.hpp"
 #include "omni_sim/sim_config.hpp"
 
@@ -60,6 +61,13 @@ UltimateGain findUltimateGain(const SimConfig& config, double setpoint_rad_s, do
 inline PidIdealGains zieglerNicholsPid(const UltimateGain& u) {
   return zieglerNichols(ZieglerNicholsRule::kClassicPid, u.ku_v_per_rad_s, u.pu_s);
 }
+
+/// Relay feedback (Astrom-Hagglund) on one motor of the model, outside
+/// Bullet: DcMotor driving the inertia one wheel sees when the robot spins in
+/// place, measured as the wheel loops measure it (encoder counts differenced
+/// over wheel_pid.speed_window_s). Ends after 20000 control steps at most.
+RelayAutotuneResult relayFeedbackExperiment(const SimConfig& config, double setpoint_rad_s,
+                                            double amplitude_v);
 
 }  // namespace sim
 }  // namespace omni

@@ -1,0 +1,48 @@
+/// @file output_file.hpp
+/// @brief Files the `omni` command writes: written to a temporary file beside
+///        the target and renamed over it only when every write, flush and close
+///        succeeded, so a full or read-only disk never leaves a cut file under
+///        the final name. Every failure is a WriteError naming the path and the
+///        reason (main() exits 1).
+#pragma once
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace omni {
+namespace cli {
+
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class OutputFile {
+ public:
+  /// Creates `path`.tmp.XXXXXX beside `path`. Throws WriteError.
+  explicit OutputFile(std::string path);
+  ~OutputFile();  ///< removes the temporary file unless commit() succeeded
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  void write(const char* data, std::size_t n);
+  void write(const std::string& s) { write(s.data(), s.size()); }
+  /// Flushes, syncs, closes and renames to the final path. Throws WriteError.
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& what, int err);
+  std::string path_;
+  std::string tmp_;
+  std::FILE* f_ = nullptr;
+  bool committed_ = false;
+};
+
+/// Creates `dir` (and parents) and checks a file can be created in it, before
+/// any run starts. Throws WriteError naming `dir` and the reason.
+void checkOutputDirectory(const std::string& dir);
+
+}  // namespace cli
+}  // namespace omni

@@ -1,0 +1,16 @@
+# omni_config: the one reader of the project's YAML files (robot.yaml,
+# control.yaml, noise profiles, waypoint files). yaml-cpp behind a small API:
+# every error reads "FILE:LINE:COL: key 'a.b' = VALUE: allowed RANGE" (or what
+# was expected); duplicate keys, complex keys and deep nesting are refused at
+# load. Below the simulator and the host layer; no ROS, no Bullet.
+find_package(yaml-cpp REQUIRED)
+
+add_library(omni_config src/yaml_file.cpp)
+target_include_directories(omni_config PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(omni_config PUBLIC omni_core yaml-cpp)
+set_target_properties(omni_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+install(TARGETS omni_config
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
