@@ -15,6 +15,7 @@ add_test(NAME omni_core_install_consumer
     -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_build
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 
+add_subdirectory(config)
 foreach(subdir sim serial cli ros)
   string(TOUPPER omni_${subdir} component_upper)
   if(OMNI_BUILD_${component_upper} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${subdir}/CMakeLists.txt)

@@ -28,6 +28,7 @@ Route readRoute(config::Section& root, const std::string& path) {
   Route r;
   r.file = path;
   r.name = std::filesystem::path(path).stem().string();
+  root.allowOnly({"name", "units", "mode", "start", "tolerance", "max_speed", "waypoints"});
   if (root.has("name")) r.name = root.text("name");
   double scale = 0.01;
   r.units = root.has("units") ? root.choice("units", {"cm", "m"}) : "cm";
@@ -40,12 +41,14 @@ Route readRoute(config::Section& root, const std::string& path) {
   }
   const config::Range coord = scaled(kCoordinateM, scale);
   if (std::optional<config::Section> s = root.optionalSection("start")) {
+    s->allowOnly({"x", "y", "heading"});
     r.start.x_m = s->number("x", coord) * scale;
     r.start.y_m = s->number("y", coord) * scale;
     r.start.yaw_rad = wrapToPi(degToRad(s->optionalNumber("heading", kHeadingDeg).value_or(0.0)));
     s->finish();
   }
   if (std::optional<config::Section> t = root.optionalSection("tolerance")) {
+    t->allowOnly({"position", "heading"});
     if (auto p = t->optionalNumber("position", scaled(host::kPositionToleranceM, scale))) {
       r.position_tolerance_m = *p * scale;
     }
@@ -59,6 +62,7 @@ Route readRoute(config::Section& root, const std::string& path) {
   }
   std::vector<config::Section> list = root.list("waypoints", 1, kMaxWaypoints);
   for (config::Section& w : list) {
+    w.allowOnly({"x", "y", "heading"});
     Waypoint wp;
     wp.x_m = w.number("x", coord) * scale;
     wp.y_m = w.number("y", coord) * scale;

@@ -292,6 +292,23 @@ std::vector<Section> Section::list(const std::string& k, std::size_t min, std::s
   return out;
 }
 
+void Section::allowOnly(std::initializer_list<const char*> allowed) {
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.Scalar();
+    bool ok = false;
+    std::string list;
+    for (const char* a : allowed) {
+      ok = ok || k == a;
+      list += std::string(list.empty() ? "" : ", ") + a;
+    }
+    if (!ok) {
+      throw ConfigError(where(file(), markOfNode(kv.first)) + ": key '" + key(k) +
+                        "': unknown key (expected one of: " + list + ")");
+    }
+  }
+  for (const char* a : allowed) used_.insert(a);
+}
+
 void Section::finish() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();  // load() made sure keys are scalars

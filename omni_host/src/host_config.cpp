@@ -61,8 +61,11 @@ void loadGeometry(const std::string& file, HostConfig& c) {
 
 void loadControl(const std::string& file, HostConfig& c) {
   Section root = Section::load(file);
+  root.allowOnly({"limits", "estimator", "position_controller", "route"});
 
   Section lim = root.section("limits");
+  lim.allowOnly({"max_wheel_speed_rad_s", "max_vx_m_s", "max_vy_m_s", "max_wz_rad_s", "max_ax_m_s2",
+                 "max_ay_m_s2", "max_alpha_rad_s2"});
   c.max_wheel_speed_rad_s = lim.number("max_wheel_speed_rad_s", aboveUpTo(0.0, 1000.0));
   c.limits.max_vx_m_s = lim.number("max_vx_m_s", kSpeedMS);
   c.limits.max_vy_m_s = lim.number("max_vy_m_s", kSpeedMS);
@@ -74,6 +77,8 @@ void loadControl(const std::string& file, HostConfig& c) {
   lim.validated([&] { return validateTwistLimits(c.limits), 0; });
 
   Section est = root.section("estimator");
+  est.allowOnly({"gyro_weight", "use_magnetometer", "heading_time_constant_s", "gyro_bias_tau_s",
+                 "gyro_bias_settle_s", "calibration_time_s"});
   c.estimator.followers = c.followers;
   c.estimator.follower_counter_bits = c.follower_counter_bits;
   c.estimator.gyro_weight = est.number("gyro_weight", closed(0.0, 1.0));
@@ -86,6 +91,8 @@ void loadControl(const std::string& file, HostConfig& c) {
   est.validated([&] { return PoseEstimator(c.estimator), 0; });
 
   Section pc = root.section("position_controller");
+  pc.allowOnly({"kp_xy_per_s", "ti_xy_s", "kp_yaw_per_s", "ti_yaw_s", "max_correction_m_s",
+                "max_correction_rad_s"});
   const double kp_xy = pc.number("kp_xy_per_s", kGainPerS);
   const double ti_xy = pc.number("ti_xy_s", kIntegralTimeS);
   const double kp_yaw = pc.number("kp_yaw_per_s", kGainPerS);
@@ -101,6 +108,8 @@ void loadControl(const std::string& file, HostConfig& c) {
   pc.validated([&] { return PositionController(ctl), 0; });
 
   Section r = root.section("route");
+  r.allowOnly({"max_speed_m_s", "max_accel_m_s2", "max_yaw_rate_rad_s", "max_yaw_accel_rad_s2",
+               "position_tolerance_m", "heading_tolerance_deg", "settle_timeout_s"});
   c.route.max_speed_m_s = r.number("max_speed_m_s", kSpeedMS);
   c.route.max_accel_m_s2 = r.number("max_accel_m_s2", closed(1e-3, 100.0));
   c.route.max_yaw_rate_rad_s = r.number("max_yaw_rate_rad_s", kRateRadS);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "omni_config/yaml_file.hpp"
 #include "omni_core/angles.hpp"
 #include "omni_sim/dc_motor.hpp"
 #include "omni_sim/sim_robot.hpp"
@@ -21,7 +22,7 @@ std::vector<double> pOnlyResponse(const SimConfig& config, double kp_v_per_rad_s
   c.wheel_pid.td_s = 0.0;
   SimRobot robot(c, 0);
   robot.setWheelSpeeds({setpoint_rad_s, setpoint_rad_s, setpoint_rad_s, setpoint_rad_s});
-  const int n = static_cast<int>(std::lround(duration_s * c.simulation.physics_rate_hz));
+  const int n = config::toIntChecked("duration_s * physics_rate_hz", duration_s * c.simulation.physics_rate_hz);
   std::vector<double> trace;
   trace.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
@@ -106,7 +107,7 @@ RelayAutotuneResult relayFeedbackExperiment(const SimConfig& c, double setpoint_
                          c.chassis.inertia_kg_m2[2] * r * r / (4.0 * d * d);
   const double dt = 1.0 / c.simulation.control_rate_hz;
   // speed_window_s * control_rate_hz is a whole number >= 1 (validateSimConfig).
-  const int window = std::max(1, static_cast<int>(std::lround(c.wheel_pid.speed_window_s / dt)));
+  const int window = std::max(1, config::toIntChecked("wheel_pid.speed_window_s", c.wheel_pid.speed_window_s / dt));
   // Bias: the steady voltage for the set point (back-EMF plus friction torque).
   const double motor_speed = c.motor.gear_ratio * setpoint_rad_s;
   const double friction_nm = c.motor.coulomb_friction_nm + c.motor.viscous_friction_nm_s_per_rad * motor_speed;

@@ -85,19 +85,20 @@ TEST(RouteFile, MetresHeadingsToleranceAndSpeed) {
 
 TEST(RouteFile, BadFilesNameLineAndColumn) {
   expectError("syntax.yaml", 4, "YAML syntax error");
-  expectError("unknown_key.yaml", 4, "unknown key 'yy'");
-  expectError("missing_y.yaml", 2, "missing 'y'");
-  expectError("not_a_number.yaml", 2, "expected a number, got 'ten'");
-  expectError("nan.yaml", 2, "finite");
-  expectError("inf.yaml", 2, "finite");
-  expectError("empty.yaml", 2, "empty");
-  expectError("bad_units.yaml", 1, "expected cm or m");
-  expectError("bad_mode.yaml", 1, "expected trajectory, centered_turn or drive_forward");
+  expectError("unknown_key.yaml", 4, "key 'waypoints[1].yy': unknown key (expected one of: x, y, heading)");
+  expectError("missing_y.yaml", 2, "key 'waypoints[0].y': missing");
+  expectError("not_a_number.yaml", 2, "key 'waypoints[0].x' = 'ten': expected a number in [-1e+06, 1e+06]");
+  expectError("nan.yaml", 2, "key 'waypoints[0].x' = .nan: allowed [-1e+06, 1e+06]");
+  expectError("inf.yaml", 2, "key 'waypoints[0].y' = .inf: allowed");
+  expectError("empty.yaml", 2, "key 'waypoints': a list of 0 entries; allowed 1 to 64");
+  expectError("bad_units.yaml", 1, "key 'units' = 'inches': allowed one of: cm, m");
+  expectError("bad_mode.yaml", 1, "key 'mode' = 'zigzag': allowed one of: trajectory, centered_turn, drive_forward");
 }
 
 TEST(RouteFile, MissingFile) {
   const std::string msg = errorOf(kData + "/does_not_exist.yaml");
-  EXPECT_NE(msg.find("does_not_exist.yaml:1:1: cannot open"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("does_not_exist.yaml: cannot open the file: No such file or directory"),
+            std::string::npos) << msg;
 }
 
 TEST(Placement, PaperSquareIsCentredInTheArena) {

@@ -119,7 +119,7 @@ TEST(OmniCommand, BadFileExitsTwoWithPositionAndWritesNothing) {
   const std::string bad = std::string(OMNI_TEST_DATA_DIR) + "/unknown_key.yaml";
   const int rc = shell(kOmni + " run " + kConfig + "/waypoints/square.yaml " + bad + " --out " + out_dir, out);
   EXPECT_EQ(rc, 2) << out;
-  EXPECT_NE(out.find(bad + ":4:13: unknown key 'yy'"), std::string::npos) << out;
+  EXPECT_NE(out.find(bad + ":4:13: key 'waypoints[1].yy': unknown key"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(out_dir));
 }
 
@@ -143,8 +143,9 @@ TEST(OmniCommand, IkAndFkJson) {
   std::string out;
   ASSERT_EQ(shell(kOmni + " ik 0.5 0 0 --json", out), 0) << out;
   // 0.5 m/s forward, R = 0.05 m: w1 = sin(45 deg) * 10 = 7.0710678 rad/s.
-  EXPECT_NE(out.find("\"wheel_speeds_rad_s\": [7.07106781, 7.07106781, -7.07106781, -7.07106781]"),
-            std::string::npos) << out;
+  // Shortest round-trip digits (17 significant at most); the wheels differ in the last ulp.
+  EXPECT_NE(out.find("\"wheel_speeds_rad_s\": [7.07106781186547"), std::string::npos) << out;
+  EXPECT_NE(out.find(", -7.07106781186547"), std::string::npos) << out;
   EXPECT_NE(out.find("\"wheel_radius_m\": 0.05"), std::string::npos) << out;
   EXPECT_NE(out.find("\"wheel_angles_deg\": [45, 135, 225, 315]"), std::string::npos) << out;
   ASSERT_EQ(shell(kOmni + " fk 4.8 4.8 4.8 4.8 --json", out), 0) << out;

@@ -100,7 +100,7 @@ TEST(SimConfigLoad, BadRobotConfigNamesKeyFileAndLine) {
     EXPECT_NE(msg.find("'" + std::string(c.key) + "'"), std::string::npos) << c.tag << ": " << msg;
     EXPECT_NE(msg.find(t.robot), std::string::npos) << c.tag << ": " << msg;
     if (c.has_line) {
-      EXPECT_TRUE(std::regex_search(msg, std::regex("line [0-9]+"))) << msg;
+      EXPECT_TRUE(std::regex_search(msg, std::regex(":[0-9]+:[0-9]+: key "))) << msg;
     }
   }
 }
@@ -119,7 +119,7 @@ TEST(SimConfigLoad, UnknownNoiseProfileAndBadNoiseValuesAreNamed) {
   std::printf("bad noise value -> %s\n", m2.c_str());
   EXPECT_NE(m2.find("'mag.noise_t'"), std::string::npos) << m2;
   EXPECT_NE(m2.find(path), std::string::npos) << m2;
-  EXPECT_TRUE(std::regex_search(m2, std::regex("line [0-9]+"))) << m2;
+  EXPECT_TRUE(std::regex_search(m2, std::regex(":[0-9]+:[0-9]+: key "))) << m2;
 }
 
 TEST(SimConfigLoad, MissingFileAndSyntaxErrorAreReported) {
@@ -128,7 +128,7 @@ TEST(SimConfigLoad, MissingFileAndSyntaxErrorAreReported) {
   TempConfig t(readAll(robotYaml()) + "\nbroken: [1, 2\n", "syntax");
   const std::string msg = loadError(t.robot, "ideal");
   EXPECT_NE(msg.find(t.robot), std::string::npos) << msg;
-  EXPECT_TRUE(std::regex_search(msg, std::regex("line [0-9]+"))) << msg;
+  EXPECT_TRUE(std::regex_search(msg, std::regex(":[0-9]+:[0-9]+: YAML syntax error"))) << msg;
 }
 
 // A config built in code is validated by the SimRobot constructor too.

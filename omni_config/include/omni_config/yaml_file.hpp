@@ -87,6 +87,9 @@ class Section {
   /// A list of maps with min..max entries; element i is section "k[i]".
   std::vector<Section> list(const std::string& k, std::size_t min, std::size_t max);
 
+  /// Throws now for the first key of this map not in `allowed` (before a
+  /// missing key is reported, so that a misspelt key is named as such).
+  void allowOnly(std::initializer_list<const char*> allowed);
   /// Throws for the first key of this map that was never asked for.
   void finish() const;
 
