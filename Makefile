@@ -8,10 +8,11 @@ export PYTHONNOUSERSITE := 1
 
 BUILD_TYPE ?= Release
 COLCON_BUILD_ARGS := --base-paths . --event-handlers console_direct- \
-  --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+  --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
+  -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
 BIN := install/omni_robot/lib/omni_robot
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test test-sanitize lint fuzz bench clean
 
 all: build
 
@@ -28,8 +29,21 @@ demo: build
 test: build
 	@scripts/run_tests.sh
 
+# The whole suite under ASan + UBSan (+ float-cast-overflow), in build-sanitize/.
+test-sanitize: deps
+	@scripts/test_sanitize.sh
+
+# clang-tidy 14 (.clang-tidy) over every source file of the build; zero warnings.
+lint: build
+	@scripts/lint.sh
+
+# Every libFuzzer target for FUZZ_SECONDS each (default 60).
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@fuzz/run_fuzz.sh $(FUZZ_SECONDS)
+
 bench: build
 	@$(BIN)/omni_bench --benchmark_min_time=0.2
 
 clean:
-	rm -rf build install log
+	rm -rf build install log build-sanitize install-sanitize log-sanitize

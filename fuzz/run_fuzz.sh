@@ -1,38 +1,59 @@
-#!/bin/sh
-# Builds the frame-parser fuzzer with clang's libFuzzer + ASan + UBSan and runs
-# it for a bounded time (default 60 s). Not part of `make test`.
-#   fuzz/run_fuzz.sh [SECONDS] [BUILD_DIR]
+#!/usr/bin/env bash
+# Builds every libFuzzer target (clang, -fsanitize=fuzzer,address,undefined,
+# every report fatal) and runs each for SECONDS (default 60), starting from
+# the seed corpus in fuzz/corpus/<target>/ (copied: new inputs stay in
+# BUILD_DIR, the repository's corpus stays small). Prints, per target, the
+# executions, the edge coverage libFuzzer measured and the findings.
+#   fuzz/run_fuzz.sh [SECONDS] [BUILD_DIR]      (make fuzz FUZZ_SECONDS=N)
 # Needs clang and libclang-rt-14-dev (scripts/debian-packages.txt).
-set -eu
-SECONDS_TO_RUN=${1:-60}
-OUT=${2:-/tmp/omni_fuzz}
-HERE=$(cd "$(dirname "$0")" && pwd)
-SRC=$HERE/..
-CXX=${CXX_FUZZ:-clang++}
-mkdir -p "$OUT/corpus"
-"$CXX" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -I"$SRC/omni_serial/include" \
-  "$HERE/fuzz_frame_parser.cpp" "$SRC/omni_serial/src/parser.cpp" "$SRC/omni_serial/src/protocol.cpp" \
-  -o "$OUT/fuzz_frame_parser"
-# Seed corpus: valid frames of every type, made by the protocol code itself.
-cat > "$OUT/make_seeds.cpp" <<'CPP'
-#include <cstdio>
-#include <string>
-#include "omni_serial/protocol.hpp"
-using namespace omni::serial;
-template <class M> void seed(const char* dir, const char* name, const M& m) {
-  WireFrame w; encodeMessage(m, 1, w);
-  std::FILE* f = std::fopen((std::string(dir) + "/" + name).c_str(), "wb");
-  std::fwrite(w.bytes.data(), 1, w.size, f); std::fwrite(w.bytes.data(), 1, w.size, f); std::fclose(f);
-}
-int main(int, char** argv) {
-  seed(argv[1], "hello", HelloMsg{}); seed(argv[1], "speeds", SetSpeedsMsg{}); seed(argv[1], "gains", SetGainsMsg{});
-  seed(argv[1], "hb", HeartbeatMsg{}); seed(argv[1], "info", InfoMsg{}); seed(argv[1], "telemetry", TelemetryMsg{});
-  seed(argv[1], "status", StatusMsg{}); seed(argv[1], "echo", HeartbeatEchoMsg{}); seed(argv[1], "ack", AckMsg{});
-}
-CPP
-"$CXX" -std=c++17 -O1 -I"$SRC/omni_serial/include" "$OUT/make_seeds.cpp" "$SRC/omni_serial/src/protocol.cpp" \
-  -o "$OUT/make_seeds"
-"$OUT/make_seeds" "$OUT/corpus"
-cd "$OUT"
-./fuzz_frame_parser -max_total_time="$SECONDS_TO_RUN" -max_len=4096 -print_final_stats=1 corpus 2>&1 | tee fuzz.log | tail -25
+set -euo pipefail
+seconds=${1:-60}
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+src=$here/..
+out=${2:-$src/build-fuzz}
+cxx=${CXX_FUZZ:-clang++}
+mkdir -p "$out"
+flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined,float-cast-overflow -fno-sanitize-recover=all
+       -I"$src/omni_core/include" -I"$src/omni_io/include" -I"$src/omni_config/include"
+       -I"$src/omni_host/include" -I"$src/omni_sim/include" -I"$src/omni_cli/include" -I/usr/include/eigen3
+       -DOMNI_FUZZ_CONFIG_DIR="\"$src/config\"")
+# The protocol code is moving from omni_serial/ to omni_protocol/: use whichever holds it.
+proto_inc=$src/omni_serial/include
+proto_src=("$src/omni_serial/src/parser.cpp" "$src/omni_serial/src/protocol.cpp")
+if [[ -d $src/omni_protocol ]]; then
+  proto_inc=$src/omni_protocol/include
+  mapfile -t proto_src < <(ls "$src"/omni_protocol/src/*.cpp)
+fi
+config_src=("$src/omni_config/src/yaml_file.cpp")
+declare -A sources=(
+  [fuzz_frame_parser]="${proto_src[*]}"
+  [fuzz_waypoint_file]="${config_src[*]} $src/omni_cli/src/route.cpp"
+  [fuzz_robot_yaml]="${config_src[*]} $src/omni_sim/src/sim_config.cpp $src/omni_host/src/host_config.cpp"
+  [fuzz_control_yaml]="${config_src[*]} $src/omni_host/src/host_config.cpp"
+  [fuzz_noise_yaml]="${config_src[*]} $src/omni_sim/src/sim_config.cpp"
+)
+targets=(fuzz_frame_parser fuzz_waypoint_file fuzz_robot_yaml fuzz_control_yaml fuzz_noise_yaml)
+for t in "${targets[@]}"; do
+  # shellcheck disable=SC2086  # the source lists are split on purpose
+  "$cxx" "${flags[@]}" -I"$proto_inc" "$here/$t.cpp" ${sources[$t]} -lyaml-cpp -o "$out/$t"
+done
+
+printf '\n%-20s %10s %8s %8s %8s  %s\n' target executions exec/s cov ft findings
+status=0
+for t in "${targets[@]}"; do
+  work=$out/$t.corpus
+  mkdir -p "$work" "$out/$t.findings"
+  cp -n "$here/corpus/$t"/* "$work"/ 2>/dev/null || true
+  rc=0
+  (cd "$out/$t.findings" && "$out/$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 "$work" >"$out/$t.log" 2>&1) || rc=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$out/$t.log" | tail -1)
+  speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$out/$t.log" | tail -1)
+  cov=$(grep -o 'cov: [0-9]*' "$out/$t.log" | tail -1 | cut -d' ' -f2)
+  ft=$(grep -o 'ft: [0-9]*' "$out/$t.log" | tail -1 | cut -d' ' -f2)
+  found=$(find "$out/$t.findings" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
+  ((rc == 0 && found == 0)) || status=1
+  printf '%-20s %10s %8s %8s %8s  %s\n' "$t" "${execs:-?}" "${speed:-?}" "${cov:-?}" "${ft:-?}" \
+    "$([[ $found == 0 && $rc == 0 ]] && echo none || echo "$found file(s) in $out/$t.findings, log $out/$t.log")"
+done
+exit $status

@@ -81,6 +81,15 @@ Route readRoute(config::Section& root, const std::string& path) {
 
 }  // namespace
 
+Route parseRoute(const std::string& text, const std::string& name) {
+  try {
+    config::Section root = config::Section::parse(text, name);
+    return readRoute(root, name);
+  } catch (const config::ConfigError& e) {
+    throw RouteError(e.what());
+  }
+}
+
 Route loadRoute(const std::string& path) {
   try {
     config::Section root = config::Section::load(path);

@@ -35,8 +35,7 @@ void readGeometry(Section& root, WheelGeometry& g) {
   g.distance_m = wheels.number("distance_m", aboveUpTo(0.0, 10.0));
 }
 
-void loadGeometry(const std::string& file, HostConfig& c) {
-  Section root = Section::load(file);
+void readGeometry(Section& root, HostConfig& c) {
   WheelGeometry g;
   readGeometry(root, g);
   c.wheel_radius_m = g.radius_m;
@@ -59,8 +58,7 @@ void loadGeometry(const std::string& file, HostConfig& c) {
   fol.validated([&] { return FollowerOdometry(c.followers), 0; });
 }
 
-void loadControl(const std::string& file, HostConfig& c) {
-  Section root = Section::load(file);
+void readControl(Section& root, HostConfig& c) {
   root.allowOnly({"limits", "estimator", "position_controller", "route"});
 
   Section lim = root.section("limits");
@@ -135,8 +133,22 @@ HostConfig loadHostConfig(const std::string& robot_yaml, const std::string& cont
   HostConfig c;
   c.robot_file = robot_yaml;
   c.control_file = control_yaml;
-  loadGeometry(robot_yaml, c);
-  loadControl(control_yaml, c);
+  Section robot = Section::load(robot_yaml);
+  readGeometry(robot, c);
+  Section control = Section::load(control_yaml);
+  readControl(control, c);
+  return c;
+}
+
+HostConfig parseHostConfig(const std::string& robot_text, const std::string& robot_name,
+                           const std::string& control_text, const std::string& control_name) {
+  HostConfig c;
+  c.robot_file = robot_name;
+  c.control_file = control_name;
+  Section robot = Section::parse(robot_text, robot_name);
+  readGeometry(robot, c);
+  Section control = Section::parse(control_text, control_name);
+  readControl(control, c);
   return c;
 }
 

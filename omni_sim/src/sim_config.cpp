@@ -296,7 +296,29 @@ void readNoise(config::Section& root, NoiseParams& n) {
   root.finish();
 }
 
+/// Validation of a config read from files: errors point at the key's value.
+void validateRead(const SimConfig& c, const config::Section& robot, const config::Section& noise) {
+  validate(c, [&](const std::string& key) {
+    const bool noise_key = key.rfind("gyro.", 0) == 0 || key.rfind("accel.", 0) == 0 ||
+                           key.rfind("mag.", 0) == 0 || key.rfind("follower.", 0) == 0;
+    return noise_key ? noise.marks().where(key) : robot.marks().where(key);
+  });
+}
+
 }  // namespace
+
+SimConfig parseSimConfig(const std::string& robot_text, const std::string& robot_name,
+                         const std::string& noise_text, const std::string& noise_name) {
+  SimConfig c;
+  c.robot_file = robot_name;
+  config::Section robot = config::Section::parse(robot_text, robot_name);
+  readRobot(robot, c);
+  config::Section noise = config::Section::parse(noise_text, noise_name);
+  readNoise(noise, c.noise);
+  c.noise.name = noise_name;
+  validateRead(c, robot, noise);
+  return c;
+}
 
 void validateSimConfig(const SimConfig& config) {
   validate(config, [&](const std::string&) {
@@ -328,12 +350,7 @@ SimConfig loadSimConfig(const std::string& robot_yaml, const std::string& noise_
   config::Section noise = config::Section::load(noise_file);
   readNoise(noise, c.noise);
   c.noise.name = noise_profile_or_path;
-
-  validate(c, [&](const std::string& key) {
-    const bool noise_key = key.rfind("gyro.", 0) == 0 || key.rfind("accel.", 0) == 0 ||
-                           key.rfind("mag.", 0) == 0 || key.rfind("follower.", 0) == 0;
-    return noise_key ? noise.marks().where(key) : robot.marks().where(key);
-  });
+  validateRead(c, robot, noise);
   return c;
 }
 

@@ -44,6 +44,8 @@ class RouteError : public std::runtime_error {
 /// keys, missing or non-numeric fields, NaN/inf, a bad unit or mode, and an
 /// empty or too long waypoint list.
 Route loadRoute(const std::string& path);
+/// The same for the text of a waypoint file; `name` stands for the file in messages.
+Route parseRoute(const std::string& text, const std::string& name);
 
 /// The longest run a route may ask for [s of robot time]: every accepted
 /// route ends within this (the shipped routes take under 40 s).

@@ -58,6 +58,9 @@ WheelGeometry loadWheelGeometry(const std::string& robot_yaml);
 /// unknown or duplicate keys in control.yaml, wrong types, non-finite or
 /// out-of-range values.
 HostConfig loadHostConfig(const std::string& robot_yaml, const std::string& control_yaml);
+/// The same for the files' text (the names stand for the files in messages).
+HostConfig parseHostConfig(const std::string& robot_text, const std::string& robot_name,
+                           const std::string& control_text, const std::string& control_name);
 
 /// The package's config directory: $OMNI_ROBOT_CONFIG_DIR if set, else the
 /// installed share/omni_robot/config, else the source tree's config/.

@@ -142,6 +142,10 @@ struct SimConfig {
 /// wrong types and out-of-range values.
 SimConfig loadSimConfig(const std::string& robot_yaml, const std::string& noise_profile_or_path);
 
+/// The same for the text of both files (the names stand for the files in messages).
+SimConfig parseSimConfig(const std::string& robot_text, const std::string& robot_name,
+                         const std::string& noise_text, const std::string& noise_name);
+
 /// Same validation as the loader applies, for configs built in code.
 /// Throws std::runtime_error naming the key.
 void validateSimConfig(const SimConfig& config);

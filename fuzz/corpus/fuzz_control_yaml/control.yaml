@@ -1,0 +1,42 @@
+# omni_robot: host-side control parameters (omni_host, used by the `omni`
+# command and by omni_driver). Every value is SI unless the key says _deg;
+# unknown or missing keys are start-up errors naming the key, file and line.
+# The robot's geometry (wheels, followers, encoders) comes from robot.yaml.
+
+limits:                       # applied to every body twist before IK (TwistLimiter)
+  max_wheel_speed_rad_s: 20.9 # wheel set point limit [rad/s] (200 rpm, the paper's top set point); all wheels scaled together
+  max_vx_m_s: 0.8             # |vx| [m/s]
+  max_vy_m_s: 0.8             # |vy| [m/s]
+  max_wz_rad_s: 3.0           # |wz| [rad/s]
+  max_ax_m_s2: 1.5            # |dvx/dt| [m/s^2]
+  max_ay_m_s2: 1.5            # |dvy/dt| [m/s^2]
+  max_alpha_rad_s2: 6.0       # |dwz/dt| [rad/s^2]
+
+estimator:                    # omni_core PoseEstimator (docs/kinematics.md, section 7)
+  # Weight of the gyro in each step's heading increment, [0, 1]; the rest
+  # comes from the follower encoders. The followers' heading leaks
+  # translation into rotation when their diameters differ (a 0.3 % mismatch
+  # books 0.5 deg per metre of strafe), the calibrated gyro does not.
+  gyro_weight: 1.0
+  use_magnetometer: false     # blend the compass heading in (needs a hard/soft-iron calibration)
+  heading_time_constant_s: 60.0  # complementary-filter time constant against the compass [s]
+  gyro_bias_tau_s: 1.0        # averaging time constant of the standstill gyro-bias estimate [s]
+  gyro_bias_settle_s: 0.1     # standstill time before gyro samples are averaged [s]
+  calibration_time_s: 2.0     # standstill before a run: learns the gyro bias [s]
+
+position_controller:          # PID per world axis + feed-forward (omni_core PositionController)
+  kp_xy_per_s: 4.0            # proportional gain on x and y [(m/s)/m]
+  ti_xy_s: 1.0                # integral time on x and y [s] (.inf disables)
+  kp_yaw_per_s: 4.0           # proportional gain on yaw [(rad/s)/rad]
+  ti_yaw_s: 1.0               # integral time on yaw [s]
+  max_correction_m_s: 0.3     # limit of the PID part on x and y [m/s]
+  max_correction_rad_s: 1.0   # limit of the PID part on yaw [rad/s]
+
+route:                        # defaults of the waypoint follower; a waypoint file may override speed and tolerance
+  max_speed_m_s: 0.3          # cruise speed [m/s]
+  max_accel_m_s2: 0.5         # profile acceleration [m/s^2]
+  max_yaw_rate_rad_s: 1.0     # cruise turn rate [rad/s]
+  max_yaw_accel_rad_s2: 2.0   # turn acceleration [rad/s^2]
+  position_tolerance_m: 0.005 # arrival radius [m]
+  heading_tolerance_deg: 0.5  # arrival heading tolerance [deg]
+  settle_timeout_s: 5.0       # time allowed after a segment's profile ends [s]

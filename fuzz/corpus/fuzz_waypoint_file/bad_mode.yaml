@@ -1,0 +1,3 @@
+mode: zigzag
+waypoints:
+  - {x: 1, y: 0}

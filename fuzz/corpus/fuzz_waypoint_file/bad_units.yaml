@@ -1,0 +1,3 @@
+units: inches
+waypoints:
+  - {x: 1, y: 0}

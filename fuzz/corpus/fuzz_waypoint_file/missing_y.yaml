@@ -1,0 +1,2 @@
+waypoints:
+  - {x: 10}

@@ -1,0 +1,2 @@
+waypoints:
+  - {x: .nan, y: 0}

@@ -1,0 +1,2 @@
+waypoints:
+  - {x: ten, y: 0}

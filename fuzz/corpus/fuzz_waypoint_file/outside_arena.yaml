@@ -1,0 +1,4 @@
+units: cm
+waypoints:
+  - {x: 100, y: 0}
+  - {x: 300, y: 0}

@@ -1,0 +1,3 @@
+name: bad
+waypoints:
+  - {x: 1, y: [2
