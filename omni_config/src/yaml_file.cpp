@@ -82,7 +82,9 @@ class TreeCheck {
                             "': expected a plain name as key");
         }
         const std::string k = kv.first.Scalar();
-        const std::string full = path.empty() ? k : path + "." + k;
+        std::string full = path;
+        if (!full.empty()) full += '.';
+        full += k;
         const Mark m = markOfNode(kv.first);
         const auto [it, inserted] = seen.emplace(k, m);
         if (!inserted) {
@@ -142,8 +144,8 @@ Section Section::load(const std::string& file) {
   return parse(text.str(), file);
 }
 
-Section::Section(YAML::Node node, std::string path, std::shared_ptr<KeyMarks> marks)
-    : node_(std::move(node)), path_(std::move(path)), marks_(std::move(marks)) {}
+Section::Section(const YAML::Node& node, std::string path, std::shared_ptr<KeyMarks> marks)
+    : node_(node), path_(std::move(path)), marks_(std::move(marks)) {}
 
 Mark Section::mark() const {
   const Mark m = markOfNode(node_);
@@ -263,7 +265,7 @@ std::string Section::text(const std::string& k) {
 }
 
 std::string Section::choice(const std::string& k, std::initializer_list<const char*> allowed) {
-  const std::string v = text(k);
+  std::string v = text(k);
   std::string list;
   for (const char* a : allowed) {
     if (v == a) return v;

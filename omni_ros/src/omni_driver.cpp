@@ -39,7 +39,7 @@ void warnUnknownParameters(const ros::NodeHandle& pnh) {
 
 }  // namespace
 
-OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
+OmniDriver::OmniDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
     : nh_(nh), pnh_(pnh), params_(readDriverParams(pnh)), updater_(nh, pnh) {
   warnUnknownParameters(pnh_);
   const std::string robot_yaml = orDefault(params_.robot_config, "robot.yaml");
@@ -295,8 +295,6 @@ void OmniDriver::controlLocked(Clock::time_point now) {
       sendLocked(controller_->stop(), now);
       break;
     case Mode::kVelocity:
-      sendLocked(controller_->command(target_, dt), now);
-      break;
     case Mode::kRoute:
       sendLocked(controller_->command(target_, dt), now);
       break;

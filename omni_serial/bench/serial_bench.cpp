@@ -20,9 +20,9 @@
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
-  const int period_ms = argc > 1 ? std::atoi(argv[1]) : 10;
-  const int baud = argc > 2 ? std::atoi(argv[2]) : 115200;
-  const double seconds = argc > 3 ? std::atof(argv[3]) : 5.0;
+  const int period_ms = argc > 1 ? static_cast<int>(std::strtol(argv[1], nullptr, 10)) : 10;
+  const int baud = argc > 2 ? static_cast<int>(std::strtol(argv[2], nullptr, 10)) : 115200;
+  const double seconds = argc > 3 ? std::strtod(argv[3], nullptr) : 5.0;
   int out[2];
   if (pipe(out) != 0) return 1;
   const pid_t pid = fork();

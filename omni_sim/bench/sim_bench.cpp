@@ -10,6 +10,7 @@
 /// through SimRobot::waitForSample with pacing off, on one thread. Wall time
 /// is measured with std::chrono::steady_clock around whole simulated minutes;
 /// RSS is read from /proc/self/status after each minute.
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -27,7 +28,7 @@ long rssKiB() {
   std::ifstream in("/proc/self/status");
   std::string line;
   while (std::getline(in, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
+    if (line.rfind("VmRSS:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
   }
   return -1;
 }
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
   std::string profile = "realistic";
   std::string robot_yaml = std::string(OMNI_SIM_DEFAULT_CONFIG_DIR) + "/robot.yaml";
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--minutes") == 0 && i + 1 < argc) minutes = std::atoi(argv[++i]);
+    if (std::strcmp(argv[i], "--minutes") == 0 && i + 1 < argc) minutes = static_cast<int>(std::strtol(argv[++i], nullptr, 10));
     else if (std::strcmp(argv[i], "--profile") == 0 && i + 1 < argc) profile = argv[++i];
     else if (std::strcmp(argv[i], "--robot") == 0 && i + 1 < argc) robot_yaml = argv[++i];
     else {
@@ -56,8 +57,8 @@ int main(int argc, char** argv) {
     const omni::Twist2 route[] = {{0.3, 0.0, 0.6}, {0.0, 0.0, -1.5}, {0.0, 0.2, 0.0},
                                   {0.0, -0.2, 0.0}};
     const double period = robot.info().sample_period_s;
-    const int samples_per_minute = static_cast<int>(60.0 / period + 0.5);
-    const int steps_per_sample = static_cast<int>(period * cfg.simulation.physics_rate_hz + 0.5);
+    const int samples_per_minute = static_cast<int>(std::lround(60.0 / period));
+    const int steps_per_sample = static_cast<int>(std::lround(period * cfg.simulation.physics_rate_hz));
     std::printf("omni_sim_bench: profile %s, physics %.0f Hz, control %.0f Hz, sample %.0f ms, %d min\n",
                 profile.c_str(), cfg.simulation.physics_rate_hz, cfg.simulation.control_rate_hz,
                 period * 1e3, minutes);

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   double trace_kp = -1.0;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--trace") == 0 && i + 1 < argc) {
-      trace_kp = std::atof(argv[++i]);
+      trace_kp = std::strtod(argv[++i], nullptr);
     } else {
       robot = argv[i];
     }

@@ -23,7 +23,7 @@ const FollowerLayout kPaperLayout = presets::paperFollowerLayout(kDenc, kDiam, k
 TEST(FollowerOdometry, PaperLayoutMeasurementRows) {
   // Hand-derived: s1 = dx + d dyaw, s2 = dy + d dyaw, s3 = -dy + d dyaw.
   const FollowerOdometry odo(kPaperLayout);
-  const Eigen::Matrix3d a = odo.measurementMatrix();
+  const Eigen::Matrix3d& a = odo.measurementMatrix();
   Eigen::Matrix3d expected;
   expected << 1, 0, kDenc, 0, 1, kDenc, 0, -1, kDenc;
   EXPECT_TRUE(a.isApprox(expected, 1e-15)) << a;

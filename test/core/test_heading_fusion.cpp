@@ -37,7 +37,7 @@ TEST(PaperBlend, WrapSafeBlendsOnTheCircle) {
 TEST(ComplementaryHeading, ValidatesTau) {
   EXPECT_THROW(omni::ComplementaryHeadingFilter(0.0), std::invalid_argument);
   EXPECT_THROW(omni::ComplementaryHeadingFilter(-1.0), std::invalid_argument);
-  EXPECT_THROW(omni::ComplementaryHeadingFilter(std::numeric_limits<double>::infinity()),
+  EXPECT_THROW(omni::ComplementaryHeadingFilter{std::numeric_limits<double>::infinity()},
                std::invalid_argument);
   try {
     omni::ComplementaryHeadingFilter f(-2.5);

@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "omni_core/angles.hpp"
 #include "omni_core/pid.hpp"
 #include "omni_core/relay_autotune.hpp"
 #include "omni_core/ziegler_nichols.hpp"
@@ -32,7 +33,7 @@ using omni::RelayAutotuner;
 using omni::RelayAutotuneResult;
 using omni::SustainedOscillationAnalyser;
 
-constexpr double kPi = 3.14159265358979323846;
+using omni::kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 

@@ -107,7 +107,7 @@ class Section {
   }
 
  private:
-  Section(YAML::Node node, std::string path, std::shared_ptr<KeyMarks> marks);
+  Section(const YAML::Node& node, std::string path, std::shared_ptr<KeyMarks> marks);
   YAML::Node get(const std::string& k) const;
   YAML::Node value(const std::string& k);  // required, marks it used
   double toNumber(const YAML::Node& n, const std::string& full_key, const Range& range) const;

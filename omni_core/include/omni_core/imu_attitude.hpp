@@ -218,7 +218,7 @@ class TiltCompensatedCompass {
     requireInRange("soft_iron_matrix determinant", det, 0.0, Bound::kOpen,
                    std::numeric_limits<double>::infinity(), Bound::kOpen);
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cfg_.soft_iron_matrix);
-    const Eigen::Vector3d sv = svd.singularValues();
+    const Eigen::Vector3d& sv = svd.singularValues();
     const double condition = sv(2) > 0.0 ? sv(0) / sv(2) : std::numeric_limits<double>::infinity();
     requireInRange("soft_iron_matrix condition number", condition, 1.0, Bound::kClosed,
                    kMaxSoftIronCondition, Bound::kClosed);

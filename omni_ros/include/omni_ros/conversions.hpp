@@ -91,10 +91,10 @@ bool goalToWaypoint(const geometry_msgs::PoseStamped& goal, const std::string& o
 
 /// Markers of the active route: a line through the waypoints (from `start`)
 /// and a sphere per waypoint; an empty list gives a DELETEALL.
-visualization_msgs::MarkerArray waypointMarkers(const Pose2& start, const std::vector<Waypoint>& waypoints,
+visualization_msgs::MarkerArray waypointMarkers(const Pose2& start, const std::vector<Waypoint>& wps,
                                                 const std::string& frame_id);
 /// The arena's inner outline, a closed line in `frame_id` (world).
-visualization_msgs::Marker arenaMarker(double half_x_m, double half_y_m, const std::string& frame_id);
+visualization_msgs::Marker arenaMarker(double hx, double hy, const std::string& frame_id);
 
 }  // namespace ros_driver
 }  // namespace omni

@@ -54,7 +54,7 @@ class OmniDriver {
   /// Reads and validates the parameters, opens the backend, advertises.
   /// Throws ParameterError (bad parameter) or std::runtime_error (config
   /// files, backend).
-  OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh);
+  OmniDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   ~OmniDriver();
   OmniDriver(const OmniDriver&) = delete;
   OmniDriver& operator=(const OmniDriver&) = delete;
@@ -74,7 +74,7 @@ class OmniDriver {
   bool onEmergencyStop(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
 
   // With mutex_ held:
-  void startRouteLocked(const std::vector<Waypoint>& waypoints, const char* what);
+  void startRouteLocked(const std::vector<Waypoint>& wps, const char* what);
   void cancelRouteLocked(const char* why);
   /// Sends the set points for the current mode (limiter over the time since
   /// the last send).

@@ -139,12 +139,12 @@ struct AckMsg {                    // 4 bytes
 std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
 
 /// COBS-encodes `size` bytes into `out` (capacity >= size + size/254 + 1).
-/// Returns the encoded length (no delimiter), or 0 if out_capacity is too small.
-std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* out, std::size_t out_capacity);
+/// Returns the encoded length (no delimiter), or 0 if cap (out capacity) is too small.
+std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* out, std::size_t cap);
 /// Decodes one COBS frame (no delimiter). Returns the decoded length, or 0 on
 /// a malformed frame (a zero byte inside, a code running past the end) or if
-/// out_capacity is too small.
-std::size_t cobsDecode(const std::uint8_t* in, std::size_t size, std::uint8_t* out, std::size_t out_capacity);
+/// cap (out capacity) is too small.
+std::size_t cobsDecode(const std::uint8_t* in, std::size_t size, std::uint8_t* out, std::size_t cap);
 
 /// A decoded frame: type, sequence number and payload bytes.
 struct Frame {

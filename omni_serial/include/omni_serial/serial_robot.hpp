@@ -90,7 +90,7 @@ class SerialRobot : public RobotIO {
   const RobotInfo& info() const override { return info_; }
   /// Non-blocking: encodes and writes (or queues) one kSetSpeeds. Non-finite
   /// values stop all wheels. During a fault, zeros are sent instead.
-  void setWheelSpeeds(const std::array<double, kNumWheels>& setpoints_rad_s) override;
+  void setWheelSpeeds(const std::array<double, kNumWheels>& sp) override;
   /// Oldest undelivered sample, waiting up to timeout_s.
   bool waitForSample(SensorSample& out, double timeout_s) override;
   LinkStatus status() const override;
