@@ -10,6 +10,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 here="$PWD"
 spaces=(--build-base build-sanitize --install-base install-sanitize)
 flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# -jN without the -l load limit colcon adds: on a shared, loaded machine -l2
+# serialises the build to one job.
+export MAKEFLAGS=${MAKEFLAGS:--j$(nproc)}
 start=$(date +%s)
 colcon --log-base log-sanitize build "${spaces[@]}" --base-paths . --event-handlers console_direct- \
   --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -50,7 +50,7 @@ int runOmni(const std::string& args, std::string& output, const std::string& pre
 
 /// A fresh directory for one test.
 std::string freshDir(const std::string& tag) {
-  const std::string d = testing::TempDir() + "/omni_hardening_" + tag;
+  std::string d = testing::TempDir() + "/omni_hardening_" + tag;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

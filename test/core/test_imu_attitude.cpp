@@ -283,7 +283,7 @@ TEST(ImuAttitudeCompass, ConstructionValidatesParameters) {
   EXPECT_NO_THROW(make([](omni::MagnetometerConfig&) {}));
   const std::string decl = message([](omni::MagnetometerConfig& c) { c.declination_rad = 4.0; });
   EXPECT_NE(decl.find("declination_rad"), std::string::npos) << decl;
-  EXPECT_NE(decl.find("4"), std::string::npos) << decl;
+  EXPECT_NE(decl.find('4'), std::string::npos) << decl;
   // 30 (uT given as tesla) is rejected.
   const std::string off =
       message([](omni::MagnetometerConfig& c) { c.hard_iron_offset_tesla.y() = 30.0; });

@@ -639,7 +639,8 @@ TEST(ClassicProcedure, RaisingKpFindsKuThenZieglerNichols) {
   // Kp = 2.4, Ti = Pu/2 = 1.814 s, Td = Pu/8 = 0.453 s.
   const double dt_s = 1e-3;
   double ku = 0.0, pu_s = 0.0;
-  for (double kp = 1.0; kp <= 6.0; kp += 0.25) {
+  for (int step = 0; step <= 20; ++step) {
+    const double kp = 1.0 + 0.25 * step;  // 1.0, 1.25, ..., 6.0
     const auto an = runProportional(kp, dt_s);
     if (an.hasRatio() && an.amplitudeRatio() >= 0.99) {
       ku = kp;

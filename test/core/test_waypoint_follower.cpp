@@ -546,8 +546,8 @@ TEST(WaypointFollower, TooManyWaypointsThrows) {
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("'waypoints'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("5"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("4"), std::string::npos) << msg;
+    EXPECT_NE(msg.find('5'), std::string::npos) << msg;
+    EXPECT_NE(msg.find('4'), std::string::npos) << msg;
   }
   EXPECT_NO_THROW(f.start(Pose2{}, w.data(), 4));
 }

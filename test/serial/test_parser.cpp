@@ -41,6 +41,7 @@ void append(std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) { 
 TEST(Parser, GarbageBeforeBetweenAndAfterFrames) {
   std::mt19937 rng(1);
   std::vector<std::uint8_t> s;
+  s.reserve(600);
   for (int i = 0; i < 500; ++i) s.push_back(static_cast<std::uint8_t>(rng()));
   s.push_back(0);  // end of garbage (the sender's leading delimiter)
   append(s, telemetryBytes(1));

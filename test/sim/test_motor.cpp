@@ -88,7 +88,8 @@ TEST(SimMotor, SetPoints110To200RpmHeldOnAverageWithinHalfAnRpm) {
   const SimConfig cfg = load("realistic");
   SimRobot robot(cfg, 7);
   SensorSample s;
-  for (double rpm = 110.0; rpm <= 200.0 + 1e-9; rpm += 10.0) {
+  for (int step = 0; step < 10; ++step) {
+    const double rpm = 110.0 + 10.0 * step;
     const double sp = rpmToRadPerSec(rpm);
     robot.setWheelSpeeds({sp, sp, sp, sp});
     for (int j = 0; j < 50; ++j) robot.waitForSample(s, 1.0);  // 0.5 s to settle

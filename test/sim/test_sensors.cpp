@@ -8,6 +8,7 @@
 #include <LinearMath/btAlignedAllocator.h>
 
 #include <atomic>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -167,7 +168,12 @@ std::vector<SensorSample> record(std::uint64_t seed, std::vector<GroundTruth>* t
   return out;
 }
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameBits(double a, double b) {
+  std::uint64_t ua = 0, ub = 0;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  return ua == ub;
+}
 
 bool identical(const SensorSample& a, const SensorSample& b) {
   bool same = a.sequence == b.sequence && sameBits(a.stamp_s, b.stamp_s) &&
