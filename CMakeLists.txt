@@ -76,6 +76,10 @@ target_include_directories(omni_io INTERFACE
   $<INSTALL_INTERFACE:include>)
 install(DIRECTORY omni_io/include/omni_io DESTINATION include)
 
+# omni_config: the one YAML reader (robot.yaml, control.yaml, noise profiles,
+# waypoint files), below every component that reads a file.
+add_subdirectory(omni_config)
+
 # ---------------------------------------------------------------------------
 # omni_protocol: the host <-> microcontroller protocol (no dependencies), and
 # the firmware core with its simulated board, built for the host (the STM32

@@ -13,7 +13,7 @@ add_library(omni_host STATIC
   src/stop_signals.cpp)
 target_include_directories(omni_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(omni_host PUBLIC omni_core omni_io yaml-cpp)
+target_link_libraries(omni_host PUBLIC omni_core omni_io omni_config)
 if(TARGET omni_sim)
   target_link_libraries(omni_host PUBLIC omni_sim)
   target_compile_definitions(omni_host PRIVATE OMNI_HOST_HAVE_SIM=1)

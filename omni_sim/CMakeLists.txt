@@ -32,7 +32,7 @@ target_link_directories(omni_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS
 find_package(Threads REQUIRED)
 target_link_libraries(omni_sim
   PUBLIC omni_core omni_io omni_fw_sim
-  PRIVATE yaml-cpp ${OMNI_SIM_BULLET_LIBRARIES} Threads::Threads util)
+  PRIVATE omni_config ${OMNI_SIM_BULLET_LIBRARIES} Threads::Threads util)
 target_compile_definitions(omni_sim PUBLIC
   OMNI_SIM_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 set_target_properties(omni_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

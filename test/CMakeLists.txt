@@ -15,6 +15,7 @@ add_test(NAME omni_core_install_consumer
     -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_build
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 
+add_subdirectory(config)
 # The protocol and the firmware core have no optional dependencies.
 add_subdirectory(protocol)
 add_subdirectory(firmware)

@@ -19,16 +19,6 @@ Pose2 finalTarget(const Route& route) {
   return pts.back();
 }
 
-/// The route's follower settings: control.yaml's, with the file's overrides.
-WaypointFollowerConfig followerConfig(const Route& route, const WaypointFollowerConfig& base) {
-  WaypointFollowerConfig fc = base;
-  fc.mode = route.mode;
-  if (route.position_tolerance_m) fc.position_tolerance_m = *route.position_tolerance_m;
-  if (route.heading_tolerance_rad) fc.heading_tolerance_rad = *route.heading_tolerance_rad;
-  if (route.max_speed_m_s) fc.max_speed_m_s = *route.max_speed_m_s;
-  return fc;
-}
-
 }  // namespace
 
 RunResult runRoute(const Route& route, const RunOptions& opt) {
@@ -66,6 +56,7 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   host::SupervisorConfig sc;
   sc.cmd_timeout_s = 0.0;
   sc.route_hold_s = opt.settle_after_s;
+  sc.route_time_margin_s = kRunTimeMarginS;  // the budget checkRunTime capped when the file was read
   sc.drive_with_paper_estimator = opt.paper_estimator;
   host::DriveSupervisor sup(opt.host, io, sc, {}, route.start);
 
@@ -93,7 +84,7 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   TrackStatistics stats(referencePolyline(route));
   if (res.stopped_by_signal == 0) {
     const host::CommandResult started =
-        sup.startRoute(route.waypoints, route.start, followerConfig(route, opt.host.route));
+        sup.startRoute(route.waypoints, route.start, followerConfigFor(route, opt.host.route));
     if (!started.accepted()) {
       sup.stopNow();
       throw std::runtime_error("omni: route " + route.file + " not started: " + toString(started.status) + " " +
@@ -103,6 +94,17 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   }
 
   RunRow row;
+  bool recorded_any = false;
+  // Rows go to the caller's sink as they come (streamed to the CSV), or are
+  // kept in the result when there is none.
+  auto record = [&](const RunRow& r) {
+    recorded_any = true;
+    if (opt.row_sink) {
+      opt.row_sink(r);
+    } else {
+      res.rows.push_back(r);
+    }
+  };
   while (sup.state() == host::DriveState::kRoute) {
     if ((res.stopped_by_signal = host::StopSignals::pending()) != 0) break;
     const host::DriveStep& st = next();
@@ -116,15 +118,15 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
       row.other_estimate = st.other_estimate;
       row.setpoint_rad_s = st.setpoints_rad_s;
       row.wheel_speed_rad_s = st.base->wheel_speed_rad_s;
-      res.rows.push_back(row);
+      record(row);
     }
   }
   // A stopped program leaves the robot still: zero set points now (also
   // after a signal, which cancels the route).
   sup.stopNow();
-  if (opt.record && !res.rows.empty()) {
+  if (opt.record && recorded_any) {
     row.setpoint_rad_s = sup.lastSetpoints();  // the final stop is part of the record
-    res.rows.push_back(row);
+    record(row);
   }
 
   const host::BaseState& st = sup.baseState();

@@ -294,9 +294,7 @@ CommandResult DriveSupervisor::startRoute(const std::vector<Waypoint>& waypoints
   route_ = waypoints;
   route_start_ = start;
   route_started_s_ = now();
-  route_budget_s_ = follower_->plannedDurationS() +
-                    3.0 * follower_->numPrimitives() * follower_->config().settle_timeout_s +
-                    cfg_.route_time_margin_s;
+  route_budget_s_ = follower_->timeBudgetS(cfg_.route_time_margin_s);
   hold_left_s_ = cfg_.route_hold_s;
   route_command_ = Twist2{};
   last_reference_ = start;

@@ -44,6 +44,24 @@ class RouteError : public std::runtime_error {
 /// keys, missing or non-numeric fields, NaN/inf, a bad unit or mode, and an
 /// empty or too long waypoint list.
 Route loadRoute(const std::string& path);
+/// The same for the text of a waypoint file; `name` stands for the file in messages.
+Route parseRoute(const std::string& text, const std::string& name);
+
+/// The longest run a route may ask for [s of robot time]: every accepted
+/// route ends within this (the shipped routes take under 40 s).
+inline constexpr double kMaxRunTimeS = 3600.0;
+
+/// The follower configuration of a route: `defaults` (control.yaml route.*)
+/// with the file's max_speed and tolerances.
+WaypointFollowerConfig followerConfigFor(const Route& route, const WaypointFollowerConfig& defaults);
+
+/// The margin of a route's time budget (WaypointFollower::timeBudgetS) [s]:
+/// checkRunTime caps it and runRoute gives it to the drive loop.
+inline constexpr double kRunTimeMarginS = 10.0;
+
+/// Throws RouteError (FILE:LINE:COL of the waypoint list) if the route's time
+/// budget exceeds kMaxRunTimeS, e.g. a tiny max_speed over a long route.
+void checkRunTime(const Route& route, const WaypointFollowerConfig& defaults);
 
 /// The reference polyline the robot should follow, in the route frame:
 /// start, then the corners each mode passes through (drive_forward adds the

@@ -164,6 +164,14 @@ class WaypointFollower {
   }
   int numPrimitives() const { return num_primitives_; }
   const WaypointFollowerConfig& config() const { return cfg_; }
+  /// How long a run of the started route may take before it is given up [s]:
+  /// the planned duration, three settle timeouts per motion primitive (a
+  /// primitive that settles slowly may use its timeout more than once) and
+  /// `margin_s`. The one rule behind the drive loop's route budget and the
+  /// waypoint reader's run-time cap.
+  double timeBudgetS(double margin_s) const {
+    return plannedDurationS() + 3.0 * num_primitives_ * cfg_.settle_timeout_s + margin_s;
+  }
 
  private:
   struct Primitive {

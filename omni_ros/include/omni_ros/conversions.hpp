@@ -119,10 +119,10 @@ bool initialPoseToPose2(const geometry_msgs::PoseWithCovarianceStamped& msg, con
 
 /// Markers of the active route: a line through the waypoints (from `start`)
 /// and a sphere per waypoint; an empty list gives a DELETEALL.
-visualization_msgs::MarkerArray waypointMarkers(const Pose2& start, const std::vector<Waypoint>& waypoints,
+visualization_msgs::MarkerArray waypointMarkers(const Pose2& start, const std::vector<Waypoint>& wps,
                                                 const std::string& frame_id);
 /// The arena's inner outline, a closed line in `frame_id` (world).
-visualization_msgs::Marker arenaMarker(double half_x_m, double half_y_m, const std::string& frame_id);
+visualization_msgs::Marker arenaMarker(double hx, double hy, const std::string& frame_id);
 
 }  // namespace ros_driver
 }  // namespace omni
