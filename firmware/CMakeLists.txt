@@ -37,7 +37,8 @@ set(OMNI_FW_REPO_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. CACHE PATH "Repository root
 
 # Portable drivers (also compiled for the host by test/firmware).
 add_library(omni_fw_drivers STATIC drivers/src/mpu9250.cpp)
-target_include_directories(omni_fw_drivers PUBLIC drivers/include)
+# The drivers scale raw readings with the protocol's LSB constants (header only).
+target_include_directories(omni_fw_drivers PUBLIC drivers/include ${OMNI_FW_REPO_ROOT}/omni_protocol/include)
 
 # Board support: start-up, clocks, USART1, SysTick (no firmware core needed).
 add_library(omni_fw_board STATIC

@@ -1,3 +1,4 @@
+#include "omni_core/angles.hpp"
 #include "omni_ros/driver_params.hpp"
 
 #include <ros/node_handle.h>
@@ -103,7 +104,7 @@ void validate(const DriverParams& p) {
   requireRange("sim/seed", p.sim_seed, 0, 2147483647.0);
   requireRange("sim/initial_pose[0]", p.sim_initial_pose[0], -100.0, 100.0);
   requireRange("sim/initial_pose[1]", p.sim_initial_pose[1], -100.0, 100.0);
-  requireRange("sim/initial_pose[2]", p.sim_initial_pose[2], -M_PI, M_PI);
+  requireRange("sim/initial_pose[2]", p.sim_initial_pose[2], -kPi, kPi);
   if (p.backend == "serial") {
     if (p.serial_port.empty()) fail("serial/port", "''", "expected a device path such as /dev/ttyUSB0");
     bool standard = false;

@@ -1,3 +1,4 @@
+#include "omni_core/angles.hpp"
 #include "omni_sim/mcu_emulator.hpp"
 
 #include <fcntl.h>
@@ -466,7 +467,7 @@ int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
           throw UsageError("--start: expected X,Y[,YAW_DEG], got '" + s + "'");
         o.start_x_m = x;
         o.start_y_m = y;
-        o.start_yaw_rad = yaw * 3.14159265358979323846 / 180.0;
+        o.start_yaw_rad = degToRad(yaw);
       } else if (a == "--baud") {
         o.baud = static_cast<int>(parseInt(a, value(), 0, 20000000));
       } else if (a == "--speed") {

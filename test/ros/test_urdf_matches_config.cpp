@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "omni_core/angles.hpp"
 #include "omni_core/presets.hpp"
 #include "omni_ros/conversions.hpp"
 #include "omni_sim/sim_config.hpp"
@@ -123,7 +124,7 @@ TEST(UrdfMatchesConfig, ChassisOctagon) {
     EXPECT_NEAR(col->origin.position.z - 0.5 * box->dim.z, c.ground_clearance_m - l.cfg.wheels.radius_m, kTol);
     double roll, pitch, yaw;
     col->origin.rotation.getRPY(roll, pitch, yaw);
-    EXPECT_NEAR(std::remainder(yaw - k * M_PI / 4.0, 2.0 * M_PI), 0.0, 1e-6);
+    EXPECT_NEAR(std::remainder(yaw - k * omni::kPi / 4.0, omni::kTwoPi), 0.0, 1e-6);
   }
   ASSERT_TRUE(base->inertial);
   EXPECT_NEAR(base->inertial->mass, c.mass_kg, kTol);

@@ -1,5 +1,7 @@
 #include "omni_fw/drivers/mpu9250.hpp"
 
+#include "omni_protocol/protocol.hpp"
+
 namespace omni_fw {
 namespace drivers {
 
@@ -35,9 +37,11 @@ std::int16_t negate(std::int16_t v) { return static_cast<std::int16_t>(v == -327
 }  // namespace
 
 ImuSi toSi(const ImuRaw& raw) {
-  constexpr float kAccel = 9.80665f / 8192.0f;
-  constexpr float kGyro = (3.14159265f / 180.0f) / 131.0f;
-  constexpr float kMag = 0.15e-6f;
+  // The protocol's LSBs: TELEMETRY carries these raw values, so the host and
+  // the MCU scale them alike.
+  constexpr auto kAccel = static_cast<float>(omni::protocol::kAccelLsbMs2);
+  constexpr auto kGyro = static_cast<float>(omni::protocol::kGyroLsbRadS);
+  constexpr auto kMag = static_cast<float>(omni::protocol::kMagLsbTesla);
   ImuSi si;
   for (int i = 0; i < 3; ++i) {
     si.accel_ms2[i] = static_cast<float>(raw.accel[i]) * kAccel;

@@ -53,6 +53,7 @@ std::size_t payloadSize(std::uint8_t type);
 // ---------------------------------------------------------------------------
 inline constexpr double kSpeedLsbRadS = 0.002;              ///< wheel speeds, i16: +-65.534 rad/s
 inline constexpr double kAccelLsbMs2 = 9.80665 / 8192.0;    ///< +-4 g full scale, i16
+// pi written out: omni_protocol depends on nothing, not even omni_core (omni::kPi).
 inline constexpr double kGyroLsbRadS = (3.14159265358979323846 / 180.0) / 131.0;  ///< +-250 deg/s, i16
 inline constexpr double kMagLsbTesla = 0.15e-6;             ///< 0.15 uT (AK8963 16-bit), i16
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fake_mpu9250.hpp"
+#include "omni_core/angles.hpp"
 #include "omni_fw/drivers/mpu9250.hpp"
 
 using omni_fw::drivers::ImuRaw;
@@ -67,8 +68,8 @@ TEST(Mpu9250, ReadingIsInTheProtocolsLsbsAndConvertsToSi) {
   EXPECT_EQ(r.mag, (std::array<std::int16_t, 3>{200, 125, -300}));
   const auto si = omni_fw::drivers::toSi(r);
   EXPECT_NEAR(si.accel_ms2[2], 9.80665, 1e-5);
-  EXPECT_NEAR(si.gyro_rad_s[2], 10.0 * M_PI / 180.0, 1e-6);
-  EXPECT_NEAR(si.gyro_rad_s[0], -1.0 * M_PI / 180.0, 1e-6);
+  EXPECT_NEAR(si.gyro_rad_s[2], omni::degToRad(10.0), 1e-6);
+  EXPECT_NEAR(si.gyro_rad_s[0], omni::degToRad(-1.0), 1e-6);
   EXPECT_NEAR(si.mag_t[0], 30e-6, 1e-10);
 }
 
