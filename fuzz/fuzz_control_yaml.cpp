@@ -24,7 +24,8 @@ const std::string& robotText() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const host::HostConfig c = host::parseHostConfig(robotText(), "robot.yaml", text, "control.yaml");
+    const host::HostConfig c =
+        host::parseHostConfig(robotText(), "robot.yaml", text, "control.yaml");
     try {
       WaypointFollower<64> follower(c.route);
       PoseEstimator estimator(c.estimator);

@@ -21,15 +21,42 @@ void check(bool ok) {
 
 bool unpackAny(const Frame& f) {
   switch (static_cast<MsgType>(f.type)) {
-    case MsgType::kHello: { HelloMsg m; return unpack(f, m); }
-    case MsgType::kSetSpeeds: { SetSpeedsMsg m; return unpack(f, m); }
-    case MsgType::kSetGains: { SetGainsMsg m; return unpack(f, m); }
-    case MsgType::kHeartbeat: { HeartbeatMsg m; return unpack(f, m); }
-    case MsgType::kInfo: { InfoMsg m; return unpack(f, m); }
-    case MsgType::kTelemetry: { TelemetryMsg m; return unpack(f, m); }
-    case MsgType::kStatus: { StatusMsg m; return unpack(f, m); }
-    case MsgType::kHeartbeatEcho: { HeartbeatEchoMsg m; return unpack(f, m); }
-    case MsgType::kAck: { AckMsg m; return unpack(f, m); }
+    case MsgType::kHello: {
+      HelloMsg m;
+      return unpack(f, m);
+    }
+    case MsgType::kSetSpeeds: {
+      SetSpeedsMsg m;
+      return unpack(f, m);
+    }
+    case MsgType::kSetGains: {
+      SetGainsMsg m;
+      return unpack(f, m);
+    }
+    case MsgType::kHeartbeat: {
+      HeartbeatMsg m;
+      return unpack(f, m);
+    }
+    case MsgType::kInfo: {
+      InfoMsg m;
+      return unpack(f, m);
+    }
+    case MsgType::kTelemetry: {
+      TelemetryMsg m;
+      return unpack(f, m);
+    }
+    case MsgType::kStatus: {
+      StatusMsg m;
+      return unpack(f, m);
+    }
+    case MsgType::kHeartbeatEcho: {
+      HeartbeatEchoMsg m;
+      return unpack(f, m);
+    }
+    case MsgType::kAck: {
+      AckMsg m;
+      return unpack(f, m);
+    }
   }
   return false;
 }

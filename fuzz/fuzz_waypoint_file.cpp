@@ -20,10 +20,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::check(!r.waypoints.empty() && r.waypoints.size() <= 64, "waypoint count");
     fuzz::check(r.waypoint_marks.size() == r.waypoints.size(), "a mark per waypoint");
     for (const Waypoint& w : r.waypoints) {
-      fuzz::check(std::isfinite(w.x_m) && std::isfinite(w.y_m) && std::isfinite(w.yaw_rad), "finite waypoint");
+      fuzz::check(std::isfinite(w.x_m) && std::isfinite(w.y_m) && std::isfinite(w.yaw_rad),
+                  "finite waypoint");
     }
     for (const Pose2& p : cli::referencePolyline(r)) {
-      fuzz::check(std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.yaw_rad), "finite polyline");
+      fuzz::check(std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.yaw_rad),
+                  "finite polyline");
     }
     try {
       cli::placeRoute(r, 1.2, 1.2, 0.39);

@@ -39,10 +39,13 @@ class BenchHal final : public Hal {
 
   std::uint32_t microseconds() override { return board_.microseconds(); }
   std::uint32_t motorCounter(int wheel) override {
-    // The real register read, plus a synthetic wheel (~5 rad/s at 38,400 counts/rev = 31 counts/ms).
+    // The real register read, plus a synthetic wheel (~5 rad/s at 38,400 counts/rev = 31
+    // counts/ms).
     return board_.motorCounter(wheel) + ticks_ * (30u + static_cast<std::uint32_t>(wheel));
   }
-  std::uint32_t followerCounter(int follower) override { return board_.followerCounter(follower) + ticks_; }
+  std::uint32_t followerCounter(int follower) override {
+    return board_.followerCounter(follower) + ticks_;
+  }
   ImuStatus readImu(ImuRaw& out) override {
     if (ticks_ % 10u != 0) return ImuStatus::kNoNewSample;
     out.accel = {12, -40, 8192};
@@ -50,14 +53,18 @@ class BenchHal final : public Hal {
     out.mag = {200, 125, -300};
     return ImuStatus::kNewSample;
   }
-  void setMotor(int wheel, const MotorCommand& command) override { board_.setMotor(wheel, command); }
+  void setMotor(int wheel, const MotorCommand& command) override {
+    board_.setMotor(wheel, command);
+  }
   std::size_t uartRead(std::uint8_t* out, std::size_t capacity) override {
     std::size_t n = 0;
     while (rx_pos_ < rx_size_ && n < capacity) out[n++] = rx_[rx_pos_++];
     if (rx_pos_ == rx_size_) rx_pos_ = rx_size_ = 0;
     return n;
   }
-  std::size_t uartWrite(const std::uint8_t* data, std::size_t size) override { return board_.uartWrite(data, size); }
+  std::size_t uartWrite(const std::uint8_t* data, std::size_t size) override {
+    return board_.uartWrite(data, size);
+  }
   void kickWatchdog() override { board_.kickWatchdog(); }
   void setStatusLed(bool on) override { board_.setStatusLed(on); }
 
@@ -188,7 +195,9 @@ int main() {
   }
   usart1WriteBlocking("\r\ntick_bench scalar ");
   usart1WriteBlocking(sizeof(Real) == 4 ? "float" : "double");
-  usart1WriteBlocking(clocks.emulator ? " (emulator: TIM2 counts instructions under -icount shift=0)" : " (board: TIM2 counts timer clocks)");
+  usart1WriteBlocking(clocks.emulator
+                          ? " (emulator: TIM2 counts instructions under -icount shift=0)"
+                          : " (board: TIM2 counts timer clocks)");
   usart1WriteBlocking("\r\n");
   report("tick_plain", plain);
   report("tick_telemetry", with_telemetry);
@@ -196,7 +205,8 @@ int main() {
   report("crc16_telemetry_body", crc);
   report("encode_telemetry_frame", encode);
   report("counter_overhead", overhead);
-  usart1WriteBlocking(fw.flags() & omni::protocol::kFlagWatchdogStop ? "watchdog_stop 1\r\n" : "watchdog_stop 0\r\n");
+  usart1WriteBlocking(fw.flags() & omni::protocol::kFlagWatchdogStop ? "watchdog_stop 1\r\n"
+                                                                     : "watchdog_stop 0\r\n");
   usart1WriteBlocking("done\r\n");
   for (;;) __asm volatile("wfi");
 }

@@ -50,9 +50,12 @@ std::uint32_t BoardHal::motorCounter(int wheel) {
   const std::uint32_t raw = motorTimerCount(wheel);
   if (clocks_.emulator) return 0;
   switch (wheel) {
-    case 1: return tim3_ext_.update(static_cast<std::uint16_t>(raw));
-    case 2: return tim4_ext_.update(static_cast<std::uint16_t>(raw));
-    default: return raw;  // TIM2, TIM5: 32-bit
+    case 1:
+      return tim3_ext_.update(static_cast<std::uint16_t>(raw));
+    case 2:
+      return tim4_ext_.update(static_cast<std::uint16_t>(raw));
+    default:
+      return raw;  // TIM2, TIM5: 32-bit
   }
 }
 
@@ -84,9 +87,13 @@ void BoardHal::setMotor(int wheel, const MotorCommand& command) {
   pwmSet(wheel, drivers::mapDuty(signed_duty, pwm_));
 }
 
-std::size_t BoardHal::uartRead(std::uint8_t* out, std::size_t capacity) { return usart1Read(out, capacity); }
+std::size_t BoardHal::uartRead(std::uint8_t* out, std::size_t capacity) {
+  return usart1Read(out, capacity);
+}
 
-std::size_t BoardHal::uartWrite(const std::uint8_t* data, std::size_t size) { return usart1Write(data, size); }
+std::size_t BoardHal::uartWrite(const std::uint8_t* data, std::size_t size) {
+  return usart1Write(data, size);
+}
 
 void BoardHal::kickWatchdog() {
   if (watchdog_running_) iwdgKick();

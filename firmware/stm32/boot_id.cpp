@@ -26,8 +26,8 @@ std::uint32_t hardwareRandom() {
   std::uint32_t value = 0;
   // A number takes 40 periods of the 48 MHz clock (RM0090 section 24.3.1); the
   // bound covers a PLL48 that never started (then DRDY never comes).
-  if (waitFor([&] { return (r.SR & rng_bits::kSrDrdy) != 0 && (r.SR & rng_bits::kSrErrors) == 0; }, 10000,
-              kFaultRngTimeout)) {
+  if (waitFor([&] { return (r.SR & rng_bits::kSrDrdy) != 0 && (r.SR & rng_bits::kSrErrors) == 0; },
+              10000, kFaultRngTimeout)) {
     value = r.DR;
   }
   r.CR = 0;
@@ -37,8 +37,8 @@ std::uint32_t hardwareRandom() {
 
 std::uint32_t makeBootId(bool emulator) {
   g_reset_counter = g_reset_counter + 1;
-  const std::uint32_t entropy = emulator ? *reinterpret_cast<volatile std::uint32_t*>(kBootEntropyAddress)
-                                         : hardwareRandom();
+  const std::uint32_t entropy =
+      emulator ? *reinterpret_cast<volatile std::uint32_t*>(kBootEntropyAddress) : hardwareRandom();
   const std::uint32_t id = mix(entropy ^ mix(g_reset_counter));
   return id != 0 ? id : 1u;
 }

@@ -38,9 +38,11 @@ Clocks startClocks() {
   if (!waitFor([&] { return (r.CR & kCrPllRdy) != 0; }, kOscPolls, kFaultPllTimeout)) return c;
 
   // Flash wait states first (RM0090 section 3.5.1: raise latency before the clock).
-  flash().ACR = flash_bits::kAcrLatency5 | flash_bits::kAcrPrften | flash_bits::kAcrIcen | flash_bits::kAcrDcen;
+  flash().ACR = flash_bits::kAcrLatency5 | flash_bits::kAcrPrften | flash_bits::kAcrIcen |
+                flash_bits::kAcrDcen;
   r.CFGR = (r.CFGR & ~kCfgrSwMask) | kCfgrPpre1Div4 | kCfgrPpre2Div2 | kCfgrSwPll;
-  if (!waitFor([&] { return (r.CFGR & kCfgrSwsMask) == kCfgrSwsPll; }, kOscPolls, kFaultPllTimeout)) {
+  if (!waitFor([&] { return (r.CFGR & kCfgrSwsMask) == kCfgrSwsPll; }, kOscPolls,
+               kFaultPllTimeout)) {
     r.CFGR = r.CFGR & ~(kCfgrSwMask | (7u << 10) | (7u << 13));  // back to HSI, no prescalers
     return c;
   }

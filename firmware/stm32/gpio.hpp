@@ -15,7 +15,8 @@ inline void gpioEnableClocks() { rcc().AHB1ENR = rcc().AHB1ENR | 0x1Fu; }
 inline void pinAlternate(const Pin& p) {
   GpioRegs& g = gpio(p.port);
   const unsigned s2 = 2u * p.pin, s4 = 4u * (p.pin % 8u);
-  g.AFR[p.pin / 8u] = (g.AFR[p.pin / 8u] & ~(0xFu << s4)) | (static_cast<std::uint32_t>(p.af) << s4);
+  g.AFR[p.pin / 8u] =
+      (g.AFR[p.pin / 8u] & ~(0xFu << s4)) | (static_cast<std::uint32_t>(p.af) << s4);
   g.MODER = (g.MODER & ~(3u << s2)) | (2u << s2);
 }
 
@@ -25,7 +26,9 @@ inline void pinOutput(const Pin& p, bool level) {
   g.MODER = (g.MODER & ~(3u << (2u * p.pin))) | (1u << (2u * p.pin));
 }
 
-inline void pinWrite(const Pin& p, bool level) { gpio(p.port).BSRR = level ? (1u << p.pin) : (1u << (p.pin + 16u)); }
+inline void pinWrite(const Pin& p, bool level) {
+  gpio(p.port).BSRR = level ? (1u << p.pin) : (1u << (p.pin + 16u));
+}
 
 }  // namespace stm32
 }  // namespace omni_fw

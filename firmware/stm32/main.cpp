@@ -26,7 +26,8 @@ inline void sleepUntilInterrupt(std::uint32_t ticks_done) {
   // Masked check-then-WFI: an interrupt arriving between the check and the
   // WFI still wakes it (PM0214 section 2.5.2), so no tick is slept through.
   __asm volatile("cpsid i" ::: "memory");
-  if (omni_fw::stm32::systickMillis() == ticks_done && !omni_fw::stm32::usart1PollTx()) __asm volatile("wfi");
+  if (omni_fw::stm32::systickMillis() == ticks_done && !omni_fw::stm32::usart1PollTx())
+    __asm volatile("wfi");
   __asm volatile("cpsie i" ::: "memory");
 }
 }  // namespace

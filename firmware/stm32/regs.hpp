@@ -36,14 +36,14 @@ struct RccRegs {
   reg32 APB1RSTR;  // 0x20
   reg32 APB2RSTR;  // 0x24
   reg32 reserved1[2];
-  reg32 AHB1ENR;   // 0x30, 7.3.10
-  reg32 AHB2ENR;   // 0x34
-  reg32 AHB3ENR;   // 0x38
+  reg32 AHB1ENR;  // 0x30, 7.3.10
+  reg32 AHB2ENR;  // 0x34
+  reg32 AHB3ENR;  // 0x38
   reg32 reserved2;
-  reg32 APB1ENR;   // 0x40, 7.3.13
-  reg32 APB2ENR;   // 0x44, 7.3.14
+  reg32 APB1ENR;  // 0x40, 7.3.13
+  reg32 APB2ENR;  // 0x44, 7.3.14
   reg32 reserved3[11];
-  reg32 CSR;       // 0x74, 7.3.21
+  reg32 CSR;  // 0x74, 7.3.21
 };
 static_assert(sizeof(RccRegs) == 0x78, "RCC layout");
 inline RccRegs& rcc() { return at<RccRegs>(0x40023800); }
@@ -55,12 +55,15 @@ constexpr std::uint32_t kPllCfgrSrcHse = 1u << 22;
 constexpr std::uint32_t kCfgrSwMask = 3u << 0, kCfgrSwPll = 2u << 0;
 constexpr std::uint32_t kCfgrSwsMask = 3u << 2, kCfgrSwsPll = 2u << 2;
 constexpr std::uint32_t kCfgrPpre1Div4 = 5u << 10, kCfgrPpre2Div2 = 4u << 13;
-constexpr std::uint32_t kAhb1GpioA = 1u << 0, kAhb1GpioB = 1u << 1, kAhb1GpioC = 1u << 2, kAhb1GpioD = 1u << 3;
-constexpr std::uint32_t kApb1Tim2 = 1u << 0, kApb1Tim3 = 1u << 1, kApb1Tim4 = 1u << 2, kApb1Tim5 = 1u << 3;
-constexpr std::uint32_t kApb2Tim1 = 1u << 0, kApb2Tim8 = 1u << 1, kApb2Usart1 = 1u << 4, kApb2Spi1 = 1u << 12;
+constexpr std::uint32_t kAhb1GpioA = 1u << 0, kAhb1GpioB = 1u << 1, kAhb1GpioC = 1u << 2,
+                        kAhb1GpioD = 1u << 3;
+constexpr std::uint32_t kApb1Tim2 = 1u << 0, kApb1Tim3 = 1u << 1, kApb1Tim4 = 1u << 2,
+                        kApb1Tim5 = 1u << 3;
+constexpr std::uint32_t kApb2Tim1 = 1u << 0, kApb2Tim8 = 1u << 1, kApb2Usart1 = 1u << 4,
+                        kApb2Spi1 = 1u << 12;
 constexpr std::uint32_t kCsrLsiOn = 1u << 0, kCsrLsiRdy = 1u << 1;
-constexpr std::uint32_t kCsrRmvf = 1u << 24;       // clears the reset flags
-constexpr std::uint32_t kCsrIwdgRstf = 1u << 29;   // last reset by the IWDG
+constexpr std::uint32_t kCsrRmvf = 1u << 24;      // clears the reset flags
+constexpr std::uint32_t kCsrIwdgRstf = 1u << 29;  // last reset by the IWDG
 }  // namespace rcc_bits
 
 // ---------------------------------------------------------------------------
@@ -72,7 +75,8 @@ struct FlashRegs {
 };
 inline FlashRegs& flash() { return at<FlashRegs>(0x40023C00); }
 namespace flash_bits {
-constexpr std::uint32_t kAcrLatency5 = 5u, kAcrPrften = 1u << 8, kAcrIcen = 1u << 9, kAcrDcen = 1u << 10;
+constexpr std::uint32_t kAcrLatency5 = 5u, kAcrPrften = 1u << 8, kAcrIcen = 1u << 9,
+                        kAcrDcen = 1u << 10;
 }
 
 // ---------------------------------------------------------------------------
@@ -90,18 +94,20 @@ struct GpioRegs {
   reg32 AFR[2];   // 0x20 AFRL, 0x24 AFRH, 8.4.9-10
 };
 static_assert(sizeof(GpioRegs) == 0x28, "GPIO layout");
-inline GpioRegs& gpio(char port) { return at<GpioRegs>(0x40020000u + 0x400u * static_cast<unsigned>(port - 'A')); }
+inline GpioRegs& gpio(char port) {
+  return at<GpioRegs>(0x40020000u + 0x400u * static_cast<unsigned>(port - 'A'));
+}
 
 // ---------------------------------------------------------------------------
 // USART1: RM0090 section 30.6 (on APB2, base 0x40011000).
 // ---------------------------------------------------------------------------
 struct UsartRegs {
-  reg32 SR;    // 0x00, 30.6.1
-  reg32 DR;    // 0x04
-  reg32 BRR;   // 0x08, 30.6.3: USARTDIV = f_pclk / (16 * baud), 12.4 fixed point
-  reg32 CR1;   // 0x0C
-  reg32 CR2;   // 0x10 (stop bits: 00 = 1)
-  reg32 CR3;   // 0x14
+  reg32 SR;   // 0x00, 30.6.1
+  reg32 DR;   // 0x04
+  reg32 BRR;  // 0x08, 30.6.3: USARTDIV = f_pclk / (16 * baud), 12.4 fixed point
+  reg32 CR1;  // 0x0C
+  reg32 CR2;  // 0x10 (stop bits: 00 = 1)
+  reg32 CR3;  // 0x14
 };
 inline UsartRegs& usart1() { return at<UsartRegs>(0x40011000); }
 namespace usart_bits {
@@ -116,21 +122,21 @@ constexpr std::uint32_t kCr1Re = 1u << 2, kCr1Te = 1u << 3, kCr1Rxneie = 1u << 5
 // section 18.4. The common register layout is the same up to CCR4.
 // ---------------------------------------------------------------------------
 struct TimRegs {
-  reg32 CR1;    // 0x00: CEN bit 0, ARPE bit 7
-  reg32 CR2;    // 0x04
-  reg32 SMCR;   // 0x08, 18.4.3: SMS = 011 encoder mode 3 (count on both TI1 and TI2 edges)
-  reg32 DIER;   // 0x0C
-  reg32 SR;     // 0x10
-  reg32 EGR;    // 0x14: UG bit 0 loads PSC/ARR
-  reg32 CCMR1;  // 0x18, 18.4.7: CC1S/CC2S = 01 input on TI1/TI2; OC1M = 110 PWM mode 1
-  reg32 CCMR2;  // 0x1C
-  reg32 CCER;   // 0x20, 18.4.9: CCxE output enable
-  reg32 CNT;    // 0x24
-  reg32 PSC;    // 0x28
-  reg32 ARR;    // 0x2C
-  reg32 RCR;    // 0x30 (TIM1/8 only)
+  reg32 CR1;     // 0x00: CEN bit 0, ARPE bit 7
+  reg32 CR2;     // 0x04
+  reg32 SMCR;    // 0x08, 18.4.3: SMS = 011 encoder mode 3 (count on both TI1 and TI2 edges)
+  reg32 DIER;    // 0x0C
+  reg32 SR;      // 0x10
+  reg32 EGR;     // 0x14: UG bit 0 loads PSC/ARR
+  reg32 CCMR1;   // 0x18, 18.4.7: CC1S/CC2S = 01 input on TI1/TI2; OC1M = 110 PWM mode 1
+  reg32 CCMR2;   // 0x1C
+  reg32 CCER;    // 0x20, 18.4.9: CCxE output enable
+  reg32 CNT;     // 0x24
+  reg32 PSC;     // 0x28
+  reg32 ARR;     // 0x2C
+  reg32 RCR;     // 0x30 (TIM1/8 only)
   reg32 CCR[4];  // 0x34..0x40
-  reg32 BDTR;   // 0x44 (TIM1/8 only), 17.4.18: MOE bit 15 enables the outputs
+  reg32 BDTR;    // 0x44 (TIM1/8 only), 17.4.18: MOE bit 15 enables the outputs
 };
 static_assert(sizeof(TimRegs) == 0x48, "TIM layout");
 inline TimRegs& tim1() { return at<TimRegs>(0x40010000); }
@@ -163,8 +169,10 @@ inline SpiRegs& spi1() { return at<SpiRegs>(0x40013000); }
 namespace spi_bits {
 constexpr std::uint32_t kCr1Cpha = 1u << 0, kCr1Cpol = 1u << 1, kCr1Mstr = 1u << 2;
 constexpr std::uint32_t kCr1BrMask = 7u << 3;
-constexpr std::uint32_t kCr1BrDiv128 = 6u << 3;  // 84 MHz / 128 = 656 kHz (MPU-9250 configuration: <= 1 MHz)
-constexpr std::uint32_t kCr1BrDiv8 = 2u << 3;    // 84 MHz / 8 = 10.5 MHz (MPU-9250 sensor registers: <= 20 MHz)
+constexpr std::uint32_t kCr1BrDiv128 =
+    6u << 3;  // 84 MHz / 128 = 656 kHz (MPU-9250 configuration: <= 1 MHz)
+constexpr std::uint32_t kCr1BrDiv8 =
+    2u << 3;  // 84 MHz / 8 = 10.5 MHz (MPU-9250 sensor registers: <= 20 MHz)
 constexpr std::uint32_t kCr1Spe = 1u << 6, kCr1Ssi = 1u << 8, kCr1Ssm = 1u << 9;
 constexpr std::uint32_t kSrRxne = 1u << 0, kSrTxe = 1u << 1, kSrBsy = 1u << 7;
 }  // namespace spi_bits
@@ -224,8 +232,8 @@ constexpr std::uint32_t kAhb2RngEn = 1u << 6;  // RCC_AHB2ENR, RM0090 section 7.
 // Architecture Reference Manual, section C1.8; DEMCR.TRCENA enables it).
 // ---------------------------------------------------------------------------
 struct SysTickRegs {
-  reg32 CTRL;   // 0xE000E010: ENABLE bit 0, TICKINT bit 1, CLKSOURCE bit 2 (processor clock)
-  reg32 LOAD;   // 24-bit reload
+  reg32 CTRL;  // 0xE000E010: ENABLE bit 0, TICKINT bit 1, CLKSOURCE bit 2 (processor clock)
+  reg32 LOAD;  // 24-bit reload
   reg32 VAL;
   reg32 CALIB;
 };
@@ -237,7 +245,9 @@ struct NvicRegs {
 inline NvicRegs& nvic() { return at<NvicRegs>(0xE000E100); }
 /// Interrupt priority registers, one byte per IRQ (PM0214 4.3.7); the
 /// STM32F4 implements the upper 4 bits.
-inline volatile std::uint8_t* nvicIpr() { return reinterpret_cast<volatile std::uint8_t*>(0xE000E400); }
+inline volatile std::uint8_t* nvicIpr() {
+  return reinterpret_cast<volatile std::uint8_t*>(0xE000E400);
+}
 
 inline reg32& scbVtor() { return *reinterpret_cast<reg32*>(0xE000ED08); }
 inline reg32& scbAircr() { return *reinterpret_cast<reg32*>(0xE000ED0C); }

@@ -34,9 +34,11 @@ void Spi1Bus::setFast(bool fast) {
 
 bool Spi1Bus::transfer(std::uint8_t out, std::uint8_t& in) {
   SpiRegs& s = spi1();
-  if (!waitFor([&] { return (s.SR & spi_bits::kSrTxe) != 0; }, kFlagPolls, kFaultSpiTimeout)) return false;
+  if (!waitFor([&] { return (s.SR & spi_bits::kSrTxe) != 0; }, kFlagPolls, kFaultSpiTimeout))
+    return false;
   s.DR = out;
-  if (!waitFor([&] { return (s.SR & spi_bits::kSrRxne) != 0; }, kFlagPolls, kFaultSpiTimeout)) return false;
+  if (!waitFor([&] { return (s.SR & spi_bits::kSrRxne) != 0; }, kFlagPolls, kFaultSpiTimeout))
+    return false;
   in = static_cast<std::uint8_t>(s.DR);
   return true;
 }
@@ -44,7 +46,8 @@ bool Spi1Bus::transfer(std::uint8_t out, std::uint8_t& in) {
 bool Spi1Bus::writeRegister(std::uint8_t reg, std::uint8_t value) {
   std::uint8_t ignored = 0;
   pinWrite(kImuCs, false);
-  const bool ok = transfer(static_cast<std::uint8_t>(reg & ~kReadBit), ignored) && transfer(value, ignored);
+  const bool ok =
+      transfer(static_cast<std::uint8_t>(reg & ~kReadBit), ignored) && transfer(value, ignored);
   pinWrite(kImuCs, true);
   return ok;
 }

@@ -14,8 +14,9 @@ void systickStart(std::uint32_t sysclk_hz, std::uint32_t rate_hz) {
   s.CTRL = 0;
   s.LOAD = sysclk_hz / rate_hz - 1;  // 24-bit: 167,999 at 168 MHz / 1 kHz
   s.VAL = 0;
-  scbShpr3() = (scbShpr3() & 0x00FFFFFFu) | (2u << 28);  // below USART1 RX (1): bytes are never lost to the tick
-  s.CTRL = (1u << 0) | (1u << 1) | (1u << 2);             // ENABLE, TICKINT, processor clock
+  scbShpr3() = (scbShpr3() & 0x00FFFFFFu) |
+               (2u << 28);  // below USART1 RX (1): bytes are never lost to the tick
+  s.CTRL = (1u << 0) | (1u << 1) | (1u << 2);  // ENABLE, TICKINT, processor clock
 }
 
 std::uint32_t systickMillis() { return g_ticks; }

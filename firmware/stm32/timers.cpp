@@ -12,10 +12,14 @@ namespace stm32 {
 namespace {
 TimRegs& motorTimer(int wheel) {
   switch (wheel) {
-    case 0: return tim2();
-    case 1: return tim3();
-    case 2: return tim4();
-    default: return tim5();
+    case 0:
+      return tim2();
+    case 1:
+      return tim3();
+    case 2:
+      return tim4();
+    default:
+      return tim5();
   }
 }
 
@@ -40,7 +44,9 @@ void encodersInit() {
   using namespace rcc_bits;
   rcc().APB1ENR = rcc().APB1ENR | kApb1Tim2 | kApb1Tim3 | kApb1Tim4 | kApb1Tim5;
   rcc().APB2ENR = rcc().APB2ENR | kApb2Tim1;
-  for (const Pin& p : {kEnc1A, kEnc1B, kEnc2A, kEnc2B, kEnc3A, kEnc3B, kEnc4A, kEnc4B, kFol1A, kFol1B}) pinAlternate(p);
+  for (const Pin& p :
+       {kEnc1A, kEnc1B, kEnc2A, kEnc2B, kEnc3A, kEnc3B, kEnc4A, kEnc4B, kFol1A, kFol1B})
+    pinAlternate(p);
   encoderMode(tim2(), 0xFFFFFFFFu);
   encoderMode(tim3(), 0xFFFFu);
   encoderMode(tim4(), 0xFFFFu);
@@ -63,8 +69,9 @@ drivers::HBridgeConfig pwmInit(const Clocks& clocks) {
   const std::uint32_t timer_clock_hz = clocks.on_pll ? 2u * clocks.pclk2_hz : clocks.pclk2_hz;
   drivers::HBridgeConfig cfg;
   cfg.period_counts = timer_clock_hz / kPwmFrequencyHz;
-  cfg.dead_band = 0.01f;  // pulses below 1 % (0.5 us at 20 kHz) are shorter than a driver's switching time
-  cfg.max_duty = 0.98f;   // bootstrap-charged high sides need some off time every period
+  cfg.dead_band =
+      0.01f;  // pulses below 1 % (0.5 us at 20 kHz) are shorter than a driver's switching time
+  cfg.max_duty = 0.98f;  // bootstrap-charged high sides need some off time every period
   TimRegs& t = tim8();
   t.CR1 = 0;
   t.PSC = 0;

@@ -13,7 +13,8 @@
 namespace omni_fw {
 namespace stm32 {
 
-constexpr std::uint32_t kPwmFrequencyHz = 20000;  ///< above hearing, within the H-bridges' switching limit
+constexpr std::uint32_t kPwmFrequencyHz =
+    20000;  ///< above hearing, within the H-bridges' switching limit
 
 /// Encoder timers and their pins; counters start at 0.
 void encodersInit();

@@ -11,7 +11,8 @@ namespace {
 // rx_head, the main loop only rx_tail (single producer, single consumer).
 constexpr std::uint32_t kRxSize = 256;  // 22 ms of line at 115200: > 2 ticks of margin
 constexpr std::uint32_t kTxSize = 512;  // 8 telemetry frames
-static_assert((kRxSize & (kRxSize - 1)) == 0 && (kTxSize & (kTxSize - 1)) == 0, "rings are powers of two");
+static_assert((kRxSize & (kRxSize - 1)) == 0 && (kTxSize & (kTxSize - 1)) == 0,
+              "rings are powers of two");
 
 std::uint8_t g_rx[kRxSize];
 volatile std::uint32_t g_rx_head = 0;  // written by the ISR
@@ -20,7 +21,8 @@ std::uint8_t g_tx[kTxSize];
 std::uint32_t g_tx_head = 0, g_tx_tail = 0;  // main loop only
 volatile UsartCounters g_counters{};
 
-constexpr std::uint32_t kTxePolls = 20000;  // one byte at 9600 baud is 1 ms: >= 16,000 polls at 168 MHz
+constexpr std::uint32_t kTxePolls =
+    20000;  // one byte at 9600 baud is 1 ms: >= 16,000 polls at 168 MHz
 }  // namespace
 
 void usart1Init(std::uint32_t pclk2_hz, std::uint32_t baud) {
@@ -72,7 +74,8 @@ bool usart1PollTx() {
 void usart1WriteBlocking(const char* text) {
   UsartRegs& u = usart1();
   for (; *text != '\0'; ++text) {
-    if (!waitFor([&] { return (u.SR & usart_bits::kSrTxe) != 0; }, kTxePolls, kFaultUsartTxTimeout)) return;
+    if (!waitFor([&] { return (u.SR & usart_bits::kSrTxe) != 0; }, kTxePolls, kFaultUsartTxTimeout))
+      return;
     u.DR = static_cast<std::uint8_t>(*text);
   }
 }

@@ -12,10 +12,10 @@ namespace omni_fw {
 namespace stm32 {
 
 struct UsartCounters {
-  std::uint32_t rx_overruns = 0;   ///< ORE: a byte arrived before the previous one was read
+  std::uint32_t rx_overruns = 0;       ///< ORE: a byte arrived before the previous one was read
   std::uint32_t rx_noise_framing = 0;  ///< NE/FE/PE on a received byte (byte kept; the CRC decides)
-  std::uint32_t rx_ring_full = 0;  ///< bytes dropped because the RX ring was full
-  std::uint32_t tx_ring_full = 0;  ///< writes refused because the TX ring was full
+  std::uint32_t rx_ring_full = 0;      ///< bytes dropped because the RX ring was full
+  std::uint32_t tx_ring_full = 0;      ///< writes refused because the TX ring was full
 };
 
 /// Configures USART1 for `baud` from the APB2 clock and enables RX interrupts.

@@ -68,7 +68,8 @@ Twist2 forwardRounded(const OmniKinematics<4>& kin, const WheelVector<4>& w) {
   using Mat43 = Eigen::Matrix<long double, 4, 3>;
   const Mat43 j = kin.ikMatrix().cast<long double>();
   const Eigen::Matrix<long double, 3, 3> normal = j.transpose() * j;
-  const Eigen::Matrix<long double, 3, 1> t = normal.inverse() * (j.transpose() * w.cast<long double>());
+  const Eigen::Matrix<long double, 3, 1> t =
+      normal.inverse() * (j.transpose() * w.cast<long double>());
   return Twist2{static_cast<double>(t[0]), static_cast<double>(t[1]), static_cast<double>(t[2])};
 }
 
@@ -87,7 +88,8 @@ WheelVector<4> wheelSpeedsFromStdin() {
   if (k != std::string::npos) {
     const auto open = text.find('[', k);
     const auto close = open == std::string::npos ? open : text.find(']', open);
-    if (close == std::string::npos) throw UsageError("fk -: no list after " + key + " on standard input");
+    if (close == std::string::npos)
+      throw UsageError("fk -: no list after " + key + " on standard input");
     text = text.substr(open + 1, close - open - 1);
   }
   for (char& c : text) {
@@ -98,11 +100,13 @@ WheelVector<4> wheelSpeedsFromStdin() {
   std::string w;
   while (in >> w) words.push_back(w);
   if (words.size() != 4) {
-    throw UsageError("fk -: expected four wheel speeds (or the JSON of omni ik --json) on standard input, got " +
-                     std::to_string(words.size()) + " values");
+    throw UsageError(
+        "fk -: expected four wheel speeds (or the JSON of omni ik --json) on standard input, got " +
+        std::to_string(words.size()) + " values");
   }
   WheelVector<4> v;
-  for (int i = 0; i < 4; ++i) v[i] = Args::number("W" + std::to_string(i + 1), words[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 4; ++i)
+    v[i] = Args::number("W" + std::to_string(i + 1), words[static_cast<std::size_t>(i)]);
   return v;
 }
 
@@ -111,10 +115,11 @@ WheelVector<4> wheelSpeedsFromStdin() {
 int cmdIk(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config"});
   if (a.flag("help")) {
-    std::cout << "usage: omni ik VX VY WZ [--json] [--config FILE]\n\n"
-                 "Wheel speeds for a body twist: VX forward [m/s], VY left [m/s], WZ counter-clockwise\n"
-                 "[rad/s] (REP-103). Wheel order of the paper's eq. (5): 1 front-right, 2 rear-right,\n"
-                 "3 rear-left, 4 front-left; w_i = (sin a_i vx + cos a_i vy + d wz) / R.\n";
+    std::cout
+        << "usage: omni ik VX VY WZ [--json] [--config FILE]\n\n"
+           "Wheel speeds for a body twist: VX forward [m/s], VY left [m/s], WZ counter-clockwise\n"
+           "[rad/s] (REP-103). Wheel order of the paper's eq. (5): 1 front-right, 2 rear-right,\n"
+           "3 rear-left, 4 front-left; w_i = (sin a_i vx + cos a_i vy + d wz) / R.\n";
     return 0;
   }
   if (a.positional().size() != 3) throw UsageError("ik: expected VX VY WZ (m/s, m/s, rad/s)");
@@ -136,7 +141,8 @@ int cmdIk(int argc, char** argv) {
               << ", \"wheel_speeds_rpm\": " << jsonArray(rpm, 4)
               << ", \"wheel_radius_m\": " << jsonNumber(g.radius_m)
               << ", \"wheel_distance_m\": " << jsonNumber(g.distance_m)
-              << ", \"wheel_angles_deg\": " << jsonArray(presets::kPaperAlphaDeg.data(), 4) << "}\n";
+              << ", \"wheel_angles_deg\": " << jsonArray(presets::kPaperAlphaDeg.data(), 4)
+              << "}\n";
     return 0;
   }
   std::printf("twist: vx %.4f m/s, vy %.4f m/s, wz %.4f rad/s (R = %.4f m, d = %.4f m)\n", t.vx_m_s,
@@ -152,12 +158,13 @@ int cmdIk(int argc, char** argv) {
 int cmdFk(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config"});
   if (a.flag("help")) {
-    std::cout << "usage: omni fk W1 W2 W3 W4 [--json] [--config FILE]\n"
-                 "       omni fk - [--json] [--config FILE]\n\n"
-                 "Least-squares body twist for four wheel speeds [rad/s] (wheel order as in omni ik).\n"
-                 "With '-' the speeds are read from standard input: four numbers, or the output of\n"
-                 "'omni ik ... --json' (so that 'omni ik VX VY WZ --json | omni fk - --json' gives the\n"
-                 "twist back; JSON numbers are printed so that they read back to the same double).\n";
+    std::cout
+        << "usage: omni fk W1 W2 W3 W4 [--json] [--config FILE]\n"
+           "       omni fk - [--json] [--config FILE]\n\n"
+           "Least-squares body twist for four wheel speeds [rad/s] (wheel order as in omni ik).\n"
+           "With '-' the speeds are read from standard input: four numbers, or the output of\n"
+           "'omni ik ... --json' (so that 'omni ik VX VY WZ --json | omni fk - --json' gives the\n"
+           "twist back; JSON numbers are printed so that they read back to the same double).\n";
     return 0;
   }
   WheelVector<4> w;
@@ -177,24 +184,27 @@ int cmdFk(int argc, char** argv) {
     return 0;
   }
   std::printf("twist: vx %.5f m/s, vy %.5f m/s, wz %.5f rad/s\n", t.vx_m_s, t.vy_m_s, t.wz_rad_s);
-  std::printf("least-squares residual (wheels disagreeing): %.2e rad/s rms\n", std::sqrt(r.squaredNorm() / 4.0));
+  std::printf("least-squares residual (wheels disagreeing): %.2e rad/s rms\n",
+              std::sqrt(r.squaredNorm() / 4.0));
   return 0;
 }
 
 int cmdMotorTest(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config", "noise", "seed", "runs", "samples"});
   if (a.flag("help")) {
-    std::cout << "usage: omni motor-test [--json] [--noise P] [--seed N] [--runs 10] [--samples 100]\n\n"
-                 "The paper's Table II in the simulator: all four motors at set points 110, 120, ...,\n"
-                 "200 rpm (the robot spins in place), after 1 s of settling the mean of SAMPLES\n"
-                 "speed readings (10 ms encoder windows, as the wheel loops see them), averaged over\n"
-                 "RUNS runs with seeds N, N+1, ...\n";
+    std::cout
+        << "usage: omni motor-test [--json] [--noise P] [--seed N] [--runs 10] [--samples 100]\n\n"
+           "The paper's Table II in the simulator: all four motors at set points 110, 120, ...,\n"
+           "200 rpm (the robot spins in place), after 1 s of settling the mean of SAMPLES\n"
+           "speed readings (10 ms encoder windows, as the wheel loops see them), averaged over\n"
+           "RUNS runs with seeds N, N+1, ...\n";
     return 0;
   }
   const sim::SimConfig cfg = simConfig(a, a.value("noise", "realistic"));
   const std::uint64_t seed = Args::count("--seed", a.value("seed", "1"), 0, UINT64_MAX / 2);
   const int runs = static_cast<int>(Args::count("--runs", a.value("runs", "10"), 1, 1000));
-  const int samples = static_cast<int>(Args::count("--samples", a.value("samples", "100"), 1, 100000));
+  const int samples =
+      static_cast<int>(Args::count("--samples", a.value("samples", "100"), 1, 100000));
   const double paper[10][4] = {{110.1, 110.0, 110.1, 110.0}, {120.0, 119.8, 119.9, 120.0},
                                {129.6, 129.9, 129.9, 129.7}, {140.1, 140.1, 140.2, 140.3},
                                {149.9, 149.5, 149.6, 149.3}, {160.0, 160.1, 160.0, 159.8},
@@ -239,7 +249,8 @@ int cmdMotorTest(int argc, char** argv) {
   std::printf("Table II in the simulator (noise %s, %d runs x %d samples, seeds %llu..)\n",
               cfg.noise.name.c_str(), runs, samples, static_cast<unsigned long long>(seed));
   std::printf("  set point |        this simulator [rpm]         |           paper [rpm]\n");
-  std::printf("     [rpm]  |  motor 1  motor 2  motor 3  motor 4 |  motor 1  motor 2  motor 3  motor 4\n");
+  std::printf(
+      "     [rpm]  |  motor 1  motor 2  motor 3  motor 4 |  motor 1  motor 2  motor 3  motor 4\n");
   for (int k = 0; k < 10; ++k) {
     std::printf("  %7.0f   | %8.2f %8.2f %8.2f %8.2f | %8.1f %8.1f %8.1f %8.1f\n", setpoints[k],
                 means[k][0], means[k][1], means[k][2], means[k][3], paper[k][0], paper[k][1],
@@ -252,12 +263,15 @@ int cmdMotorTest(int argc, char** argv) {
 int cmdTune(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config", "setpoint-rpm", "relay-amplitude-v"});
   if (a.flag("help")) {
-    std::cout << "usage: omni tune [--setpoint-rpm 100] [--relay-amplitude-v 4] [--json] [--config FILE]\n\n"
-                 "The paper's Ziegler-Nichols procedure on the simulated motor (Sec. IV.A): with I and D\n"
-                 "off, raise Kp until the wheel speed oscillates steadily (bisection on the full\n"
-                 "Bullet simulation, robot spinning in place): Ku and Pu; then Kp = 0.6 Ku, Ti = Pu/2,\n"
-                 "Td = Pu/8. Beside it, relay feedback (Astrom-Hagglund) on the same motor model.\n"
-                 "Gains are in the ideal form: Kp in V per rad/s of speed error, Ti and Td in seconds.\n";
+    std::cout
+        << "usage: omni tune [--setpoint-rpm 100] [--relay-amplitude-v 4] [--json] [--config "
+           "FILE]\n\n"
+           "The paper's Ziegler-Nichols procedure on the simulated motor (Sec. IV.A): with I and "
+           "D\n"
+           "off, raise Kp until the wheel speed oscillates steadily (bisection on the full\n"
+           "Bullet simulation, robot spinning in place): Ku and Pu; then Kp = 0.6 Ku, Ti = Pu/2,\n"
+           "Td = Pu/8. Beside it, relay feedback (Astrom-Hagglund) on the same motor model.\n"
+           "Gains are in the ideal form: Kp in V per rad/s of speed error, Ti and Td in seconds.\n";
     return 0;
   }
   const sim::SimConfig cfg = simConfig(a, "ideal");
@@ -274,24 +288,33 @@ int cmdTune(int argc, char** argv) {
   const PidIdealGains rz = zieglerNichols(ZieglerNicholsRule::kClassicPid, rel.ku, rel.pu_s);
   if (a.flag("json")) {
     const auto j = [](double v) { return jsonNumber(v); };
-    std::cout << "{\"ziegler_nichols\": {\"ku_v_per_rad_s\": " << j(u.ku_v_per_rad_s) << ", \"pu_s\": "
-              << j(u.pu_s) << ", \"kp\": " << j(zn.kp) << ", \"ti_s\": " << j(zn.ti_s) << ", \"td_s\": "
-              << j(zn.td_s) << ", \"simulations\": " << u.runs << "}, \"relay\": {\"ku_v_per_rad_s\": "
-              << j(rel.ku) << ", \"pu_s\": " << j(rel.pu_s) << ", \"kp\": " << j(rz.kp) << ", \"ti_s\": "
-              << j(rz.ti_s) << ", \"td_s\": " << j(rz.td_s) << ", \"cycles\": " << rel.cycles
-              << "}, \"configured\": {\"kp\": " << j(cfg.wheel_pid.kp_v_per_rad_s) << ", \"ti_s\": "
-              << j(cfg.wheel_pid.ti_s) << ", \"td_s\": " << j(cfg.wheel_pid.td_s) << "}}\n";
+    std::cout << "{\"ziegler_nichols\": {\"ku_v_per_rad_s\": " << j(u.ku_v_per_rad_s)
+              << ", \"pu_s\": " << j(u.pu_s) << ", \"kp\": " << j(zn.kp)
+              << ", \"ti_s\": " << j(zn.ti_s) << ", \"td_s\": " << j(zn.td_s)
+              << ", \"simulations\": " << u.runs
+              << "}, \"relay\": {\"ku_v_per_rad_s\": " << j(rel.ku) << ", \"pu_s\": " << j(rel.pu_s)
+              << ", \"kp\": " << j(rz.kp) << ", \"ti_s\": " << j(rz.ti_s)
+              << ", \"td_s\": " << j(rz.td_s) << ", \"cycles\": " << rel.cycles
+              << "}, \"configured\": {\"kp\": " << j(cfg.wheel_pid.kp_v_per_rad_s)
+              << ", \"ti_s\": " << j(cfg.wheel_pid.ti_s) << ", \"td_s\": " << j(cfg.wheel_pid.td_s)
+              << "}}\n";
     return 0;
   }
   std::printf("Wheel speed loop tuning at %.0f rpm (robot spinning in place)\n", sp_rpm);
-  std::printf("                          Ku [V/(rad/s)]   Pu [s]    Kp [V/(rad/s)]   Ti [s]    Td [s]\n");
-  std::printf("  Ziegler-Nichols (Bullet)   %8.3f     %8.4f     %8.3f      %8.4f  %8.4f   (%d simulations)\n",
-              u.ku_v_per_rad_s, u.pu_s, zn.kp, zn.ti_s, zn.td_s, u.runs);
-  std::printf("  relay feedback (model)     %8.3f     %8.4f     %8.3f      %8.4f  %8.4f   (%d cycles, d = %.1f V)\n",
-              rel.ku, rel.pu_s, rz.kp, rz.ti_s, rz.td_s, rel.cycles, amp);
+  std::printf(
+      "                          Ku [V/(rad/s)]   Pu [s]    Kp [V/(rad/s)]   Ti [s]    Td [s]\n");
+  std::printf(
+      "  Ziegler-Nichols (Bullet)   %8.3f     %8.4f     %8.3f      %8.4f  %8.4f   (%d "
+      "simulations)\n",
+      u.ku_v_per_rad_s, u.pu_s, zn.kp, zn.ti_s, zn.td_s, u.runs);
+  std::printf(
+      "  relay feedback (model)     %8.3f     %8.4f     %8.3f      %8.4f  %8.4f   (%d cycles, d = "
+      "%.1f V)\n",
+      rel.ku, rel.pu_s, rz.kp, rz.ti_s, rz.td_s, rel.cycles, amp);
   std::printf("  configured (robot.yaml)                               %8.3f      %8.4f  %8.4f\n",
               cfg.wheel_pid.kp_v_per_rad_s, cfg.wheel_pid.ti_s, cfg.wheel_pid.td_s);
-  std::printf("  paper (units not stated)                              %8.3f      %8.4f  %8.4f\n", 5.0, 2.8, 0.6);
+  std::printf("  paper (units not stated)                              %8.3f      %8.4f  %8.4f\n",
+              5.0, 2.8, 0.6);
   return 0;
 }
 

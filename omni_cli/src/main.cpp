@@ -19,8 +19,8 @@
 #include "omni_cli/report.hpp"
 #include "omni_cli/route.hpp"
 #include "omni_cli/runner.hpp"
-#include "omni_host/stop_signals.hpp"
 #include "omni_host/host_config.hpp"
+#include "omni_host/stop_signals.hpp"
 
 namespace omni {
 namespace cli {
@@ -36,7 +36,8 @@ constexpr const char* kUsage =
     "  motor-test          the paper's Table II on the simulated motors\n"
     "  tune                Ziegler-Nichols tuning of the simulated motor (and relay feedback)\n"
     "  mcu-emulator        the master microcontroller emulator on a pseudo-terminal\n"
-    "  probe               check the serial link to the microcontroller (versions, rates, counters)\n"
+    "  probe               check the serial link to the microcontroller (versions, rates, "
+    "counters)\n"
     "\n"
     "'omni <command> --help' describes each command. Exit codes: 0 success,\n"
     "1 runtime failure, 2 bad input, 3 a waypoint was not reached.\n";
@@ -112,7 +113,8 @@ int cmdRun(int argc, char** argv) {
   if (opt.backend.kind == "serial" && opt.backend.port.empty()) {
     throw UsageError("--backend serial needs --port DEV");
   }
-  opt.backend.baud = static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
+  opt.backend.baud =
+      static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
   const std::uint64_t seed = Args::count("--seed", a.value("seed", "1"), 0, UINT64_MAX / 2);
   const int trials = static_cast<int>(Args::count("--trials", a.value("trials", "1"), 1, 100000));
   const std::string out_dir = a.value("out", "");
@@ -176,7 +178,8 @@ int cmdRun(int argc, char** argv) {
     for (const std::string& f : written) std::cout << "  wrote " << f << "\n";
   }
   if (host::StopSignals::pending() != 0) {
-    std::cerr << "omni: stopped by signal " << host::StopSignals::pending() << " (wheels stopped)\n";
+    std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
+              << " (wheels stopped)\n";
     return host::StopSignals::exitCode();
   }
   for (const FileResults& fr : results) {

@@ -47,7 +47,8 @@ void OutputFile::commit() {
   std::FILE* f = f_;
   f_ = nullptr;
   if (std::fclose(f) != 0) fail("close failed", errno);
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) fail("cannot rename " + tmp_ + " to it", errno);
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
+    fail("cannot rename " + tmp_ + " to it", errno);
   committed_ = true;
 }
 
@@ -56,7 +57,8 @@ void checkOutputDirectory(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw WriteError("cannot write to --out " + dir + ": " + ec.message());
-  if (!fs::is_directory(dir, ec)) throw WriteError("cannot write to --out " + dir + ": not a directory");
+  if (!fs::is_directory(dir, ec))
+    throw WriteError("cannot write to --out " + dir + ": not a directory");
   // A probe file: catches read-only and full file systems before the run.
   OutputFile probe((fs::path(dir) / ".omni-write-check").string());
   probe.write("ok\n");

@@ -81,7 +81,9 @@ class RawPort {
  public:
   RawPort(const std::string& path, int baud) {
     fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ < 0) throw ProbeFailure(kExitNoDevice, "no device: cannot open " + path + ": " + std::strerror(errno));
+    if (fd_ < 0)
+      throw ProbeFailure(kExitNoDevice,
+                         "no device: cannot open " + path + ": " + std::strerror(errno));
     auto fail = [&](const std::string& what) {
       const std::string why = path + ": " + what + ": " + std::strerror(errno);
       ::close(fd_);
@@ -143,7 +145,9 @@ class RawPort {
   std::uint64_t tx_short_ = 0;
 };
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return std::nan("");
@@ -166,7 +170,8 @@ struct ProbeResult {
   std::uint16_t last_flags = 0;
 };
 
-ProbeResult runProbe(const std::string& port, int baud, double seconds, std::uint8_t hello_version) {
+ProbeResult runProbe(const std::string& port, int baud, double seconds,
+                     std::uint8_t hello_version) {
   RawPort link(port, baud);
   ps::FrameParser parser;
   ps::SequenceTracker seq;
@@ -194,10 +199,11 @@ ProbeResult runProbe(const std::string& port, int baud, double seconds, std::uin
         res.info = info;
         have_info = true;
         if (info.version != ps::kProtocolVersion) {
-          refusal = "the MCU speaks protocol version " + std::to_string(info.version) + ", this host speaks " +
-                    std::to_string(ps::kProtocolVersion);
+          refusal = "the MCU speaks protocol version " + std::to_string(info.version) +
+                    ", this host speaks " + std::to_string(ps::kProtocolVersion);
         }
-      } else if (ps::unpack(f, ack) && ack.acked_type == static_cast<std::uint8_t>(ps::MsgType::kHello) &&
+      } else if (ps::unpack(f, ack) &&
+                 ack.acked_type == static_cast<std::uint8_t>(ps::MsgType::kHello) &&
                  ack.result == static_cast<std::uint8_t>(ps::AckResult::kBadVersion)) {
         refusal = "the MCU refused protocol version " + std::to_string(hello_version) +
                   " (ACK bad version); this host speaks " + std::to_string(ps::kProtocolVersion);
@@ -223,7 +229,8 @@ ProbeResult runProbe(const std::string& port, int baud, double seconds, std::uin
     if (since(listen0) >= next_heartbeat_s) {
       ps::HeartbeatMsg hb;
       hb.host_time_us = static_cast<std::uint32_t>(
-          std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch()).count());
+          std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
+              .count());
       link.send(hb);
       ++res.heartbeats_sent;
       next_heartbeat_s += kHeartbeatPeriodS;
@@ -234,14 +241,16 @@ ProbeResult runProbe(const std::string& port, int baud, double seconds, std::uin
       ps::HeartbeatEchoMsg echo;
       ps::StatusMsg status;
       if (ps::unpack(f, tm)) {
-        if (have_first) span_us += static_cast<std::uint32_t>(tm.mcu_time_us - last_us);  // wraps correctly
+        if (have_first)
+          span_us += static_cast<std::uint32_t>(tm.mcu_time_us - last_us);  // wraps correctly
         have_first = true;
         last_us = tm.mcu_time_us;
         ++res.telemetry_samples;
         res.last_flags = tm.flags;
       } else if (ps::unpack(f, echo)) {
         const auto now_us = static_cast<std::uint32_t>(
-            std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch()).count());
+            std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
+                .count());
         res.rtt_ms.push_back(static_cast<std::uint32_t>(now_us - echo.host_time_us) / 1000.0);
       } else if (ps::unpack(f, status)) {
         res.status = status;
@@ -263,33 +272,42 @@ std::string hex32(std::uint32_t v) {
   return b;
 }
 
-void printText(std::ostream& os, const std::string& port, int baud, const ProbeResult& r, bool healthy) {
+void printText(std::ostream& os, const std::string& port, int baud, const ProbeResult& r,
+               bool healthy) {
   char line[256];
-  os << "omni probe " << port << " at " << baud << " baud: " << (healthy ? "healthy" : "UNHEALTHY") << "\n";
-  os << "  protocol version   " << int(r.info.version) << " (host " << int(ps::kProtocolVersion) << ")\n";
-  os << "  firmware version   " << int(r.info.firmware_major) << "." << int(r.info.firmware_minor) << "\n";
+  os << "omni probe " << port << " at " << baud << " baud: " << (healthy ? "healthy" : "UNHEALTHY")
+     << "\n";
+  os << "  protocol version   " << int(r.info.version) << " (host " << int(ps::kProtocolVersion)
+     << ")\n";
+  os << "  firmware version   " << int(r.info.firmware_major) << "." << int(r.info.firmware_minor)
+     << "\n";
   os << "  boot id            " << hex32(r.info.boot_id) << "\n";
-  std::snprintf(line, sizeof line, "  telemetry          %.3f Hz on the MCU clock (%llu samples over %.3f s; INFO period %u us)\n",
-                r.telemetry_hz, static_cast<unsigned long long>(r.telemetry_samples), r.telemetry_span_s,
-                r.info.telemetry_period_us);
+  std::snprintf(line, sizeof line,
+                "  telemetry          %.3f Hz on the MCU clock (%llu samples over %.3f s; INFO "
+                "period %u us)\n",
+                r.telemetry_hz, static_cast<unsigned long long>(r.telemetry_samples),
+                r.telemetry_span_s, r.info.telemetry_period_us);
   os << line;
-  std::snprintf(line, sizeof line, "  heartbeat RTT      p50 %.3f ms, p99 %.3f ms (%zu echoes of %llu heartbeats)\n",
+  std::snprintf(line, sizeof line,
+                "  heartbeat RTT      p50 %.3f ms, p99 %.3f ms (%zu echoes of %llu heartbeats)\n",
                 percentile(r.rtt_ms, 50), percentile(r.rtt_ms, 99), r.rtt_ms.size(),
                 static_cast<unsigned long long>(r.heartbeats_sent));
   os << line;
   os << "  watchdog           " << r.info.watchdog_ms << " ms\n";
-  os << "  counters           motor " << int(r.info.motor_counter_bits) << " bit, " << r.info.motor_counts_per_rev
-     << " counts/rev; follower " << int(r.info.follower_counter_bits) << " bit, "
-     << r.info.follower_counts_per_rev << " counts/rev\n";
+  os << "  counters           motor " << int(r.info.motor_counter_bits) << " bit, "
+     << r.info.motor_counts_per_rev << " counts/rev; follower " << int(r.info.follower_counter_bits)
+     << " bit, " << r.info.follower_counts_per_rev << " counts/rev\n";
   const ps::ParserCounters& p = r.parser;
-  os << "  host link          frames_ok " << p.frames_ok << ", crc_errors " << p.crc_errors << ", cobs_errors "
-     << p.cobs_errors << ", oversize " << p.oversize << ", unknown_type " << p.unknown_type << ", bad_size "
-     << p.bad_size << ", frames_lost " << r.frames_lost << ", bytes " << p.bytes << "\n";
+  os << "  host link          frames_ok " << p.frames_ok << ", crc_errors " << p.crc_errors
+     << ", cobs_errors " << p.cobs_errors << ", oversize " << p.oversize << ", unknown_type "
+     << p.unknown_type << ", bad_size " << p.bad_size << ", frames_lost " << r.frames_lost
+     << ", bytes " << p.bytes << "\n";
   if (r.have_status) {
     const ps::StatusMsg& s = r.status;
-    os << "  MCU link (STATUS)  rx_frames_ok " << s.rx_frames_ok << ", rx_crc_errors " << s.rx_crc_errors
-       << ", rx_framing_errors " << s.rx_framing_errors << ", watchdog_trips " << s.watchdog_trips
-       << ", tx_overflows " << s.tx_overflows << ", flags " << hex32(s.flags) << "\n";
+    os << "  MCU link (STATUS)  rx_frames_ok " << s.rx_frames_ok << ", rx_crc_errors "
+       << s.rx_crc_errors << ", rx_framing_errors " << s.rx_framing_errors << ", watchdog_trips "
+       << s.watchdog_trips << ", tx_overflows " << s.tx_overflows << ", flags " << hex32(s.flags)
+       << "\n";
   } else {
     os << "  MCU link (STATUS)  no STATUS received (the MCU sends one every 0.5 s)\n";
   }
@@ -308,11 +326,13 @@ void printJson(std::ostream& os, const ProbeResult& r) {
     return std::string(b);
   };
   os << "{\"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
-     << int(r.info.firmware_major) << "." << int(r.info.firmware_minor) << "\", \"boot_id\": " << r.info.boot_id
-     << ", \"telemetry_hz\": " << num(r.telemetry_hz) << ", \"heartbeat_rtt_ms_p50\": " << num(percentile(r.rtt_ms, 50))
-     << ", \"heartbeat_rtt_ms_p99\": " << num(percentile(r.rtt_ms, 99)) << ", \"watchdog_ms\": " << r.info.watchdog_ms
-     << ", \"frames_ok\": " << r.parser.frames_ok << ", \"crc_errors\": " << r.parser.crc_errors
-     << ", \"frames_lost\": " << r.frames_lost << "}\n";
+     << int(r.info.firmware_major) << "." << int(r.info.firmware_minor)
+     << "\", \"boot_id\": " << r.info.boot_id << ", \"telemetry_hz\": " << num(r.telemetry_hz)
+     << ", \"heartbeat_rtt_ms_p50\": " << num(percentile(r.rtt_ms, 50))
+     << ", \"heartbeat_rtt_ms_p99\": " << num(percentile(r.rtt_ms, 99))
+     << ", \"watchdog_ms\": " << r.info.watchdog_ms << ", \"frames_ok\": " << r.parser.frames_ok
+     << ", \"crc_errors\": " << r.parser.crc_errors << ", \"frames_lost\": " << r.frames_lost
+     << "}\n";
 }
 
 }  // namespace
@@ -323,15 +343,19 @@ int cmdProbe(int argc, char** argv) {
     std::cout << kProbeUsage;
     return 0;
   }
-  if (!a.positional().empty()) throw UsageError("probe: unexpected argument '" + a.positional()[0] + "'");
+  if (!a.positional().empty())
+    throw UsageError("probe: unexpected argument '" + a.positional()[0] + "'");
   const std::string port = a.value("port", "");
   if (port.empty()) throw UsageError("probe: --port DEV is required (see omni probe --help)");
-  const int baud = static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
-  if (ps::baudConstant(baud) == 0) throw UsageError("--baud: " + std::to_string(baud) + " is not a standard termios rate");
+  const int baud =
+      static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
+  if (ps::baudConstant(baud) == 0)
+    throw UsageError("--baud: " + std::to_string(baud) + " is not a standard termios rate");
   const double seconds = Args::number("--seconds", a.value("seconds", "2"));
-  if (seconds < 0.5 || seconds > 600) throw UsageError("--seconds: expected 0.5..600, got " + a.value("seconds", ""));
-  const auto hello_version = static_cast<std::uint8_t>(
-      Args::count("--hello-version", a.value("hello-version", std::to_string(ps::kProtocolVersion)), 0, 255));
+  if (seconds < 0.5 || seconds > 600)
+    throw UsageError("--seconds: expected 0.5..600, got " + a.value("seconds", ""));
+  const auto hello_version = static_cast<std::uint8_t>(Args::count(
+      "--hello-version", a.value("hello-version", std::to_string(ps::kProtocolVersion)), 0, 255));
   try {
     const ProbeResult r = runProbe(port, baud, seconds, hello_version);
     const bool healthy = r.telemetry_samples >= 2 && !r.rtt_ms.empty();
@@ -341,8 +365,9 @@ int cmdProbe(int argc, char** argv) {
       printText(std::cout, port, baud, r, healthy);
     }
     if (!healthy) {
-      std::cerr << "omni probe: link unhealthy: " << r.telemetry_samples << " telemetry samples and "
-                << r.rtt_ms.size() << " heartbeat echoes in " << seconds << " s after the handshake\n";
+      std::cerr << "omni probe: link unhealthy: " << r.telemetry_samples
+                << " telemetry samples and " << r.rtt_ms.size() << " heartbeat echoes in "
+                << seconds << " s after the handshake\n";
       return kExitUnhealthy;
     }
     return 0;

@@ -98,7 +98,9 @@ void objectBody(std::ostream& o, const RunResult& r, const std::string& indent,
   kv("max_abs_error_x_m", jsonNumber(r.max_abs_error_x_m));
   kv("max_abs_error_y_m", jsonNumber(r.max_abs_error_y_m));
   kv("odometry_drift_m", jsonNumber(r.odometry_drift_m));
-  kv("odometry_drift_percent", jsonNumber(r.distance_travelled_m > 0 ? 100.0 * r.odometry_drift_m / r.distance_travelled_m : 0.0));
+  kv("odometry_drift_percent",
+     jsonNumber(r.distance_travelled_m > 0 ? 100.0 * r.odometry_drift_m / r.distance_travelled_m
+                                           : 0.0));
   kv("odometry_drift_heading_deg", jsonNumber(r.odometry_drift_heading_deg));
   kv("other_estimator_drift_m", jsonNumber(r.other_odometry_drift_m));
   kv("final_x_m", jsonNumber(r.final_truth.x_m));
@@ -123,20 +125,20 @@ void objectBody(std::ostream& o, const RunResult& r, const std::string& indent,
 std::optional<PaperFigures> paperFiguresFor(const RunResult& r) {
   const std::string k = testKey(r);
   if (k == "square") {
-    return PaperFigures{k, 0.104, 0.1224, std::hypot(0.1127, 0.103), std::nullopt,
-                        "stopped at (-11.27, -10.3) cm"};
+    return PaperFigures{
+        k, 0.104, 0.1224, std::hypot(0.1127, 0.103), std::nullopt, "stopped at (-11.27, -10.3) cm"};
   }
   if (k == "triangle") {
-    return PaperFigures{k, 0.221, 0.123, std::hypot(0.056, 0.101), std::nullopt,
-                        "stopped at (-5.6, -10.1) cm"};
+    return PaperFigures{
+        k, 0.221, 0.123, std::hypot(0.056, 0.101), std::nullopt, "stopped at (-5.6, -10.1) cm"};
   }
   if (k == "centered_turn") {
-    return PaperFigures{k, std::nullopt, std::nullopt, 0.01, 4.0,
-                        "1 cm in the text, 4.2 cm in the conclusion"};
+    return PaperFigures{k,    std::nullopt, std::nullopt,
+                        0.01, 4.0,          "1 cm in the text, 4.2 cm in the conclusion"};
   }
   if (k == "drive_forward") {
-    return PaperFigures{k, 0.05, 0.02, std::hypot(0.05, 0.02), std::nullopt,
-                        "5 cm in x, 2 cm in y"};
+    return PaperFigures{
+        k, 0.05, 0.02, std::hypot(0.05, 0.02), std::nullopt, "5 cm in x, 2 cm in y"};
   }
   return std::nullopt;
 }
@@ -158,7 +160,8 @@ void printReport(std::ostream& o, const std::vector<FileResults>& files) {
       o << "  reached every waypoint: " << (r.reached ? "yes" : "NO") << " (" << r.waypoints_reached
         << " of " << r.waypoints << ")\n";
     }
-    if (!r.has_truth) o << "  (no ground truth on this backend: errors are against the robot's own estimate)\n";
+    if (!r.has_truth)
+      o << "  (no ground truth on this backend: errors are against the robot's own estimate)\n";
     if (r.backend != "sim" || r.link.samples_lost > 0 || r.link.fault) {
       o << "  link: " << r.link.samples_received << " samples received, " << r.link.samples_lost
         << " lost" << (r.link.fault ? ", FAULT" : "")
@@ -166,14 +169,16 @@ void printReport(std::ostream& o, const std::vector<FileResults>& files) {
       if (r.link.num_counters > 0) {
         o << "  link counters:";
         for (int i = 0; i < r.link.num_counters; ++i) {
-          o << (i % 4 == 0 ? "\n    " : ", ") << r.link.counters[i].name << " " << r.link.counters[i].value;
+          o << (i % 4 == 0 ? "\n    " : ", ") << r.link.counters[i].name << " "
+            << r.link.counters[i].value;
         }
         o << "\n";
       }
     }
     const std::optional<PaperFigures> p = paperFiguresFor(r);
     auto paperCm = [&](const std::optional<double>& v) { return v ? cm(*v, 2) : std::string("-"); };
-    o << "                                   " << (many ? "   mean    worst" : "   this run") << "    paper\n";
+    o << "                                   " << (many ? "   mean    worst" : "   this run")
+      << "    paper\n";
     auto row = [&](const char* label, const std::function<double(const RunResult&)>& get,
                    const std::string& unit, const std::string& paper, int prec) {
       o << "  " << std::left << std::setw(33) << label << std::right;
@@ -184,30 +189,45 @@ void printReport(std::ostream& o, const std::vector<FileResults>& files) {
       }
       o << std::setw(9) << paper << "  " << unit << "\n";
     };
-    row("max cross-track error", [](const RunResult& t) { return mToCm(t.max_cross_track_error_m); },
-        "cm", "-", 2);
-    row("rms cross-track error", [](const RunResult& t) { return mToCm(t.rms_cross_track_error_m); },
-        "cm", "-", 2);
-    row("max |error| along x", [](const RunResult& t) { return mToCm(t.max_abs_error_x_m); }, "cm",
+    row(
+        "max cross-track error",
+        [](const RunResult& t) { return mToCm(t.max_cross_track_error_m); }, "cm", "-", 2);
+    row(
+        "rms cross-track error",
+        [](const RunResult& t) { return mToCm(t.rms_cross_track_error_m); }, "cm", "-", 2);
+    row(
+        "max |error| along x", [](const RunResult& t) { return mToCm(t.max_abs_error_x_m); }, "cm",
         p ? paperCm(p->max_abs_error_x_m) : "-", 2);
-    row("max |error| along y", [](const RunResult& t) { return mToCm(t.max_abs_error_y_m); }, "cm",
+    row(
+        "max |error| along y", [](const RunResult& t) { return mToCm(t.max_abs_error_y_m); }, "cm",
         p ? paperCm(p->max_abs_error_y_m) : "-", 2);
-    row("final position error", [](const RunResult& t) { return mToCm(t.final_position_error_m); },
+    row(
+        "final position error", [](const RunResult& t) { return mToCm(t.final_position_error_m); },
         "cm", p ? paperCm(p->final_position_error_m) : "-", 2);
-    row("final heading error", [](const RunResult& t) { return t.final_heading_error_deg; }, "deg",
+    row(
+        "final heading error", [](const RunResult& t) { return t.final_heading_error_deg; }, "deg",
         p && p->final_heading_error_deg ? num(*p->final_heading_error_deg, 1) : "-", 3);
-    row("odometry drift (estimate - truth)", [](const RunResult& t) { return mToCm(t.odometry_drift_m); },
-        "cm", "-", 2);
-    row("  as % of distance travelled",
+    row(
+        "odometry drift (estimate - truth)",
+        [](const RunResult& t) { return mToCm(t.odometry_drift_m); }, "cm", "-", 2);
+    row(
+        "  as % of distance travelled",
         [](const RunResult& t) {
-          return t.distance_travelled_m > 0 ? 100.0 * t.odometry_drift_m / t.distance_travelled_m : 0.0;
+          return t.distance_travelled_m > 0 ? 100.0 * t.odometry_drift_m / t.distance_travelled_m
+                                            : 0.0;
         },
         "%", "-", 3);
-    row(r.estimator == "paper" ? "  our estimator on the same run" : "  paper's eq. 13-19 on the same run",
+    row(
+        r.estimator == "paper" ? "  our estimator on the same run"
+                               : "  paper's eq. 13-19 on the same run",
         [](const RunResult& t) { return mToCm(t.other_odometry_drift_m); }, "cm", "-", 2);
-    row("distance travelled", [](const RunResult& t) { return t.distance_travelled_m; }, "m", "-", 3);
-    row("simulated time", [](const RunResult& t) { return t.sim_time_s; }, "s", "-", 2);
-    row("wall time", [](const RunResult& t) { return t.wall_time_s; }, "s", "-", 3);
+    row(
+        "distance travelled", [](const RunResult& t) { return t.distance_travelled_m; }, "m", "-",
+        3);
+    row(
+        "simulated time", [](const RunResult& t) { return t.sim_time_s; }, "s", "-", 2);
+    row(
+        "wall time", [](const RunResult& t) { return t.wall_time_s; }, "s", "-", 3);
     if (p && !p->note.empty()) o << "  paper: " << p->note << "\n";
   }
 }
@@ -224,7 +244,8 @@ void printJson(std::ostream& o, const std::vector<FileResults>& files) {
     } else {
       // Worst trial per metric, so a threshold check on these keys is conservative.
       RunResult w = f.first();
-      w.reached = std::all_of(f.trials.begin(), f.trials.end(), [](const RunResult& t) { return t.reached; });
+      w.reached = std::all_of(f.trials.begin(), f.trials.end(),
+                              [](const RunResult& t) { return t.reached; });
       for (const RunResult& t : f.trials) {
         w.final_position_error_m = std::max(w.final_position_error_m, t.final_position_error_m);
         w.final_heading_error_deg = std::max(w.final_heading_error_deg, t.final_heading_error_deg);
@@ -280,12 +301,23 @@ std::string xmlText(const std::string& s) {
   std::string o;
   for (char c : oneLine(s)) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&apos;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -300,8 +332,8 @@ void appendNumber(std::string& out, double v) {
 }  // namespace
 
 CsvArtefact::CsvArtefact(const std::string& path, const RunResult& r) : file_(path) {
-  file_.write("# " + oneLine(r.name) + ": mode " + r.mode + ", noise " + oneLine(r.noise) + ", seed " +
-              std::to_string(r.seed) + ", estimator " + r.estimator +
+  file_.write("# " + oneLine(r.name) + ": mode " + r.mode + ", noise " + oneLine(r.noise) +
+              ", seed " + std::to_string(r.seed) + ", estimator " + r.estimator +
               "; route frame, metres, degrees, rad/s\n");
   // tracking_error_m: |true position - the moving reference point| (the
   // report's cross-track error is to the nearest point of the polyline).
@@ -315,10 +347,17 @@ CsvArtefact::CsvArtefact(const std::string& path, const RunResult& r) : file_(pa
 
 void CsvArtefact::add(const RunRow& row) {
   const double values[] = {row.t_s,
-                           row.reference.x_m, row.reference.y_m, radToDeg(row.reference.yaw_rad),
-                           row.truth.x_m, row.truth.y_m, radToDeg(row.truth.yaw_rad),
-                           row.estimate.x_m, row.estimate.y_m, radToDeg(row.estimate.yaw_rad),
-                           row.other_estimate.x_m, row.other_estimate.y_m,
+                           row.reference.x_m,
+                           row.reference.y_m,
+                           radToDeg(row.reference.yaw_rad),
+                           row.truth.x_m,
+                           row.truth.y_m,
+                           radToDeg(row.truth.yaw_rad),
+                           row.estimate.x_m,
+                           row.estimate.y_m,
+                           radToDeg(row.estimate.yaw_rad),
+                           row.other_estimate.x_m,
+                           row.other_estimate.y_m,
                            radToDeg(row.other_estimate.yaw_rad)};
   bool first = true;
   for (double v : values) {
@@ -335,7 +374,8 @@ void CsvArtefact::add(const RunRow& row) {
     appendNumber(buf_, v);
   }
   buf_ += ',';
-  appendNumber(buf_, std::hypot(row.truth.x_m - row.reference.x_m, row.truth.y_m - row.reference.y_m));
+  appendNumber(buf_,
+               std::hypot(row.truth.x_m - row.reference.x_m, row.truth.y_m - row.reference.y_m));
   buf_ += '\n';
   if (buf_.size() > (1 << 15)) {
     file_.write(buf_);
@@ -354,7 +394,7 @@ namespace {
 
 /// A plot panel: data bounds mapped onto a pixel box (y up).
 struct Panel {
-  double x0, y0, w, h;              // pixel box
+  double x0, y0, w, h;                // pixel box
   double min_x, max_x, min_y, max_y;  // data bounds
   double px(double x) const { return x0 + (x - min_x) / (max_x - min_x) * w; }
   double py(double y) const { return y0 + h - (y - min_y) / (max_y - min_y) * h; }
@@ -388,22 +428,25 @@ std::string axes(const Panel& p, const std::string& title, const std::string& xl
                  const std::string& ylabel) {
   std::string s;
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"#444\"/>\n"
-                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"14\">%s</text>\n"
-                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%s</text>\n"
-                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f %.1f)\">%s</text>\n",
-                p.x0, p.y0, p.w, p.h, p.x0 + p.w / 2, p.y0 - 8, title.c_str(), p.x0 + p.w / 2,
-                p.y0 + p.h + 34, xlabel.c_str(), p.x0 - 44, p.y0 + p.h / 2, p.x0 - 44, p.y0 + p.h / 2,
-                ylabel.c_str());
+  std::snprintf(
+      buf, sizeof buf,
+      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"#444\"/>\n"
+      "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"14\">%s</text>\n"
+      "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%s</text>\n"
+      "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f "
+      "%.1f)\">%s</text>\n",
+      p.x0, p.y0, p.w, p.h, p.x0 + p.w / 2, p.y0 - 8, title.c_str(), p.x0 + p.w / 2,
+      p.y0 + p.h + 34, xlabel.c_str(), p.x0 - 44, p.y0 + p.h / 2, p.x0 - 44, p.y0 + p.h / 2,
+      ylabel.c_str());
   s += buf;
   for (int i = 0; i <= 4; ++i) {
     const double fx = p.min_x + (p.max_x - p.min_x) * i / 4.0;
     const double fy = p.min_y + (p.max_y - p.min_y) * i / 4.0;
-    std::snprintf(buf, sizeof buf,
-                  "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"11\">%.3g</text>\n"
-                  "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\" font-size=\"11\">%.3g</text>\n",
-                  p.px(fx), p.y0 + p.h + 16, fx, p.x0 - 4, p.py(fy) + 4, fy);
+    std::snprintf(
+        buf, sizeof buf,
+        "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"11\">%.3g</text>\n"
+        "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\" font-size=\"11\">%.3g</text>\n",
+        p.px(fx), p.y0 + p.h + 16, fx, p.x0 - 4, p.py(fy) + 4, fy);
     s += buf;
   }
   return s;
@@ -418,14 +461,18 @@ double trackingErrorCm(const RunRow& r) {
 
 }  // namespace
 
-std::string writeSvgPlot(const std::string& path, const RunResult& run, const std::vector<RunRow>& rows) {
+std::string writeSvgPlot(const std::string& path, const RunResult& run,
+                         const std::vector<RunRow>& rows) {
   OutputFile out(path);
   std::string s =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1200\" height=\"560\" viewBox=\"0 0 1200 560\" "
-      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"1200\" height=\"560\" fill=\"white\"/>\n";
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1200\" height=\"560\" viewBox=\"0 0 1200 "
+      "560\" "
+      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"1200\" height=\"560\" "
+      "fill=\"white\"/>\n";
   s += "<text x=\"600\" y=\"22\" text-anchor=\"middle\" font-size=\"16\">" +
-       xmlText(run.name + " (" + run.mode + ", noise " + run.noise + ", estimator " + run.estimator + ")") +
+       xmlText(run.name + " (" + run.mode + ", noise " + run.noise + ", estimator " +
+               run.estimator + ")") +
        "</text>\n";
   if (!rows.empty()) {
     // Left: the path in the route frame, equal scales on both axes.
@@ -455,12 +502,14 @@ std::string writeSvgPlot(const std::string& path, const RunResult& run, const st
     const auto ty = [](const RunRow& r) { return mToCm(r.truth.y_m); };
     const auto ex = [](const RunRow& r) { return mToCm(r.estimate.x_m); };
     const auto ey = [](const RunRow& r) { return mToCm(r.estimate.y_m); };
-    s += polyline(a, rows, rx, ry, "stroke=\"#888888\" stroke-width=\"2\" stroke-dasharray=\"6 4\"");
+    s +=
+        polyline(a, rows, rx, ry, "stroke=\"#888888\" stroke-width=\"2\" stroke-dasharray=\"6 4\"");
     s += polyline(a, rows, tx, ty, "stroke=\"#1f77b4\" stroke-width=\"2\"");
     s += polyline(a, rows, ex, ey, "stroke=\"#d62728\" stroke-width=\"1\"");
     // Right: errors over time.
     Panel b{680, 60, 480, 420, rows.front().t_s, rows.back().t_s, 0.0, 0.0};
-    for (const RunRow& r : rows) b.max_y = std::max({b.max_y, estimateErrorCm(r), trackingErrorCm(r)});
+    for (const RunRow& r : rows)
+      b.max_y = std::max({b.max_y, estimateErrorCm(r), trackingErrorCm(r)});
     grow(b.min_x, b.max_x);
     b.max_y = b.max_y > 0.0 ? 1.05 * b.max_y : 1.0;
     s += axes(b, "error over time", "t [s]", "[cm]");
@@ -469,7 +518,8 @@ std::string writeSvgPlot(const std::string& path, const RunResult& run, const st
     s += polyline(b, rows, t, estimateErrorCm, "stroke=\"#d62728\" stroke-width=\"1\"");
   }
   s += "<g font-size=\"12\">"
-       "<line x1=\"300\" y1=\"535\" x2=\"330\" y2=\"535\" stroke=\"#888888\" stroke-width=\"2\" stroke-dasharray=\"6 4\"/>"
+       "<line x1=\"300\" y1=\"535\" x2=\"330\" y2=\"535\" stroke=\"#888888\" stroke-width=\"2\" "
+       "stroke-dasharray=\"6 4\"/>"
        "<text x=\"335\" y=\"539\">reference</text>"
        "<line x1=\"430\" y1=\"535\" x2=\"460\" y2=\"535\" stroke=\"#1f77b4\" stroke-width=\"2\"/>"
        "<text x=\"465\" y=\"539\">actual (ground truth); right: |actual - reference|</text>"

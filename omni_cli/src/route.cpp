@@ -99,7 +99,8 @@ Route loadRoute(const std::string& path) {
   }
 }
 
-WaypointFollowerConfig followerConfigFor(const Route& route, const WaypointFollowerConfig& defaults) {
+WaypointFollowerConfig followerConfigFor(const Route& route,
+                                         const WaypointFollowerConfig& defaults) {
   WaypointFollowerConfig fc = defaults;
   fc.mode = route.mode;
   if (route.position_tolerance_m) fc.position_tolerance_m = *route.position_tolerance_m;
@@ -117,9 +118,9 @@ void checkRunTime(const Route& route, const WaypointFollowerConfig& defaults) {
     std::ostringstream s;
     s.precision(4);
     const FileMark m = route.waypoint_marks.empty() ? FileMark{1, 1} : route.waypoint_marks.front();
-    s << route.file << ":" << m.line << ":" << m.column << ": the route would run for up to " << budget
-      << " s (planned " << follower.plannedDurationS() << " s at max_speed " << fc.max_speed_m_s
-      << " m/s, plus settle time); allowed at most " << kMaxRunTimeS
+    s << route.file << ":" << m.line << ":" << m.column << ": the route would run for up to "
+      << budget << " s (planned " << follower.plannedDurationS() << " s at max_speed "
+      << fc.max_speed_m_s << " m/s, plus settle time); allowed at most " << kMaxRunTimeS
       << " s: raise max_speed or shorten the route";
     throw RouteError(s.str());
   }
@@ -131,7 +132,8 @@ std::vector<Pose2> referencePolyline(const Route& route) {
   for (const Waypoint& w : route.waypoints) {
     if (route.mode == MotionMode::kDriveForward) pts.push_back(Pose2{w.x_m, at.y_m, at.yaw_rad});
     double held = at.yaw_rad;
-    if (route.mode == MotionMode::kCenteredTurn && std::hypot(w.x_m - at.x_m, w.y_m - at.y_m) > 0.0) {
+    if (route.mode == MotionMode::kCenteredTurn &&
+        std::hypot(w.x_m - at.x_m, w.y_m - at.y_m) > 0.0) {
       held = std::atan2(w.y_m - at.y_m, w.x_m - at.x_m);  // it turns to face the waypoint
     }
     at = Pose2{w.x_m, w.y_m, w.has_yaw ? w.yaw_rad : held};
@@ -140,7 +142,8 @@ std::vector<Pose2> referencePolyline(const Route& route) {
   return pts;
 }
 
-Placement placeRoute(const Route& route, double half_x_m, double half_y_m, double footprint_radius_m) {
+Placement placeRoute(const Route& route, double half_x_m, double half_y_m,
+                     double footprint_radius_m) {
   const std::vector<Pose2> pts = referencePolyline(route);
   double min_x = pts[0].x_m, max_x = pts[0].x_m, min_y = pts[0].y_m, max_y = pts[0].y_m;
   for (const Pose2& p : pts) {
@@ -161,9 +164,10 @@ Placement placeRoute(const Route& route, double half_x_m, double half_y_m, doubl
     if (std::abs(wx) > room_x + 1e-9 || std::abs(wy) > room_y + 1e-9) {
       std::ostringstream s;
       s.precision(4);
-      s << route.file << ":" << route.waypoint_marks[i].line << ":" << route.waypoint_marks[i].column
-        << ": waypoints[" << i << "] lies outside the arena: the route spans " << (max_x - min_x)
-        << " x " << (max_y - min_y) << " m, and the robot (footprint radius " << footprint_radius_m
+      s << route.file << ":" << route.waypoint_marks[i].line << ":"
+        << route.waypoint_marks[i].column << ": waypoints[" << i
+        << "] lies outside the arena: the route spans " << (max_x - min_x) << " x "
+        << (max_y - min_y) << " m, and the robot (footprint radius " << footprint_radius_m
         << " m) fits a route of at most " << 2.0 * room_x << " x " << 2.0 * room_y << " m";
       throw RouteError(s.str());
     }

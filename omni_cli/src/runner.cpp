@@ -56,7 +56,8 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   host::SupervisorConfig sc;
   sc.cmd_timeout_s = 0.0;
   sc.route_hold_s = opt.settle_after_s;
-  sc.route_time_margin_s = kRunTimeMarginS;  // the budget checkRunTime capped when the file was read
+  sc.route_time_margin_s =
+      kRunTimeMarginS;  // the budget checkRunTime capped when the file was read
   sc.drive_with_paper_estimator = opt.paper_estimator;
   host::DriveSupervisor sup(opt.host, io, sc, {}, route.start);
 
@@ -73,10 +74,10 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
     if ((res.stopped_by_signal = host::StopSignals::pending()) != 0) break;
     if (next().events.calibration_overdue) {
       sup.stopNow();
-      throw std::runtime_error("omni: the gyro bias is not known after " +
-                               std::to_string(opt.host.calibration_time_s) +
-                               " s of standstill (estimator.calibration_time_s in " + opt.host.control_file +
-                               " must exceed gyro_bias_tau_s + gyro_bias_settle_s)");
+      throw std::runtime_error(
+          "omni: the gyro bias is not known after " + std::to_string(opt.host.calibration_time_s) +
+          " s of standstill (estimator.calibration_time_s in " + opt.host.control_file +
+          " must exceed gyro_bias_tau_s + gyro_bias_settle_s)");
     }
   }
   const double t0 = sup.baseState().stamp_s;
@@ -87,8 +88,8 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
         sup.startRoute(route.waypoints, route.start, followerConfigFor(route, opt.host.route));
     if (!started.accepted()) {
       sup.stopNow();
-      throw std::runtime_error("omni: route " + route.file + " not started: " + toString(started.status) + " " +
-                               started.detail);
+      throw std::runtime_error("omni: route " + route.file +
+                               " not started: " + toString(started.status) + " " + started.detail);
     }
     if (res.has_truth) stats.add(truthInRoute());
   }
@@ -137,8 +138,8 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   const host::RouteOutcome& outcome = sup.routeOutcome();
   res.waypoints_reached = outcome.waypoints_reached;
   res.reached = outcome.reached && res.stopped_by_signal == 0;
-  res.final_position_error_m = std::hypot(res.final_truth.x_m - res.target.x_m,
-                                          res.final_truth.y_m - res.target.y_m);
+  res.final_position_error_m =
+      std::hypot(res.final_truth.x_m - res.target.x_m, res.final_truth.y_m - res.target.y_m);
   res.final_heading_error_deg =
       std::abs(radToDeg(angleDifference(res.final_truth.yaw_rad, res.target.yaw_rad)));
   res.max_cross_track_error_m = stats.maxM();

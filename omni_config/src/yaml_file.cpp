@@ -33,8 +33,8 @@ int toIntChecked(const std::string& key, double v) {
   const double r = std::round(v);
   if (!(r >= static_cast<double>(INT_MIN) && r <= static_cast<double>(INT_MAX))) {
     std::ostringstream s;
-    s << "key '" << key << "' = " << v << ": does not fit an int (allowed ["
-      << INT_MIN << ", " << INT_MAX << "])";
+    s << "key '" << key << "' = " << v << ": does not fit an int (allowed [" << INT_MIN << ", "
+      << INT_MAX << "])";
     throw ConfigError(s.str());
   }
   return static_cast<int>(r);
@@ -130,11 +130,12 @@ Section Section::load(const std::string& file) {
                       (ec ? ec.message() : std::string("No such file or directory")));
   }
   if (fs::is_directory(st)) throw ConfigError(file + ": is a directory, expected a YAML file");
-  if (!fs::is_regular_file(st)) throw ConfigError(file + ": not a regular file, expected a YAML file");
+  if (!fs::is_regular_file(st))
+    throw ConfigError(file + ": not a regular file, expected a YAML file");
   const auto size = fs::file_size(file, ec);
   if (!ec && size > kMaxFileBytes) {
-    throw ConfigError(file + ": " + std::to_string(size) + " bytes; a configuration file has at most " +
-                      std::to_string(kMaxFileBytes));
+    throw ConfigError(file + ": " + std::to_string(size) +
+                      " bytes; a configuration file has at most " + std::to_string(kMaxFileBytes));
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file + ": cannot open the file: " + std::strerror(errno));
@@ -200,7 +201,8 @@ std::optional<Section> Section::optionalSection(const std::string& k) {
   return section(k);
 }
 
-double Section::toNumber(const YAML::Node& n, const std::string& full_key, const Range& range) const {
+double Section::toNumber(const YAML::Node& n, const std::string& full_key,
+                         const Range& range) const {
   const std::string at = where(file(), markOfNode(n).line > 0 ? markOfNode(n) : mark());
   if (!n.IsScalar()) {
     throw ConfigError(at + ": key '" + full_key + "': expected a number in " + range.text() +
@@ -210,12 +212,13 @@ double Section::toNumber(const YAML::Node& n, const std::string& full_key, const
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    throw ConfigError(at + ": key '" + full_key + "' = '" + n.Scalar() + "': expected a number in " +
-                      range.text());
+    throw ConfigError(at + ": key '" + full_key + "' = '" + n.Scalar() +
+                      "': expected a number in " + range.text());
   }
   // NaN never lies in a range; inf only in one with an infinite closed end.
-  if (!range.contains(v) || (std::isinf(v) && !(v > 0 ? range.hi_kind == Bound::kClosed && std::isinf(range.hi)
-                                                     : range.lo_kind == Bound::kClosed && std::isinf(range.lo)))) {
+  if (!range.contains(v) ||
+      (std::isinf(v) && !(v > 0 ? range.hi_kind == Bound::kClosed && std::isinf(range.hi)
+                                : range.lo_kind == Bound::kClosed && std::isinf(range.lo)))) {
     throw ConfigError(rangeMessage(at, full_key, n.Scalar(), range.text()));
   }
   return v;
@@ -244,7 +247,8 @@ int Section::integer(const std::string& k, int lo, int hi) {
     throw ConfigError(rangeMessage(where(file(), markOf(k)), key(k),
                                    n.IsScalar() ? "'" + n.Scalar() + "'" : describe(n), allowed));
   }
-  if (v < lo || v > hi) throw ConfigError(rangeMessage(where(file(), markOf(k)), key(k), n.Scalar(), allowed));
+  if (v < lo || v > hi)
+    throw ConfigError(rangeMessage(where(file(), markOf(k)), key(k), n.Scalar(), allowed));
   return static_cast<int>(v);
 }
 
@@ -271,7 +275,8 @@ std::string Section::choice(const std::string& k, std::initializer_list<const ch
     if (v == a) return v;
     list += std::string(list.empty() ? "" : ", ") + a;
   }
-  throw ConfigError(rangeMessage(where(file(), markOf(k)), key(k), "'" + v + "'", "one of: " + list));
+  throw ConfigError(
+      rangeMessage(where(file(), markOf(k)), key(k), "'" + v + "'", "one of: " + list));
 }
 
 std::vector<Section> Section::list(const std::string& k, std::size_t min, std::size_t max) {
@@ -279,15 +284,16 @@ std::vector<Section> Section::list(const std::string& k, std::size_t min, std::s
   if (!n.IsSequence()) fail(k, "expected a list, got " + describe(n));
   if (n.size() < min || n.size() > max) {
     fail(k, "a list of " + std::to_string(n.size()) + " entries; allowed " +
-                (min == max ? std::to_string(min) : std::to_string(min) + " to " + std::to_string(max)));
+                (min == max ? std::to_string(min)
+                            : std::to_string(min) + " to " + std::to_string(max)));
   }
   std::vector<Section> out;
   out.reserve(n.size());
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string p = key(k) + "[" + std::to_string(i) + "]";
     if (!n[i].IsMap()) {
-      throw ConfigError(where(file(), markOfNode(n[i]).line > 0 ? markOfNode(n[i]) : markOf(k)) + ": key '" +
-                        p + "': expected a map, got " + describe(n[i]));
+      throw ConfigError(where(file(), markOfNode(n[i]).line > 0 ? markOfNode(n[i]) : markOf(k)) +
+                        ": key '" + p + "': expected a map, got " + describe(n[i]));
     }
     out.push_back(Section(n[i], p, marks_));
   }

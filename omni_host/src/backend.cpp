@@ -39,8 +39,8 @@ class SimRobotView final : public SimulationView {
 #endif
 
 [[noreturn]] [[maybe_unused]] void notBuilt(const std::string& kind, const char* option) {
-  throw std::runtime_error("omni: backend '" + kind + "' is not part of this build (configured with " + option +
-                           "=OFF)");
+  throw std::runtime_error("omni: backend '" + kind +
+                           "' is not part of this build (configured with " + option + "=OFF)");
 }
 
 }  // namespace
@@ -63,7 +63,8 @@ Backend openBackend(const BackendOptions& o) {
 #ifdef OMNI_HOST_HAVE_SERIAL
     // The master microcontroller (or `omni mcu-emulator`) on a serial port:
     // omni_serial/serial_robot.hpp, docs/serial_protocol.md.
-    if (o.port.empty()) throw std::runtime_error("omni: backend 'serial' needs a port (--port DEV, ~serial/port)");
+    if (o.port.empty())
+      throw std::runtime_error("omni: backend 'serial' needs a port (--port DEV, ~serial/port)");
     serial::SerialOptions so;
     so.port = o.port;
     so.baud = o.baud;

@@ -17,7 +17,8 @@ paper::PaperOdometryConfig paperConfig(const HostConfig& c) {
     p.counts_per_rev[k] = c.followers[k].counts_per_rev;
   }
   // d_enc of eq. (15): the distance of encoders 2 and 3 from the centre.
-  p.encoder_distance_m = 0.5 * (c.followers[1].position_m.norm() + c.followers[2].position_m.norm());
+  p.encoder_distance_m =
+      0.5 * (c.followers[1].position_m.norm() + c.followers[2].position_m.norm());
   p.wrap_safe_blend = false;  // eq. (17) as printed
   return p;
 }
@@ -43,18 +44,19 @@ BaseController::BaseController(const HostConfig& config, const RobotInfo& info)
       paper_(paperConfig(config)),
       compass_(MagnetometerConfig{}),
       motor_trackers_(motorTrackers(config.motor_counts_per_wheel_rev, info.motor_counter_bits)),
-      follower_trackers_(followerTrackers(config.followers[0].counts_per_rev,
-                                          info.follower_counter_bits)) {
+      follower_trackers_(
+          followerTrackers(config.followers[0].counts_per_rev, info.follower_counter_bits)) {
   if (info.follower_counter_bits != config.follower_counter_bits) {
-    throw std::runtime_error("omni: robot reports " + std::to_string(info.follower_counter_bits) +
-                             "-bit follower counters but " + config.robot_file +
-                             " says followers.counter_bits = " +
-                             std::to_string(config.follower_counter_bits));
+    throw std::runtime_error(
+        "omni: robot reports " + std::to_string(info.follower_counter_bits) +
+        "-bit follower counters but " + config.robot_file +
+        " says followers.counter_bits = " + std::to_string(config.follower_counter_bits));
   }
   if (info.motor_counter_bits != config.motor_counter_bits) {
-    throw std::runtime_error("omni: robot reports " + std::to_string(info.motor_counter_bits) +
-                             "-bit motor counters but " + config.robot_file +
-                             " says motor.counter_bits = " + std::to_string(config.motor_counter_bits));
+    throw std::runtime_error(
+        "omni: robot reports " + std::to_string(info.motor_counter_bits) +
+        "-bit motor counters but " + config.robot_file +
+        " says motor.counter_bits = " + std::to_string(config.motor_counter_bits));
   }
 }
 
@@ -66,7 +68,8 @@ const BaseState& BaseController::update(const SensorSample& sample, bool held_st
   have_stamp_ = true;
 
   for (int i = 0; i < kNumWheels; ++i) {
-    s.wheel_angle_rad[i] += motor_trackers_[i].countsToRad(motor_trackers_[i].update(sample.motor_counts[i]));
+    s.wheel_angle_rad[i] +=
+        motor_trackers_[i].countsToRad(motor_trackers_[i].update(sample.motor_counts[i]));
     s.wheel_speed_rad_s[i] = sample.wheel_speed_rad_s[i];
   }
   std::array<std::int64_t, kNumFollowers> follower_deltas{};
@@ -81,8 +84,10 @@ const BaseState& BaseController::update(const SensorSample& sample, bool held_st
     s.imu = sample.imu;
     s.imu_valid = true;
     gyro_z = sample.imu.gyro_rad_s[2];
-    const Eigen::Vector3d mag(sample.imu.mag_tesla[0], sample.imu.mag_tesla[1], sample.imu.mag_tesla[2]);
-    const Eigen::Vector3d acc(sample.imu.accel_m_s2[0], sample.imu.accel_m_s2[1], sample.imu.accel_m_s2[2]);
+    const Eigen::Vector3d mag(sample.imu.mag_tesla[0], sample.imu.mag_tesla[1],
+                              sample.imu.mag_tesla[2]);
+    const Eigen::Vector3d acc(sample.imu.accel_m_s2[0], sample.imu.accel_m_s2[1],
+                              sample.imu.accel_m_s2[2]);
     const CompassHeading h = compass_.heading(mag, acc);
     if (h.valid) {
       if (!have_compass_offset_) {
@@ -95,7 +100,8 @@ const BaseState& BaseController::update(const SensorSample& sample, bool held_st
   }
 
   const double dt = first ? 0.0 : s.dt_s;
-  s.estimate = estimator_.update(sample.follower_counts, dt > 0.0 ? gyro_z : std::numeric_limits<double>::quiet_NaN(),
+  s.estimate = estimator_.update(sample.follower_counts,
+                                 dt > 0.0 ? gyro_z : std::numeric_limits<double>::quiet_NaN(),
                                  absolute_yaw, dt, held_still);
   // Paper's estimator: eq. (13)-(19) with the compass yaw as the "IMU yaw".
   s.paper_pose = paper_.update(follower_deltas, wrapToPi(s.compass_yaw_rad - start_.yaw_rad));

@@ -24,10 +24,11 @@ bool isFinite(const Twist2& t) {
 int calibrationSamples(const HostConfig& host, double period_s) {
   const double n = std::ceil(host.calibration_time_s / period_s);
   if (!(n >= 0.0) || n > 1e8) {
-    throw std::invalid_argument("omni: estimator.calibration_time_s = " + std::to_string(host.calibration_time_s) +
-                                " (in " + host.control_file + ") gives " + std::to_string(n) +
-                                " calibration samples at the robot's period of " + std::to_string(period_s) +
-                                " s: allowed [0, 1e8]");
+    throw std::invalid_argument(
+        "omni: estimator.calibration_time_s = " + std::to_string(host.calibration_time_s) +
+        " (in " + host.control_file + ") gives " + std::to_string(n) +
+        " calibration samples at the robot's period of " + std::to_string(period_s) +
+        " s: allowed [0, 1e8]");
   }
   return static_cast<int>(n);
 }
@@ -36,22 +37,32 @@ int calibrationSamples(const HostConfig& host, double period_s) {
 
 const char* toString(DriveState s) {
   switch (s) {
-    case DriveState::kCalibrating: return "calibrating";
-    case DriveState::kIdle: return "idle";
-    case DriveState::kVelocity: return "velocity";
-    case DriveState::kRoute: return "route";
-    case DriveState::kEmergencyStop: return "emergency_stop";
+    case DriveState::kCalibrating:
+      return "calibrating";
+    case DriveState::kIdle:
+      return "idle";
+    case DriveState::kVelocity:
+      return "velocity";
+    case DriveState::kRoute:
+      return "route";
+    case DriveState::kEmergencyStop:
+      return "emergency_stop";
   }
   return "?";
 }
 
 const char* toString(CommandStatus s) {
   switch (s) {
-    case CommandStatus::kAccepted: return "accepted";
-    case CommandStatus::kEmergencyStop: return "emergency stop is set";
-    case CommandStatus::kCalibrating: return "still learning the gyro bias at standstill";
-    case CommandStatus::kNonFinite: return "non-finite value";
-    case CommandStatus::kInvalidRoute: return "invalid route";
+    case CommandStatus::kAccepted:
+      return "accepted";
+    case CommandStatus::kEmergencyStop:
+      return "emergency stop is set";
+    case CommandStatus::kCalibrating:
+      return "still learning the gyro bias at standstill";
+    case CommandStatus::kNonFinite:
+      return "non-finite value";
+    case CommandStatus::kInvalidRoute:
+      return "invalid route";
   }
   return "?";
 }
@@ -60,16 +71,19 @@ void validateSupervisorConfig(const SupervisorConfig& c) {
   const double inf = std::numeric_limits<double>::infinity();
   requireInRange("cmd_timeout_s", c.cmd_timeout_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
   requireInRange("route_hold_s", c.route_hold_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
-  requireInRange("route_time_margin_s", c.route_time_margin_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
-  requireInRange("standstill_hold_s", c.standstill_hold_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
-  requireInRange("standstill_wheel_speed_rad_s", c.standstill_wheel_speed_rad_s, 0.0, Bound::kOpen, inf,
+  requireInRange("route_time_margin_s", c.route_time_margin_s, 0.0, Bound::kClosed, inf,
                  Bound::kOpen);
+  requireInRange("standstill_hold_s", c.standstill_hold_s, 0.0, Bound::kClosed, inf, Bound::kOpen);
+  requireInRange("standstill_wheel_speed_rad_s", c.standstill_wheel_speed_rad_s, 0.0, Bound::kOpen,
+                 inf, Bound::kOpen);
   requireInRange("max_dt_periods", c.max_dt_periods, 0.0, Bound::kOpen, 1000.0, Bound::kClosed);
-  if (c.watchdog_deceleration) validateDeceleration("watchdog_deceleration", *c.watchdog_deceleration);
+  if (c.watchdog_deceleration)
+    validateDeceleration("watchdog_deceleration", *c.watchdog_deceleration);
 }
 
-DriveSupervisor::DriveSupervisor(const HostConfig& host, RobotIO& io, const SupervisorConfig& config,
-                                 SupervisorClock clock, const Pose2& start)
+DriveSupervisor::DriveSupervisor(const HostConfig& host, RobotIO& io,
+                                 const SupervisorConfig& config, SupervisorClock clock,
+                                 const Pose2& start)
     : cfg_(config),
       io_(io),
       clock_(std::move(clock)),
@@ -79,8 +93,9 @@ DriveSupervisor::DriveSupervisor(const HostConfig& host, RobotIO& io, const Supe
   validateSupervisorConfig(cfg_);
   period_s_ = io.info().sample_period_s;
   if (!(period_s_ > 0.0) || !std::isfinite(period_s_)) {
-    throw std::runtime_error("omni: the '" + io.info().backend + "' backend reports a sample period of " +
-                             std::to_string(period_s_) + " s: expected > 0");
+    throw std::runtime_error("omni: the '" + io.info().backend +
+                             "' backend reports a sample period of " + std::to_string(period_s_) +
+                             " s: expected > 0");
   }
   calibration_samples_ = calibrationSamples(host, period_s_);
   use_gyro_ = host.estimator.gyro_weight > 0.0;
@@ -113,7 +128,9 @@ const Pose2& DriveSupervisor::drivingEstimate() const {
   return cfg_.drive_with_paper_estimator ? base_.state().paper_pose : base_.state().estimate.pose;
 }
 
-bool DriveSupervisor::heldStill() const { return state_ == DriveState::kCalibrating || standstill_; }
+bool DriveSupervisor::heldStill() const {
+  return state_ == DriveState::kCalibrating || standstill_;
+}
 
 void DriveSupervisor::updateStandstill(double t) {
   const bool waiting = state_ == DriveState::kIdle || state_ == DriveState::kEmergencyStop;
@@ -276,8 +293,9 @@ CommandResult DriveSupervisor::velocity(const Twist2& twist) {
   return {};
 }
 
-CommandResult DriveSupervisor::startRoute(const std::vector<Waypoint>& waypoints, const std::optional<Pose2>& from,
-                                          const std::optional<WaypointFollowerConfig>& follower_config) {
+CommandResult DriveSupervisor::startRoute(
+    const std::vector<Waypoint>& waypoints, const std::optional<Pose2>& from,
+    const std::optional<WaypointFollowerConfig>& follower_config) {
   if (state_ == DriveState::kEmergencyStop) return {CommandStatus::kEmergencyStop, {}};
   if (state_ == DriveState::kCalibrating) return {CommandStatus::kCalibrating, {}};
   const Pose2 start = from.value_or(drivingEstimate());
@@ -320,9 +338,11 @@ void DriveSupervisor::endRoute(bool finished, bool timed_out, bool cancelled) {
     o.target = Pose2{w.x_m, w.y_m, w.has_yaw ? w.yaw_rad : last_reference_.yaw_rad};
   }
   o.end_estimate = drivingEstimate();
-  o.end_position_error_m = std::hypot(o.end_estimate.x_m - o.target.x_m, o.end_estimate.y_m - o.target.y_m);
+  o.end_position_error_m =
+      std::hypot(o.end_estimate.x_m - o.target.x_m, o.end_estimate.y_m - o.target.y_m);
   o.end_heading_error_rad = std::abs(angleDifference(o.end_estimate.yaw_rad, o.target.yaw_rad));
-  o.reached = finished && f.allReached() && o.end_position_error_m <= f.config().position_tolerance_m &&
+  o.reached = finished && f.allReached() &&
+              o.end_position_error_m <= f.config().position_tolerance_m &&
               o.end_heading_error_rad <= f.config().heading_tolerance_rad;
   state_ = DriveState::kIdle;
   target_ = Twist2{};

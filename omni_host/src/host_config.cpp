@@ -22,12 +22,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Upper ends are generous for any robot of this kind; the lower ends keep
 // every accepted value from giving a run that never ends (a 1e-9 m/s cruise
 // speed or a 1e-9 m tolerance would plan for centuries).
-constexpr config::Range kSpeedMS = kRouteSpeedMS;              // [m/s]
-constexpr config::Range kRateRadS = closed(1e-3, 100.0);      // [rad/s]
-constexpr config::Range kAccel = closed(1e-3, kInf);          // [m/s^2], [rad/s^2]; .inf = no limit
-constexpr config::Range kGainPerS = aboveUpTo(0.0, 100.0);    // proportional gains [1/s]: > 0 (negative is positive feedback)
+constexpr config::Range kSpeedMS = kRouteSpeedMS;         // [m/s]
+constexpr config::Range kRateRadS = closed(1e-3, 100.0);  // [rad/s]
+constexpr config::Range kAccel = closed(1e-3, kInf);      // [m/s^2], [rad/s^2]; .inf = no limit
+constexpr config::Range kGainPerS =
+    aboveUpTo(0.0, 100.0);  // proportional gains [1/s]: > 0 (negative is positive feedback)
 constexpr config::Range kIntegralTimeS = aboveUpTo(0.0, kInf);  // .inf disables the I term
-constexpr config::Range kTimeS = closed(0.0, 600.0);          // standstill and settle times [s]
+constexpr config::Range kTimeS = closed(0.0, 600.0);            // standstill and settle times [s]
 
 void readGeometry(Section& root, WheelGeometry& g) {
   Section wheels = root.section("wheels");

@@ -59,15 +59,24 @@ bool is(const Frame& f, MsgType t) {
 
 std::size_t payloadSize(std::uint8_t type) {
   switch (static_cast<MsgType>(type)) {
-    case MsgType::kHello: return 6;
-    case MsgType::kSetSpeeds: return 8;
-    case MsgType::kSetGains: return 12;
-    case MsgType::kHeartbeat: return 4;
-    case MsgType::kInfo: return 28;
-    case MsgType::kTelemetry: return 56;
-    case MsgType::kStatus: return 20;
-    case MsgType::kHeartbeatEcho: return 8;
-    case MsgType::kAck: return 4;
+    case MsgType::kHello:
+      return 6;
+    case MsgType::kSetSpeeds:
+      return 8;
+    case MsgType::kSetGains:
+      return 12;
+    case MsgType::kHeartbeat:
+      return 4;
+    case MsgType::kInfo:
+      return 28;
+    case MsgType::kTelemetry:
+      return 56;
+    case MsgType::kStatus:
+      return 20;
+    case MsgType::kHeartbeatEcho:
+      return 8;
+    case MsgType::kAck:
+      return 4;
   }
   return 0;
 }
@@ -84,7 +93,8 @@ namespace {
 constexpr std::uint16_t crc16CcittByteBitwise(std::uint16_t crc_in_high_byte) {
   std::uint16_t crc = crc_in_high_byte;
   for (int b = 0; b < 8; ++b) {
-    crc = (crc & 0x8000u) ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021u) : static_cast<std::uint16_t>(crc << 1);
+    crc = (crc & 0x8000u) ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021u)
+                          : static_cast<std::uint16_t>(crc << 1);
   }
   return crc;
 }
@@ -95,7 +105,8 @@ struct Crc16Table {
 
 constexpr Crc16Table makeCrc16Table() {
   Crc16Table t{};
-  for (int i = 0; i < 256; ++i) t.entry[i] = crc16CcittByteBitwise(static_cast<std::uint16_t>(i << 8));
+  for (int i = 0; i < 256; ++i)
+    t.entry[i] = crc16CcittByteBitwise(static_cast<std::uint16_t>(i << 8));
   return t;
 }
 
@@ -117,12 +128,14 @@ std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16
 
 std::uint16_t crc16CcittBitwise(const std::uint8_t* data, std::size_t size, std::uint16_t crc) {
   for (std::size_t i = 0; i < size; ++i) {
-    crc = crc16CcittByteBitwise(static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(data[i]) << 8)));
+    crc = crc16CcittByteBitwise(
+        static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(data[i]) << 8)));
   }
   return crc;
 }
 
-std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* out, std::size_t cap) {
+std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* out,
+                       std::size_t cap) {
   if (cap < size + size / 254 + 1) return 0;
   std::size_t code_at = 0;  // where the current block's code byte goes
   std::size_t o = 1;
@@ -145,7 +158,8 @@ std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* o
   return o;
 }
 
-std::size_t cobsDecode(const std::uint8_t* in, std::size_t size, std::uint8_t* out, std::size_t cap) {
+std::size_t cobsDecode(const std::uint8_t* in, std::size_t size, std::uint8_t* out,
+                       std::size_t cap) {
   std::size_t i = 0, o = 0;
   while (i < size) {
     const std::uint8_t code = in[i++];
@@ -164,8 +178,8 @@ std::size_t cobsDecode(const std::uint8_t* in, std::size_t size, std::uint8_t* o
   return o;
 }
 
-bool encodeFrame(std::uint8_t type, std::uint16_t seq, const std::uint8_t* payload, std::size_t payload_size,
-                 WireFrame& out) {
+bool encodeFrame(std::uint8_t type, std::uint16_t seq, const std::uint8_t* payload,
+                 std::size_t payload_size, WireFrame& out) {
   const std::size_t expected = payloadSize(type);
   if (expected == 0 || payload_size != expected) return false;
   std::uint8_t body[kMaxBodySize];

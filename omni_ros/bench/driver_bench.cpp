@@ -45,7 +45,9 @@ double cpuSeconds(int pid) {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::lround(p / 100.0 * static_cast<double>(v.size() - 1))));
+  const std::size_t i = std::min(
+      v.size() - 1,
+      static_cast<std::size_t>(std::lround(p / 100.0 * static_cast<double>(v.size() - 1))));
   return v[i];
 }
 
@@ -111,7 +113,8 @@ int main(int argc, char** argv) {
   spinner.start();
 
   // Wait for the driver and its gyro calibration.
-  while (ros::ok() && (pub.getNumSubscribers() == 0 || sp_sub.getNumPublishers() == 0)) ros::WallDuration(0.05).sleep();
+  while (ros::ok() && (pub.getNumSubscribers() == 0 || sp_sub.getNumPublishers() == 0))
+    ros::WallDuration(0.05).sleep();
   ros::WallDuration(warmup).sleep();
 
   const ros::WallTime t_start = ros::WallTime::now();
@@ -147,13 +150,19 @@ int main(int argc, char** argv) {
 
   std::lock_guard<std::mutex> l(mu);
   std::printf("omni_driver_bench: %.1f s window\n", wall);
-  std::printf("  odom: %.2f Hz (%ld msgs), gap p50 %.2f ms, p99 %.2f ms, max %.2f ms; stamp age p99 %.2f ms\n",
-              odom_count / wall, odom_count, 1e3 * percentile(odom_gaps, 50), 1e3 * percentile(odom_gaps, 99),
-              1e3 * percentile(odom_gaps, 100), 1e3 * percentile(odom_age, 99));
+  std::printf(
+      "  odom: %.2f Hz (%ld msgs), gap p50 %.2f ms, p99 %.2f ms, max %.2f ms; stamp age p99 %.2f "
+      "ms\n",
+      odom_count / wall, odom_count, 1e3 * percentile(odom_gaps, 50),
+      1e3 * percentile(odom_gaps, 99), 1e3 * percentile(odom_gaps, 100),
+      1e3 * percentile(odom_age, 99));
   std::printf("  tf odom->%s: %.2f Hz\n", base_frame.c_str(), tf_count / wall);
-  if (pid > 0) std::printf("  driver CPU: %.1f %% of one core\n", 100.0 * (cpu_end - cpu_start) / wall);
-  std::printf("  cmd_vel -> set point latency: %zu of %ld commands matched, p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",
-              latencies.size(), sent, 1e3 * percentile(latencies, 50), 1e3 * percentile(latencies, 99),
-              1e3 * percentile(latencies, 100));
+  if (pid > 0)
+    std::printf("  driver CPU: %.1f %% of one core\n", 100.0 * (cpu_end - cpu_start) / wall);
+  std::printf(
+      "  cmd_vel -> set point latency: %zu of %ld commands matched, p50 %.3f ms, p99 %.3f ms, max "
+      "%.3f ms\n",
+      latencies.size(), sent, 1e3 * percentile(latencies, 50), 1e3 * percentile(latencies, 99),
+      1e3 * percentile(latencies, 100));
   return 0;
 }

@@ -21,7 +21,7 @@ bool frameOk(const std::string& frame, const std::string& odom_frame) {
 
 const std::array<std::string, kNumWheels + kNumFollowers>& jointNames() {
   static const std::array<std::string, kNumWheels + kNumFollowers> names{
-      "wheel_1_joint", "wheel_2_joint", "wheel_3_joint", "wheel_4_joint",
+      "wheel_1_joint",    "wheel_2_joint",    "wheel_3_joint",   "wheel_4_joint",
       "follower_1_joint", "follower_2_joint", "follower_3_joint"};
   return names;
 }
@@ -136,7 +136,8 @@ void fillImuRaw(const host::BaseState& s, const std::string& frame_id, const Imu
 }
 
 void fillImu(const host::BaseState& s, const std::string& frame_id, const ImuNoise& noise,
-             const std::array<double, 3>& gyro_bias_rad_s, double yaw_variance_rad2, sensor_msgs::Imu& msg) {
+             const std::array<double, 3>& gyro_bias_rad_s, double yaw_variance_rad2,
+             sensor_msgs::Imu& msg) {
   fillImuRates(s, frame_id, noise, gyro_bias_rad_s, msg);
   const auto& a = s.imu.accel_m_s2;
   const TiltAngles tilt = tiltFromAccel(Eigen::Vector3d(a[0], a[1], a[2]));
@@ -180,8 +181,8 @@ void updateJointState(const host::BaseState& s, double dt_s, sensor_msgs::JointS
   }
 }
 
-bool goalToWaypoint(const geometry_msgs::PoseStamped& goal, const std::string& odom_frame, Waypoint& out,
-                    std::string& error) {
+bool goalToWaypoint(const geometry_msgs::PoseStamped& goal, const std::string& odom_frame,
+                    Waypoint& out, std::string& error) {
   if (!frameOk(goal.header.frame_id, odom_frame)) {
     error = "goal is in frame '" + goal.header.frame_id + "', expected '" + odom_frame + "'";
     return false;
@@ -189,7 +190,9 @@ bool goalToWaypoint(const geometry_msgs::PoseStamped& goal, const std::string& o
   const auto& p = goal.pose.position;
   double yaw = 0.0;
   if (!finite(p.x) || !finite(p.y) || !quaternionToYaw(goal.pose.orientation, yaw)) {
-    error = "goal has a non-finite position or an invalid orientation (non-finite, zero or overflowing quaternion)";
+    error =
+        "goal has a non-finite position or an invalid orientation (non-finite, zero or overflowing "
+        "quaternion)";
     return false;
   }
   Pose2 checked;
@@ -201,7 +204,8 @@ bool goalToWaypoint(const geometry_msgs::PoseStamped& goal, const std::string& o
   return true;
 }
 
-bool checkReach(const std::vector<Waypoint>& wps, const Pose2& from, double max_distance_m, std::string& error) {
+bool checkReach(const std::vector<Waypoint>& wps, const Pose2& from, double max_distance_m,
+                std::string& error) {
   for (std::size_t i = 0; i < wps.size(); ++i) {
     const double d = std::hypot(wps[i].x_m - from.x_m, wps[i].y_m - from.y_m);
     if (!(d <= max_distance_m)) {
@@ -230,8 +234,8 @@ bool toPose2(double x, double y, double yaw, Pose2& out, std::string& error) {
   return true;
 }
 
-bool initialPoseToPose2(const geometry_msgs::PoseWithCovarianceStamped& msg, const std::string& odom_frame,
-                        Pose2& out, std::string& error) {
+bool initialPoseToPose2(const geometry_msgs::PoseWithCovarianceStamped& msg,
+                        const std::string& odom_frame, Pose2& out, std::string& error) {
   if (!frameOk(msg.header.frame_id, odom_frame)) {
     error = "pose is in frame '" + msg.header.frame_id + "', expected '" + odom_frame + "'";
     return false;
@@ -259,8 +263,8 @@ bool pathToWaypoints(const nav_msgs::Path& path, const std::string& odom_frame, 
   for (std::size_t i = 0; i < path.poses.size(); ++i) {
     const auto& ps = path.poses[i];
     if (!frameOk(ps.header.frame_id, odom_frame)) {
-      error = "poses[" + std::to_string(i) + "] is in frame '" + ps.header.frame_id + "', expected '" +
-              odom_frame + "'";
+      error = "poses[" + std::to_string(i) + "] is in frame '" + ps.header.frame_id +
+              "', expected '" + odom_frame + "'";
       return false;
     }
     const auto& p = ps.pose.position;
@@ -274,7 +278,8 @@ bool pathToWaypoints(const nav_msgs::Path& path, const std::string& odom_frame, 
     const bool no_heading = q.x == 0.0 && q.y == 0.0 && q.z == 0.0 && q.w == 0.0;
     if (!no_heading) {
       if (!quaternionToYaw(q, w.yaw_rad)) {
-        error = "poses[" + std::to_string(i) + "] has an invalid orientation (non-finite or overflowing quaternion)";
+        error = "poses[" + std::to_string(i) +
+                "] has an invalid orientation (non-finite or overflowing quaternion)";
         return false;
       }
       w.has_yaw = true;
@@ -284,7 +289,8 @@ bool pathToWaypoints(const nav_msgs::Path& path, const std::string& odom_frame, 
   return true;
 }
 
-visualization_msgs::MarkerArray waypointMarkers(const Pose2& start, const std::vector<Waypoint>& wps,
+visualization_msgs::MarkerArray waypointMarkers(const Pose2& start,
+                                                const std::vector<Waypoint>& wps,
                                                 const std::string& frame_id) {
   visualization_msgs::MarkerArray arr;
   visualization_msgs::Marker clear;

@@ -1,5 +1,5 @@
-#include "omni_core/angles.hpp"
 #include "omni_ros/driver_params.hpp"
+#include "omni_core/angles.hpp"
 
 #include <ros/node_handle.h>
 
@@ -47,9 +47,11 @@ template <std::size_t N>
 void readArray(const ros::NodeHandle& pnh, const std::string& name, std::array<double, N>& out) {
   if (!pnh.hasParam(name)) return;
   std::vector<double> v;
-  if (!pnh.getParam(name, v)) fail(name, "(not a list of numbers)", "expected a list of " + std::to_string(N) + " numbers");
+  if (!pnh.getParam(name, v))
+    fail(name, "(not a list of numbers)", "expected a list of " + std::to_string(N) + " numbers");
   if (v.size() != N) {
-    fail(name, "a list of " + std::to_string(v.size()), "expected exactly " + std::to_string(N) + " numbers");
+    fail(name, "a list of " + std::to_string(v.size()),
+         "expected exactly " + std::to_string(N) + " numbers");
   }
   for (std::size_t i = 0; i < N; ++i) out[i] = v[i];
 }
@@ -76,7 +78,8 @@ void requireFrameId(const std::string& name, const std::string& value) {
   if (value.empty()) fail(name, "''", "a frame id must not be empty");
   if (value.front() == '/') fail(name, "'" + value + "'", "tf2 frame ids must not start with '/'");
   for (char c : value) {
-    if (c == ' ' || c == '\t' || c == '\n') fail(name, "'" + value + "'", "a frame id must not contain whitespace");
+    if (c == ' ' || c == '\t' || c == '\n')
+      fail(name, "'" + value + "'", "a frame id must not contain whitespace");
   }
 }
 
@@ -86,34 +89,43 @@ void validate(const DriverParams& p) {
   requireFrameId("base_frame", p.base_frame);
   requireFrameId("imu_frame", p.imu_frame);
   requireFrameId("world_frame", p.world_frame);
-  if (p.odom_frame == p.base_frame) fail("base_frame", "'" + p.base_frame + "'", "must differ from ~odom_frame");
-  if (p.world_frame == p.odom_frame) fail("world_frame", "'" + p.world_frame + "'", "must differ from ~odom_frame");
+  if (p.odom_frame == p.base_frame)
+    fail("base_frame", "'" + p.base_frame + "'", "must differ from ~odom_frame");
+  if (p.world_frame == p.odom_frame)
+    fail("world_frame", "'" + p.world_frame + "'", "must differ from ~odom_frame");
   requireRange("cmd_vel_timeout", p.cmd_vel_timeout_s, 0.0, 10.0);
   requireRange("max_goal_distance", p.max_goal_distance_m, 0.01, 1e4);
   requireRange("sample_timeout", p.sample_timeout_s, 0.01, 10.0);
   requireRange("sample_wait_margin", p.sample_wait_margin_s, 0.0, 0.005);
   for (int i = 0; i < 6; ++i) {
-    requireRange("pose_covariance_diagonal[" + std::to_string(i) + "]", p.pose_covariance_diagonal[i], 0.0, 1e9);
-    requireRange("twist_covariance_diagonal[" + std::to_string(i) + "]", p.twist_covariance_diagonal[i], 0.0, 1e9);
+    requireRange("pose_covariance_diagonal[" + std::to_string(i) + "]",
+                 p.pose_covariance_diagonal[i], 0.0, 1e9);
+    requireRange("twist_covariance_diagonal[" + std::to_string(i) + "]",
+                 p.twist_covariance_diagonal[i], 0.0, 1e9);
   }
   requireRange("imu/orientation_stddev", p.imu_orientation_stddev_rad, 0.0, 3.2);
   requireRange("imu/angular_velocity_stddev", p.imu_angular_velocity_stddev_rad_s, 0.0, 10.0);
   requireRange("imu/linear_acceleration_stddev", p.imu_linear_acceleration_stddev_m_s2, 0.0, 100.0);
   requireRange("imu/magnetic_field_stddev", p.imu_magnetic_field_stddev_t, 0.0, 1e-3);
-  if (p.sim_noise.empty()) fail("sim/noise", "''", "expected a profile name (ideal, realistic, paper-like) or a YAML path");
+  if (p.sim_noise.empty())
+    fail("sim/noise", "''",
+         "expected a profile name (ideal, realistic, paper-like) or a YAML path");
   requireRange("sim/seed", p.sim_seed, 0, 2147483647.0);
   requireRange("sim/initial_pose[0]", p.sim_initial_pose[0], -100.0, 100.0);
   requireRange("sim/initial_pose[1]", p.sim_initial_pose[1], -100.0, 100.0);
   requireRange("sim/initial_pose[2]", p.sim_initial_pose[2], -kPi, kPi);
   if (p.backend == "serial") {
-    if (p.serial_port.empty()) fail("serial/port", "''", "expected a device path such as /dev/ttyUSB0");
+    if (p.serial_port.empty())
+      fail("serial/port", "''", "expected a device path such as /dev/ttyUSB0");
     bool standard = false;
-    for (int b : {9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 921600, 1000000, 2000000}) {
+    for (int b :
+         {9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 921600, 1000000, 2000000}) {
       standard = standard || p.serial_baud == b;
     }
     if (!standard) {
       fail("serial/baud", std::to_string(p.serial_baud),
-           "allowed values: 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 921600, 1000000, 2000000");
+           "allowed values: 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 921600, "
+           "1000000, 2000000");
     }
   }
 }
@@ -147,34 +159,66 @@ DriverParams readDriverParams(const ros::NodeHandle& pnh) {
   ros::NodeHandle global;
   global.param("/use_sim_time", p.sim_publish_clock, false);
   if (p.sim_publish_clock && p.backend != "sim") {
-    fail("backend", "'" + p.backend + "'", "/use_sim_time is set but only the sim backend can publish /clock");
+    fail("backend", "'" + p.backend + "'",
+         "/use_sim_time is set but only the sim backend can publish /clock");
   }
   validate(p);
   return p;
 }
 
 std::vector<std::string> knownParameterNames() {
-  return {"backend", "robot_config", "control_config", "odom_frame", "base_frame", "imu_frame",
-          "world_frame", "publish_tf", "cmd_vel_timeout", "sample_timeout", "sample_wait_margin",
-          "pose_covariance_diagonal", "twist_covariance_diagonal", "imu/orientation_stddev",
-          "imu/angular_velocity_stddev", "imu/linear_acceleration_stddev", "imu/magnetic_field_stddev",
-          "sim/noise", "sim/seed", "sim/initial_pose", "serial/port", "serial/baud",
-          "diagnostic_period", "accept_goals", "max_goal_distance", "max_vx_m_s", "max_vy_m_s", "max_wz_rad_s",
-          "max_ax_m_s2", "max_ay_m_s2", "max_alpha_rad_s2", "pose_covariance_x", "pose_covariance_y",
-          "pose_covariance_yaw", "twist_covariance_x", "twist_covariance_y", "twist_covariance_yaw",
-          "watchdog_ax_m_s2", "watchdog_ay_m_s2", "watchdog_alpha_rad_s2"};
+  return {"backend",
+          "robot_config",
+          "control_config",
+          "odom_frame",
+          "base_frame",
+          "imu_frame",
+          "world_frame",
+          "publish_tf",
+          "cmd_vel_timeout",
+          "sample_timeout",
+          "sample_wait_margin",
+          "pose_covariance_diagonal",
+          "twist_covariance_diagonal",
+          "imu/orientation_stddev",
+          "imu/angular_velocity_stddev",
+          "imu/linear_acceleration_stddev",
+          "imu/magnetic_field_stddev",
+          "sim/noise",
+          "sim/seed",
+          "sim/initial_pose",
+          "serial/port",
+          "serial/baud",
+          "diagnostic_period",
+          "accept_goals",
+          "max_goal_distance",
+          "max_vx_m_s",
+          "max_vy_m_s",
+          "max_wz_rad_s",
+          "max_ax_m_s2",
+          "max_ay_m_s2",
+          "max_alpha_rad_s2",
+          "pose_covariance_x",
+          "pose_covariance_y",
+          "pose_covariance_yaw",
+          "twist_covariance_x",
+          "twist_covariance_y",
+          "twist_covariance_yaw",
+          "watchdog_ax_m_s2",
+          "watchdog_ay_m_s2",
+          "watchdog_alpha_rad_s2"};
 }
 
 const std::vector<RuntimeRange>& runtimeRanges() {
   static const std::vector<RuntimeRange> ranges{
-      {"max_vx_m_s", 0.001, 5.0},          {"max_vy_m_s", 0.001, 5.0},
-      {"max_wz_rad_s", 0.001, 20.0},       {"max_ax_m_s2", 0.001, 20.0},
-      {"max_ay_m_s2", 0.001, 20.0},        {"max_alpha_rad_s2", 0.001, 100.0},
-      {"cmd_vel_timeout", 0.0, 10.0},      {"pose_covariance_x", 0.0, 1e9},
-      {"pose_covariance_y", 0.0, 1e9},     {"pose_covariance_yaw", 0.0, 1e9},
-      {"twist_covariance_x", 0.0, 1e9},    {"twist_covariance_y", 0.0, 1e9},
-      {"twist_covariance_yaw", 0.0, 1e9},  {"watchdog_ax_m_s2", 0.0, 20.0},
-      {"watchdog_ay_m_s2", 0.0, 20.0},     {"watchdog_alpha_rad_s2", 0.0, 100.0}};
+      {"max_vx_m_s", 0.001, 5.0},         {"max_vy_m_s", 0.001, 5.0},
+      {"max_wz_rad_s", 0.001, 20.0},      {"max_ax_m_s2", 0.001, 20.0},
+      {"max_ay_m_s2", 0.001, 20.0},       {"max_alpha_rad_s2", 0.001, 100.0},
+      {"cmd_vel_timeout", 0.0, 10.0},     {"pose_covariance_x", 0.0, 1e9},
+      {"pose_covariance_y", 0.0, 1e9},    {"pose_covariance_yaw", 0.0, 1e9},
+      {"twist_covariance_x", 0.0, 1e9},   {"twist_covariance_y", 0.0, 1e9},
+      {"twist_covariance_yaw", 0.0, 1e9}, {"watchdog_ax_m_s2", 0.0, 20.0},
+      {"watchdog_ay_m_s2", 0.0, 20.0},    {"watchdog_alpha_rad_s2", 0.0, 100.0}};
   return ranges;
 }
 
@@ -216,7 +260,8 @@ void validate(const RuntimeParams& r) {
 }
 
 void readRuntimeOverrides(const ros::NodeHandle& pnh, RuntimeParams& r) {
-  for (const RuntimeRange& range : runtimeRanges()) readDouble(pnh, range.name, *runtimeField(r, range.name));
+  for (const RuntimeRange& range : runtimeRanges())
+    readDouble(pnh, range.name, *runtimeField(r, range.name));
   readBool(pnh, "publish_tf", r.publish_tf);
   validate(r);
 }

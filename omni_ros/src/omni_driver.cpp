@@ -69,7 +69,9 @@ class ForwardRobotIO final : public RobotIO {
   explicit ForwardRobotIO(RobotIO& io) : io_(io) {}
   const RobotInfo& info() const override { return io_.info(); }
   void setWheelSpeeds(const std::array<double, kNumWheels>& w) override { io_.setWheelSpeeds(w); }
-  bool waitForSample(SensorSample& out, double timeout_s) override { return io_.waitForSample(out, timeout_s); }
+  bool waitForSample(SensorSample& out, double timeout_s) override {
+    return io_.waitForSample(out, timeout_s);
+  }
   LinkStatus status() const override { return io_.status(); }
 
  private:
@@ -97,15 +99,17 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   options.port = params_.serial_port;
   options.baud = params_.serial_baud;
   backend_ = host::openBackend(options);
-  const Pose2 initial{params_.sim_initial_pose[0], params_.sim_initial_pose[1], params_.sim_initial_pose[2]};
+  const Pose2 initial{params_.sim_initial_pose[0], params_.sim_initial_pose[1],
+                      params_.sim_initial_pose[2]};
   if (backend_.sim) {
     const host::SimArena a = backend_.sim->arena();
     if (std::abs(initial.x_m) > a.half_x_m || std::abs(initial.y_m) > a.half_y_m) {
-      throw ParameterError("parameter '~sim/initial_pose' = [" + std::to_string(initial.x_m) + ", " +
-                           std::to_string(initial.y_m) + ", " + std::to_string(initial.yaw_rad) +
-                           "]: the position must lie inside the arena, x in [" + std::to_string(-a.half_x_m) +
-                           ", " + std::to_string(a.half_x_m) + "], y in [" + std::to_string(-a.half_y_m) +
-                           ", " + std::to_string(a.half_y_m) + "]");
+      throw ParameterError(
+          "parameter '~sim/initial_pose' = [" + std::to_string(initial.x_m) + ", " +
+          std::to_string(initial.y_m) + ", " + std::to_string(initial.yaw_rad) +
+          "]: the position must lie inside the arena, x in [" + std::to_string(-a.half_x_m) + ", " +
+          std::to_string(a.half_x_m) + "], y in [" + std::to_string(-a.half_y_m) + ", " +
+          std::to_string(a.half_y_m) + "]");
     }
     backend_.sim->setPacing(false);
     backend_.sim->resetPose(initial);
@@ -130,12 +134,14 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   sup_ = std::make_unique<host::DriveSupervisor>(config_, *io_, sup_cfg,
                                                  [epoch] { return seconds(Clock::now() - epoch); });
   applyRuntimeLocked(runtime_);  // no other thread yet
-  sup_->setSetpointObserver([this](const std::array<double, kNumWheels>& w) { publishSetpoints(w); });
+  sup_->setSetpointObserver(
+      [this](const std::array<double, kNumWheels>& w) { publishSetpoints(w); });
 
   pose_cov_ = diagonalCovariance(published_.pose_covariance_diagonal);
   twist_cov_ = diagonalCovariance(published_.twist_covariance_diagonal);
-  imu_noise_ = ImuNoise{params_.imu_orientation_stddev_rad, params_.imu_angular_velocity_stddev_rad_s,
-                        params_.imu_linear_acceleration_stddev_m_s2, params_.imu_magnetic_field_stddev_t};
+  imu_noise_ =
+      ImuNoise{params_.imu_orientation_stddev_rad, params_.imu_angular_velocity_stddev_rad_s,
+               params_.imu_linear_acceleration_stddev_m_s2, params_.imu_magnetic_field_stddev_t};
   joint_msg_ = makeJointState();
   setpoint_msg_.name.assign(jointNames().begin(), jointNames().begin() + kNumWheels);
   setpoint_msg_.velocity.assign(kNumWheels, 0.0);
@@ -162,7 +168,8 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   const auto nodelay = ros::TransportHints().tcpNoDelay();
   cmd_vel_sub_ = nh_.subscribe("cmd_vel", 1, &OmniDriver::onCmdVel, this, nodelay);
   // With move_base running, move_base_simple/goal is move_base's: ~accept_goals false.
-  if (params_.accept_goals) goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &OmniDriver::onGoal, this, nodelay);
+  if (params_.accept_goals)
+    goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &OmniDriver::onGoal, this, nodelay);
   path_sub_ = nh_.subscribe("waypoints", 1, &OmniDriver::onPath, this, nodelay);
   initialpose_sub_ = nh_.subscribe("initialpose", 1, &OmniDriver::onInitialPose, this);
   reset_srv_ = pnh_.advertiseService("reset_odometry", &OmniDriver::onResetOdometry, this);
@@ -171,7 +178,8 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   // dynamic_reconfigure's interface (the names dynparam and its Python client use).
   reconfigure_descriptions_pub_ =
       pnh_.advertise<dynamic_reconfigure::ConfigDescription>("parameter_descriptions", 1, true);
-  reconfigure_updates_pub_ = pnh_.advertise<dynamic_reconfigure::Config>("parameter_updates", 1, true);
+  reconfigure_updates_pub_ =
+      pnh_.advertise<dynamic_reconfigure::Config>("parameter_updates", 1, true);
   reconfigure_descriptions_pub_.publish(reconfigureDescription(runtime_));
   reconfigure_updates_pub_.publish(toConfigMessage(runtime_));
   reconfigure_srv_ = pnh_.advertiseService("set_parameters", &OmniDriver::onReconfigure, this);
@@ -183,11 +191,15 @@ OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   updater_.add("imu", this, &OmniDriver::diagImu);
   updater_.add("motors", this, &OmniDriver::diagMotors);
 
-  ROS_INFO("omni_driver: backend %s, %.0f Hz samples, odom '%s' -> '%s' (tf %s), cmd_vel timeout %.3f s, "
-           "gyro calibration %.1f s",
-           params_.backend.c_str(), 1.0 / period_s_, params_.odom_frame.c_str(), params_.base_frame.c_str(),
-           runtime_.publish_tf ? "on" : "off", runtime_.cmd_vel_timeout_s, config_.calibration_time_s);
-  if (!params_.accept_goals) ROS_INFO("omni_driver: ~accept_goals false: move_base_simple/goal is not subscribed");
+  ROS_INFO(
+      "omni_driver: backend %s, %.0f Hz samples, odom '%s' -> '%s' (tf %s), cmd_vel timeout %.3f "
+      "s, "
+      "gyro calibration %.1f s",
+      params_.backend.c_str(), 1.0 / period_s_, params_.odom_frame.c_str(),
+      params_.base_frame.c_str(), runtime_.publish_tf ? "on" : "off", runtime_.cmd_vel_timeout_s,
+      config_.calibration_time_s);
+  if (!params_.accept_goals)
+    ROS_INFO("omni_driver: ~accept_goals false: move_base_simple/goal is not subscribed");
 }
 
 OmniDriver::~OmniDriver() {
@@ -237,11 +249,13 @@ void OmniDriver::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const bool was_route = sup_->routeActive();
-  const host::CommandResult r = sup_->velocity(twist);  // set points out now, not at the next sample
+  const host::CommandResult r =
+      sup_->velocity(twist);  // set points out now, not at the next sample
   if (!r.accepted()) {
     if (r.status == host::CommandStatus::kCalibrating) {
-      ROS_WARN_THROTTLE(1.0, "omni_driver: learning the gyro bias at standstill (%.1f s left); cmd_vel ignored",
-                        sup_->calibrationRemainingS());
+      ROS_WARN_THROTTLE(
+          1.0, "omni_driver: learning the gyro bias at standstill (%.1f s left); cmd_vel ignored",
+          sup_->calibrationRemainingS());
     } else {
       ROS_WARN_THROTTLE(2.0, "omni_driver: cmd_vel ignored: %s", host::toString(r.status));
     }
@@ -294,25 +308,26 @@ void OmniDriver::startRouteLocked(const std::vector<Waypoint>& wps, const char* 
   }
   const host::CommandResult r = sup_->startRoute(wps);
   if (!r.accepted()) {
-    ROS_WARN("omni_driver: %s ignored: %s%s%s", what, host::toString(r.status), r.detail.empty() ? "" : ": ",
-             r.detail.c_str());
+    ROS_WARN("omni_driver: %s ignored: %s%s%s", what, host::toString(r.status),
+             r.detail.empty() ? "" : ": ", r.detail.c_str());
     return;
   }
   markers_dirty_ = true;
-  ROS_INFO("omni_driver: %s started: %zu waypoint(s), last (%.3f, %.3f), planned %.1f s", what, wps.size(),
-           wps.back().x_m, wps.back().y_m, sup_->follower()->plannedDurationS());
+  ROS_INFO("omni_driver: %s started: %zu waypoint(s), last (%.3f, %.3f), planned %.1f s", what,
+           wps.size(), wps.back().x_m, wps.back().y_m, sup_->follower()->plannedDurationS());
 }
 
 // Service calls may come in bursts (scripts, a soak test): one log line per
 // second at most, with the running count.
 void OmniDriver::setPoseLocked(const Pose2& pose, const char* why) {
   if (sup_->routeActive()) markers_dirty_ = true;
-  sup_->resetOdometry(pose);  // cancels a route
+  sup_->resetOdometry(pose);   // cancels a route
   odom_reset_pending_ = true;  // the loop re-anchors world -> odom (simulation)
   ++service_calls_;
-  ROS_INFO_THROTTLE(1.0, "omni_driver: %s: odometry at (%.3f, %.3f, %.1f deg) in '%s' (%llu pose calls so far)", why,
-                    pose.x_m, pose.y_m, pose.yaw_rad * 180.0 / kPi, params_.odom_frame.c_str(),
-                    static_cast<unsigned long long>(service_calls_));
+  ROS_INFO_THROTTLE(
+      1.0, "omni_driver: %s: odometry at (%.3f, %.3f, %.1f deg) in '%s' (%llu pose calls so far)",
+      why, pose.x_m, pose.y_m, pose.yaw_rad * 180.0 / kPi, params_.odom_frame.c_str(),
+      static_cast<unsigned long long>(service_calls_));
 }
 bool OmniDriver::onResetOdometry(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -368,18 +383,18 @@ bool OmniDriver::onReconfigure(dynamic_reconfigure::Reconfigure::Request& req,
   reconfigure_updates_pub_.publish(res.config);
   for (const RuntimeRange& r : runtimeRanges()) pnh_.setParam(r.name, *runtimeField(next, r.name));
   pnh_.setParam("publish_tf", next.publish_tf);
-  ROS_INFO_THROTTLE(1.0, "omni_driver: reconfigured: max v (%.3g, %.3g) m/s, %.3g rad/s; max a (%.3g, %.3g) m/s^2, "
-                    "%.3g rad/s^2; cmd_vel timeout %.3g s; tf %s", next.limits.max_vx_m_s, next.limits.max_vy_m_s,
-                    next.limits.max_wz_rad_s, next.limits.max_ax_m_s2, next.limits.max_ay_m_s2,
-                    next.limits.max_alpha_rad_s2, next.cmd_vel_timeout_s, next.publish_tf ? "on" : "off");
+  ROS_INFO_THROTTLE(
+      1.0,
+      "omni_driver: reconfigured: max v (%.3g, %.3g) m/s, %.3g rad/s; max a (%.3g, %.3g) m/s^2, "
+      "%.3g rad/s^2; cmd_vel timeout %.3g s; tf %s",
+      next.limits.max_vx_m_s, next.limits.max_vy_m_s, next.limits.max_wz_rad_s,
+      next.limits.max_ax_m_s2, next.limits.max_ay_m_s2, next.limits.max_alpha_rad_s2,
+      next.cmd_vel_timeout_s, next.publish_tf ? "on" : "off");
   return true;
 }
 
-
-
-
-
-bool OmniDriver::onEmergencyStop(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+bool OmniDriver::onEmergencyStop(std_srvs::SetBool::Request& req,
+                                 std_srvs::SetBool::Response& res) {
   std::lock_guard<std::mutex> lock(mutex_);
   const bool was = sup_->emergencyStop();
   if (req.data && !was) {
@@ -402,8 +417,10 @@ void OmniDriver::logEventsLocked(const host::DriveStep& step) {
   const host::DriveEvents& e = step.events;
   if (e.calibration_done) ROS_INFO("omni_driver: gyro bias learnt; commands accepted");
   if (e.calibration_overdue) {
-    ROS_ERROR("omni_driver: the calibration time is over but the gyro bias is still not valid: the robot stays "
-              "held still (check estimator.calibration_time_s and the IMU)");
+    ROS_ERROR(
+        "omni_driver: the calibration time is over but the gyro bias is still not valid: the robot "
+        "stays "
+        "held still (check estimator.calibration_time_s and the IMU)");
   }
   if (e.watchdog_tripped) {
     watchdog_tripped_ = true;
@@ -414,8 +431,9 @@ void OmniDriver::logEventsLocked(const host::DriveStep& step) {
     const host::RouteOutcome& o = sup_->routeOutcome();
     ROS_INFO("omni_driver: route %s, %s (at %.3f, %.3f, %.1f deg; %.4f m from the target)",
              o.timed_out ? "abandoned after its time budget" : "finished",
-             o.reached ? "all waypoints reached" : "NOT reached within tolerance", o.end_estimate.x_m,
-             o.end_estimate.y_m, o.end_estimate.yaw_rad * 180.0 / kPi, o.end_position_error_m);
+             o.reached ? "all waypoints reached" : "NOT reached within tolerance",
+             o.end_estimate.x_m, o.end_estimate.y_m, o.end_estimate.yaw_rad * 180.0 / kPi,
+             o.end_position_error_m);
     markers_dirty_ = true;
   }
 }
@@ -430,7 +448,8 @@ void OmniDriver::run() {
   diag_since_ = Clock::now();
   const auto margin = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(params_.sample_wait_margin_s));
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
   while (ros::ok()) {
     // The unpaced simulator has no clock of its own: sleep until the next
     // sample is due on a fixed wall-clock grid. A hardware backend's
@@ -465,9 +484,10 @@ void OmniDriver::run() {
         runtime_changed = true;
       }
       if (markers_dirty_) {
-        markers = waypointMarkers(sup_->routeStart(), sup_->routeActive() ? sup_->routeWaypoints()
-                                                                          : std::vector<Waypoint>{},
-                                  params_.odom_frame);
+        markers =
+            waypointMarkers(sup_->routeStart(),
+                            sup_->routeActive() ? sup_->routeWaypoints() : std::vector<Waypoint>{},
+                            params_.odom_frame);
         markers_dirty_ = false;
         publish_markers = true;
       }
@@ -478,7 +498,8 @@ void OmniDriver::run() {
         for (int i = 0; i < 3; ++i) gyro_sum_rad_s_[i] += state.imu.gyro_rad_s[i];
         ++gyro_samples_;
       } else if (!calibrating && !gyro_bias_known_ && gyro_samples_ > 0) {
-        for (int i = 0; i < 3; ++i) gyro_bias_rad_s_[i] = gyro_sum_rad_s_[i] / static_cast<double>(gyro_samples_);
+        for (int i = 0; i < 3; ++i)
+          gyro_bias_rad_s_[i] = gyro_sum_rad_s_[i] / static_cast<double>(gyro_samples_);
         gyro_bias_known_ = true;
       }
     }
@@ -488,7 +509,8 @@ void OmniDriver::run() {
       twist_cov_ = diagonalCovariance(published_.twist_covariance_diagonal);
     }
     if (got) {
-      const ros::Time stamp = params_.sim_publish_clock ? ros::Time(sample.stamp_s) : ros::Time::now();
+      const ros::Time stamp =
+          params_.sim_publish_clock ? ros::Time(sample.stamp_s) : ros::Time::now();
       if (params_.sim_publish_clock) {
         rosgraph_msgs::Clock c;
         c.clock = stamp;
@@ -501,13 +523,14 @@ void OmniDriver::run() {
         truth_msg_.header.stamp = stamp;
         ground_truth_pub_.publish(truth_msg_);
         // world -> odom such that world -> odom -> base = the true pose.
-        if (reset_anchor) publishWorldToOdom(compose(truth.pose, relativePose(state.estimate.pose, Pose2{})));
+        if (reset_anchor)
+          publishWorldToOdom(compose(truth.pose, relativePose(state.estimate.pose, Pose2{})));
       }
       ++diag_samples_;
       last_state_ = state;
     } else {
-      ROS_WARN_THROTTLE(1.0, "omni_driver: no sample from the %s backend within %.3f s", params_.backend.c_str(),
-                        params_.sample_timeout_s);
+      ROS_WARN_THROTTLE(1.0, "omni_driver: no sample from the %s backend within %.3f s",
+                        params_.backend.c_str(), params_.sample_timeout_s);
     }
     if (publish_markers) {
       for (auto& m : markers.markers) m.header.stamp = ros::Time::now();
@@ -529,8 +552,8 @@ void OmniDriver::run() {
 }
 
 void OmniDriver::publish(const host::BaseState& s, const ros::Time& stamp) {
-  fillOdometry(s.estimate.pose, s.estimate.twist, params_.odom_frame, params_.base_frame, pose_cov_, twist_cov_,
-               odom_msg_);
+  fillOdometry(s.estimate.pose, s.estimate.twist, params_.odom_frame, params_.base_frame, pose_cov_,
+               twist_cov_, odom_msg_);
   odom_msg_.header.stamp = stamp;
   odom_pub_.publish(odom_msg_);
   if (published_.publish_tf) {
@@ -546,7 +569,8 @@ void OmniDriver::publish(const host::BaseState& s, const ros::Time& stamp) {
     imu_raw_msg_.header.stamp = stamp;
     imu_raw_pub_.publish(imu_raw_msg_);
     if (gyro_bias_known_) {  // imu/data is bias-corrected: only once the bias is known
-      fillImu(s, params_.imu_frame, imu_noise_, gyro_bias_rad_s_, published_.pose_covariance_diagonal[5], imu_msg_);
+      fillImu(s, params_.imu_frame, imu_noise_, gyro_bias_rad_s_,
+              published_.pose_covariance_diagonal[5], imu_msg_);
       imu_msg_.header.stamp = stamp;
       imu_pub_.publish(imu_msg_);
     }
@@ -569,7 +593,8 @@ void OmniDriver::diagLink(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   }
   using diagnostic_msgs::DiagnosticStatus;
   if (!link.connected) {
-    stat.summary(DiagnosticStatus::ERROR, "disconnected" + (link.message.empty() ? "" : ": " + link.message));
+    stat.summary(DiagnosticStatus::ERROR,
+                 "disconnected" + (link.message.empty() ? "" : ": " + link.message));
   } else if (link.fault) {
     stat.summary(DiagnosticStatus::ERROR, "fault: " + link.message);
   } else if (!link.message.empty()) {
@@ -581,7 +606,8 @@ void OmniDriver::diagLink(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("samples received", link.samples_received);
   stat.add("samples lost", link.samples_lost);
   stat.add("sample timeouts", timeouts);
-  for (int i = 0; i < link.num_counters; ++i) stat.add(link.counters[i].name, link.counters[i].value);
+  for (int i = 0; i < link.num_counters; ++i)
+    stat.add(link.counters[i].name, link.counters[i].value);
 }
 
 void OmniDriver::diagLoop(diagnostic_updater::DiagnosticStatusWrapper& stat) {
@@ -595,7 +621,8 @@ void OmniDriver::diagLoop(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const double expected = 1.0 / period_s_;
   using diagnostic_msgs::DiagnosticStatus;
   if (diag_rate_hz_ < 0.9 * expected) {
-    stat.summaryf(DiagnosticStatus::WARN, "sample rate %.1f Hz, expected %.1f Hz", diag_rate_hz_, expected);
+    stat.summaryf(DiagnosticStatus::WARN, "sample rate %.1f Hz, expected %.1f Hz", diag_rate_hz_,
+                  expected);
   } else {
     stat.summaryf(DiagnosticStatus::OK, "%.1f Hz", diag_rate_hz_);
   }
@@ -623,7 +650,8 @@ void OmniDriver::diagCommand(diagnostic_updater::DiagnosticStatusWrapper& stat) 
   stat.add("emergency stop", sup_->emergencyStop());
   stat.add("calibrating", st == host::DriveState::kCalibrating);
   stat.add("cmd_vel timeout [s]", runtime_.cmd_vel_timeout_s);
-  stat.addf("watchdog deceleration [m/s^2, m/s^2, rad/s^2]", "%g, %g, %g", d.ax_m_s2, d.ay_m_s2, d.alpha_rad_s2);
+  stat.addf("watchdog deceleration [m/s^2, m/s^2, rad/s^2]", "%g, %g, %g", d.ax_m_s2, d.ay_m_s2,
+            d.alpha_rad_s2);
   stat.add("watchdog tripped", watchdog_tripped_);
   stat.add("watchdog trips", sup_->watchdogTrips());
   stat.add("rejected non-finite commands", rejected_commands_);
@@ -642,7 +670,8 @@ void OmniDriver::diagImu(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   if (!s.imu_valid) {
     stat.summary(DiagnosticStatus::WARN, "no IMU reading yet");
   } else if (!gyro_bias_known_) {
-    stat.summary(DiagnosticStatus::OK, "learning the gyro bias at standstill (imu/data starts after it)");
+    stat.summary(DiagnosticStatus::OK,
+                 "learning the gyro bias at standstill (imu/data starts after it)");
   } else {
     stat.summary(DiagnosticStatus::OK, "bias-corrected rates on imu/data");
   }
@@ -665,11 +694,13 @@ void OmniDriver::diagMotors(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   for (int i = 0; i < kNumWheels; ++i) {
     worst = std::max(worst, std::abs(setpoints[i]) / config_.max_wheel_speed_rad_s);
     stat.add("wheel " + std::to_string(i + 1) + " set point [rad/s]", setpoints[i]);
-    stat.add("wheel " + std::to_string(i + 1) + " measured [rad/s]", last_state_.wheel_speed_rad_s[i]);
+    stat.add("wheel " + std::to_string(i + 1) + " measured [rad/s]",
+             last_state_.wheel_speed_rad_s[i]);
   }
   stat.add("max wheel speed [rad/s]", config_.max_wheel_speed_rad_s);
   if (worst >= 0.999) {
-    stat.summary(DiagnosticStatus::WARN, "a wheel set point is at the speed limit (commands are scaled down)");
+    stat.summary(DiagnosticStatus::WARN,
+                 "a wheel set point is at the speed limit (commands are scaled down)");
   } else {
     stat.summaryf(DiagnosticStatus::OK, "peak set point %.0f %% of the limit", worst * 100.0);
   }

@@ -45,7 +45,8 @@ dynamic_reconfigure::Config toConfigMessage(const RuntimeParams& p) {
   return m;
 }
 
-RuntimeParams applyReconfigure(const RuntimeParams& current, const dynamic_reconfigure::Config& request) {
+RuntimeParams applyReconfigure(const RuntimeParams& current,
+                               const dynamic_reconfigure::Config& request) {
   RuntimeParams next = current;
   for (const auto& kv : request.doubles) {
     double* field = runtimeField(next, kv.name);
@@ -56,12 +57,14 @@ RuntimeParams applyReconfigure(const RuntimeParams& current, const dynamic_recon
   }
   for (const auto& kv : request.bools) {
     if (kv.name != "publish_tf") {
-      throw ParameterError("parameter '~" + kv.name + "': not a true/false parameter of omni_driver");
+      throw ParameterError("parameter '~" + kv.name +
+                           "': not a true/false parameter of omni_driver");
     }
     next.publish_tf = kv.value;
   }
   if (!request.ints.empty() || !request.strs.empty()) {
-    const std::string name = request.ints.empty() ? request.strs.front().name : request.ints.front().name;
+    const std::string name =
+        request.ints.empty() ? request.strs.front().name : request.ints.front().name;
     throw ParameterError("parameter '~" + name + "': not a run-time parameter of omni_driver");
   }
   validate(next);  // every range, with its name; nothing applied on failure

@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
     dup2(out[1], 1);
     close(out[0]);
     const std::string p = std::to_string(period_ms), b = std::to_string(baud);
-    execl(OMNI_MCU_EMULATOR_PATH, OMNI_MCU_EMULATOR_PATH, "--period-ms", p.c_str(), "--baud", b.c_str(), "--noise",
-          "ideal", static_cast<char*>(nullptr));
+    execl(OMNI_MCU_EMULATOR_PATH, OMNI_MCU_EMULATOR_PATH, "--period-ms", p.c_str(), "--baud",
+          b.c_str(), "--noise", "ideal", static_cast<char*>(nullptr));
     _exit(127);
   }
   close(out[1]);
@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
       const std::uint16_t applied = robot.lastAppliedSetpointSeq();
       if (applied != last_applied) {
         auto it = sent.find(applied);
-        if (it != sent.end()) lat.push_back(std::chrono::duration<double, std::milli>(now - it->second).count());
+        if (it != sent.end())
+          lat.push_back(std::chrono::duration<double, std::milli>(now - it->second).count());
         last_applied = applied;
       }
       const double v = (++k % 2) ? 1.0 : -1.0;
@@ -69,19 +70,28 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto st = robot.stats();
     std::sort(lat.begin(), lat.end());
-    auto pct = [&](double p) { return lat.empty() ? 0.0 : lat[static_cast<std::size_t>(p * (lat.size() - 1))]; };
-    const double frame = static_cast<double>(omni::serial::wireSize(0x42)) + 1;  // + leading delimiter
-    std::printf("period %d ms, baud %d: %.1f samples/s over %.1f s (nominal %.1f), lost %lu, frames lost %lu, "
-                "parser drops %lu, MCU tx overflows %u\n",
-                period_ms, baud, n / wall, wall, 1000.0 / period_ms, static_cast<unsigned long>(st.samples_lost),
-                static_cast<unsigned long>(st.frames_lost), static_cast<unsigned long>(st.parser.dropped()),
-                st.have_mcu_status ? st.mcu_status.tx_overflows : 0u);
-    std::printf("  line load (telemetry only): %.0f B/s of %.0f B/s (%.0f%%)\n", frame * 1000.0 / period_ms,
-                baud / 10.0, baud > 0 ? 100.0 * (frame * 1000.0 / period_ms) / (baud / 10.0) : 0.0);
-    std::printf("  heartbeat RTT: min %.2f mean %.2f max %.2f ms (%lu)\n", 1e3 * st.rtt_min_s, 1e3 * st.rtt_mean_s,
-                1e3 * st.rtt_max_s, static_cast<unsigned long>(st.rtt_count));
-    std::printf("  set point written -> applied -> telemetry back: p50 %.2f p90 %.2f p99 %.2f max %.2f ms (%zu)\n",
-                pct(0.5), pct(0.9), pct(0.99), pct(1.0), lat.size());
+    auto pct = [&](double p) {
+      return lat.empty() ? 0.0 : lat[static_cast<std::size_t>(p * (lat.size() - 1))];
+    };
+    const double frame =
+        static_cast<double>(omni::serial::wireSize(0x42)) + 1;  // + leading delimiter
+    std::printf(
+        "period %d ms, baud %d: %.1f samples/s over %.1f s (nominal %.1f), lost %lu, frames lost "
+        "%lu, "
+        "parser drops %lu, MCU tx overflows %u\n",
+        period_ms, baud, n / wall, wall, 1000.0 / period_ms,
+        static_cast<unsigned long>(st.samples_lost), static_cast<unsigned long>(st.frames_lost),
+        static_cast<unsigned long>(st.parser.dropped()),
+        st.have_mcu_status ? st.mcu_status.tx_overflows : 0u);
+    std::printf("  line load (telemetry only): %.0f B/s of %.0f B/s (%.0f%%)\n",
+                frame * 1000.0 / period_ms, baud / 10.0,
+                baud > 0 ? 100.0 * (frame * 1000.0 / period_ms) / (baud / 10.0) : 0.0);
+    std::printf("  heartbeat RTT: min %.2f mean %.2f max %.2f ms (%lu)\n", 1e3 * st.rtt_min_s,
+                1e3 * st.rtt_mean_s, 1e3 * st.rtt_max_s, static_cast<unsigned long>(st.rtt_count));
+    std::printf(
+        "  set point written -> applied -> telemetry back: p50 %.2f p90 %.2f p99 %.2f max %.2f ms "
+        "(%zu)\n",
+        pct(0.5), pct(0.9), pct(0.99), pct(1.0), lat.size());
     rc = st.samples_lost == 0 ? 0 : 3;
   }
   kill(pid, SIGTERM);

@@ -30,7 +30,8 @@ LinkSession::LinkSession(const LinkSessionOptions& options) : opt_(options) {
   positive("hello_retry_s", opt_.hello_retry_s);
   positive("hello_retry_max_s", opt_.hello_retry_max_s);
   positive("stop_repeat_s", opt_.stop_repeat_s);
-  if (opt_.queue_capacity == 0) throw std::invalid_argument("serial: queue_capacity = 0: allowed >= 1");
+  if (opt_.queue_capacity == 0)
+    throw std::invalid_argument("serial: queue_capacity = 0: allowed >= 1");
   hello_interval_s_ = opt_.hello_retry_s;
 }
 
@@ -68,7 +69,8 @@ void LinkSession::poll(double now_s) {
   if ((!st_.session || st_.fault) && now_s >= next_hello_s_) {
     sendHello(now_s);
     next_hello_s_ = now_s + hello_interval_s_;
-    hello_interval_s_ = std::min(st_.session ? 0.25 : opt_.hello_retry_max_s, hello_interval_s_ * 2.0);
+    hello_interval_s_ =
+        std::min(st_.session ? 0.25 : opt_.hello_retry_max_s, hello_interval_s_ * 2.0);
   }
   if (now_s >= next_heartbeat_s_) {
     HeartbeatMsg hb;
@@ -235,8 +237,8 @@ void LinkSession::onInfo(const InfoMsg& im, double now_s) {
     return;
   }
   if (im.motor_counter_bits < 2 || im.motor_counter_bits > 32 || im.follower_counter_bits < 2 ||
-      im.follower_counter_bits > 16 || im.telemetry_period_us == 0 || im.motor_counts_per_rev == 0 ||
-      im.follower_counts_per_rev == 0) {
+      im.follower_counter_bits > 16 || im.telemetry_period_us == 0 ||
+      im.motor_counts_per_rev == 0 || im.follower_counts_per_rev == 0) {
     raiseFault("MCU reported invalid robot facts in its INFO frame", now_s);
     return;
   }
@@ -257,7 +259,9 @@ void LinkSession::onInfo(const InfoMsg& im, double now_s) {
         im.telemetry_period_us != first_info_.telemetry_period_us ||
         im.motor_counts_per_rev != first_info_.motor_counts_per_rev ||
         im.follower_counts_per_rev != first_info_.follower_counts_per_rev) {
-      raiseFault("a different robot answered after the reconnect (INFO differs): refusing its telemetry", now_s);
+      raiseFault(
+          "a different robot answered after the reconnect (INFO differs): refusing its telemetry",
+          now_s);
       return;
     }
     if (im.boot_id != st_.boot_id) noteReset(im.boot_id);
@@ -277,7 +281,8 @@ void LinkSession::noteReset(std::uint32_t new_boot) {
   rebase_pending_ = true;
   st_.boot_id = new_boot;
   char buf[96];
-  std::snprintf(buf, sizeof buf, "microcontroller reset detected (boot_id %08x): counters re-based", new_boot);
+  std::snprintf(buf, sizeof buf, "microcontroller reset detected (boot_id %08x): counters re-based",
+                new_boot);
   st_.message = buf;
 }
 
@@ -318,7 +323,8 @@ void LinkSession::onTelemetry(const TelemetryMsg& tm, double now_s) {
     for (int i = 0; i < kNumWheels; ++i) motor_offset_[i] = last_motor_[i];
     for (int k = 0; k < kNumFollowers; ++k) follower_offset_[k] = last_follower_[k];
     stamp_offset_us_ = last_stamp_us_ + period_us;
-    const std::int64_t d = static_cast<std::int64_t>(mcu_time_us_) + stamp_offset_us_ - last_stamp_us_;
+    const std::int64_t d =
+        static_cast<std::int64_t>(mcu_time_us_) + stamp_offset_us_ - last_stamp_us_;
     steps = static_cast<std::uint32_t>(std::max<std::int64_t>(1, (d + period_us / 2) / period_us));
     rebase_pending_ = false;
   } else if (rebase_pending_) {
@@ -412,12 +418,15 @@ LinkProbe LinkSession::probe() const {
   p.stats = st_;
   // Nearest-rank percentiles over the window (not the update path: a copy
   // and a sort of at most kRttWindow values).
-  const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(st_.rtt_count, kRttWindow));
+  const std::size_t n =
+      static_cast<std::size_t>(std::min<std::uint64_t>(st_.rtt_count, kRttWindow));
   p.rtt_window = n;
   if (n > 0) {
     std::vector<double> v(rtt_ring_.begin(), rtt_ring_.begin() + static_cast<std::ptrdiff_t>(n));
     std::sort(v.begin(), v.end());
-    auto rank = [&](double q) { return v[static_cast<std::size_t>(std::ceil(q * static_cast<double>(n))) - 1]; };
+    auto rank = [&](double q) {
+      return v[static_cast<std::size_t>(std::ceil(q * static_cast<double>(n))) - 1];
+    };
     p.rtt_p50_s = rank(0.50);
     p.rtt_p99_s = rank(0.99);
   }

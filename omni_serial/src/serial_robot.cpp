@@ -47,7 +47,8 @@ std::string lowerLatency(int fd, const std::string& port) {
   serial_struct ss{};
   if (ioctl(fd, TIOCGSERIAL, &ss) != 0) {
     const int e = errno;
-    if (e == ENOTTY || e == EINVAL) return "not a UART driver (" + errnoText(e) + "): no latency timer to lower";
+    if (e == ENOTTY || e == EINVAL)
+      return "not a UART driver (" + errnoText(e) + "): no latency timer to lower";
     return "TIOCGSERIAL failed: " + errnoText(e);
   }
   std::string note;
@@ -55,8 +56,9 @@ std::string lowerLatency(int fd, const std::string& port) {
     note = "ASYNC_LOW_LATENCY already set";
   } else {
     ss.flags |= ASYNC_LOW_LATENCY;
-    note = ioctl(fd, TIOCSSERIAL, &ss) == 0 ? "ASYNC_LOW_LATENCY set (ftdi_sio: latency timer 1 ms)"
-                                            : "TIOCSSERIAL ASYNC_LOW_LATENCY failed: " + errnoText(errno);
+    note = ioctl(fd, TIOCSSERIAL, &ss) == 0
+               ? "ASYNC_LOW_LATENCY set (ftdi_sio: latency timer 1 ms)"
+               : "TIOCSSERIAL ASYNC_LOW_LATENCY failed: " + errnoText(errno);
   }
   // Report the USB adapter's latency timer if sysfs has one.
   char real[PATH_MAX];
@@ -74,20 +76,34 @@ std::string lowerLatency(int fd, const std::string& port) {
 
 unsigned baudConstant(int baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 500000: return B500000;
-    case 576000: return B576000;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 1500000: return B1500000;
-    case 2000000: return B2000000;
-    default: return 0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 500000:
+      return B500000;
+    case 576000:
+      return B576000;
+    case 921600:
+      return B921600;
+    case 1000000:
+      return B1000000;
+    case 1500000:
+      return B1500000;
+    case 2000000:
+      return B2000000;
+    default:
+      return 0;
   }
 }
 
@@ -216,7 +232,8 @@ struct SerialRobot::Impl {
       const auto now = Clock::now();
       if (fd < 0 && now >= next_open) {
         if (!openDevice()) {
-          reopen_delay = std::min(opt.reconnect_max_s, std::max(opt.reconnect_min_s, reopen_delay * 2.0));
+          reopen_delay =
+              std::min(opt.reconnect_max_s, std::max(opt.reconnect_min_s, reopen_delay * 2.0));
           next_open = now + seconds(reopen_delay);
         }
       }
@@ -229,7 +246,8 @@ struct SerialRobot::Impl {
       int n = 0;
       p[n++] = {wake_fd, POLLIN, 0};
       const bool have_fd = fd >= 0;
-      if (have_fd) p[n++] = {fd, static_cast<short>(POLLIN | (session.txPending().empty() ? 0 : POLLOUT)), 0};
+      if (have_fd)
+        p[n++] = {fd, static_cast<short>(POLLIN | (session.txPending().empty() ? 0 : POLLOUT)), 0};
       lk.unlock();
       const int r = ::poll(p, static_cast<nfds_t>(n), 5);
       lk.lock();
@@ -268,11 +286,15 @@ struct SerialRobot::Impl {
 };
 
 SerialRobot::SerialRobot(const SerialOptions& options) {
-  if (options.port.empty()) throw std::runtime_error("serial: no port given (expected a device path such as /dev/ttyUSB0)");
+  if (options.port.empty())
+    throw std::runtime_error("serial: no port given (expected a device path such as /dev/ttyUSB0)");
   if (baudConstant(options.baud) == 0)
-    throw std::runtime_error("serial: baud " + std::to_string(options.baud) + " is not a standard rate");
-  if (!(options.stale_timeout_s > 0.0) || !(options.connect_timeout_s > 0.0) || !(options.heartbeat_period_s > 0.0))
-    throw std::runtime_error("serial: stale_timeout_s, connect_timeout_s and heartbeat_period_s must be > 0");
+    throw std::runtime_error("serial: baud " + std::to_string(options.baud) +
+                             " is not a standard rate");
+  if (!(options.stale_timeout_s > 0.0) || !(options.connect_timeout_s > 0.0) ||
+      !(options.heartbeat_period_s > 0.0))
+    throw std::runtime_error(
+        "serial: stale_timeout_s, connect_timeout_s and heartbeat_period_s must be > 0");
   impl_ = std::make_unique<Impl>(options);
   Impl& d = *impl_;
   d.reopen_delay = options.reconnect_min_s;
@@ -281,8 +303,9 @@ SerialRobot::SerialRobot(const SerialOptions& options) {
   d.next_open = Clock::now();
   d.thread = std::thread([&d] { d.run(); });
   std::unique_lock<std::mutex> lk(d.m);
-  const bool ok = d.cv_session.wait_for(lk, seconds(options.connect_timeout_s),
-                                        [&] { return d.session.infoKnown() && d.session.sessionUp(); });
+  const bool ok = d.cv_session.wait_for(lk, seconds(options.connect_timeout_s), [&] {
+    return d.session.infoKnown() && d.session.sessionUp();
+  });
   if (!ok) {
     const SerialStats& st = d.session.stats();
     std::string why = !d.open_error.empty() ? d.open_error
@@ -294,8 +317,8 @@ SerialRobot::SerialRobot(const SerialOptions& options) {
     d.thread.join();
     if (d.fd >= 0) ::close(d.fd);
     ::close(d.wake_fd);
-    throw std::runtime_error("serial: no handshake with the microcontroller on " + options.port + " within " +
-                             std::to_string(options.connect_timeout_s) + " s: " + why);
+    throw std::runtime_error("serial: no handshake with the microcontroller on " + options.port +
+                             " within " + std::to_string(options.connect_timeout_s) + " s: " + why);
   }
 }
 
@@ -325,7 +348,8 @@ void SerialRobot::setWheelSpeeds(const std::array<double, kNumWheels>& sp) {
 bool SerialRobot::waitForSample(SensorSample& out, double timeout_s) {
   Impl& d = *impl_;
   std::unique_lock<std::mutex> lk(d.m);
-  if (!d.cv_sample.wait_for(lk, seconds(std::max(0.0, timeout_s)), [&] { return d.session.hasSample(); }))
+  if (!d.cv_sample.wait_for(lk, seconds(std::max(0.0, timeout_s)),
+                            [&] { return d.session.hasSample(); }))
     return false;
   return d.session.popSample(out);
 }
@@ -363,7 +387,8 @@ std::uint16_t SerialRobot::lastAppliedSetpointSeq() const {
   return impl_->session.appliedSetpointSeq();
 }
 
-bool SerialRobot::setWheelPidGains(double kp, double ti_s, double td_s, double timeout_s, std::string* error) {
+bool SerialRobot::setWheelPidGains(double kp, double ti_s, double td_s, double timeout_s,
+                                   std::string* error) {
   Impl& d = *impl_;
   auto fail = [&](const std::string& e) {
     if (error) *error = e;
@@ -379,14 +404,19 @@ bool SerialRobot::setWheelPidGains(double kp, double ti_s, double td_s, double t
   d.session.sendGains(g);
   d.flush();
   AckMsg ack;
-  const bool got = d.cv_ack.wait_for(lk, seconds(timeout_s), [&] { return d.session.ackReceived(ack); });
+  const bool got =
+      d.cv_ack.wait_for(lk, seconds(timeout_s), [&] { return d.session.ackReceived(ack); });
   d.session.cancelAckWait();
   if (!got) return fail("no acknowledgement from the microcontroller");
   switch (static_cast<AckResult>(ack.result)) {
-    case AckResult::kOk: return true;
-    case AckResult::kBusy: return fail("rejected: wheels not at rest");
-    case AckResult::kBadValue: return fail("rejected: gains out of range");
-    default: return fail("rejected (result " + std::to_string(ack.result) + ")");
+    case AckResult::kOk:
+      return true;
+    case AckResult::kBusy:
+      return fail("rejected: wheels not at rest");
+    case AckResult::kBadValue:
+      return fail("rejected: gains out of range");
+    default:
+      return fail("rejected (result " + std::to_string(ack.result) + ")");
   }
 }
 

@@ -10,8 +10,8 @@
 /// through SimRobot::waitForSample with pacing off, on one thread. Wall time
 /// is measured with std::chrono::steady_clock around whole simulated minutes;
 /// RSS is read from /proc/self/status after each minute.
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -40,9 +40,12 @@ int main(int argc, char** argv) {
   std::string profile = "realistic";
   std::string robot_yaml = std::string(OMNI_SIM_DEFAULT_CONFIG_DIR) + "/robot.yaml";
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--minutes") == 0 && i + 1 < argc) minutes = static_cast<int>(std::strtol(argv[++i], nullptr, 10));
-    else if (std::strcmp(argv[i], "--profile") == 0 && i + 1 < argc) profile = argv[++i];
-    else if (std::strcmp(argv[i], "--robot") == 0 && i + 1 < argc) robot_yaml = argv[++i];
+    if (std::strcmp(argv[i], "--minutes") == 0 && i + 1 < argc)
+      minutes = static_cast<int>(std::strtol(argv[++i], nullptr, 10));
+    else if (std::strcmp(argv[i], "--profile") == 0 && i + 1 < argc)
+      profile = argv[++i];
+    else if (std::strcmp(argv[i], "--robot") == 0 && i + 1 < argc)
+      robot_yaml = argv[++i];
     else {
       std::fprintf(stderr, "usage: %s [--minutes M] [--profile NAME] [--robot PATH]\n", argv[0]);
       return 2;
@@ -54,14 +57,16 @@ int main(int argc, char** argv) {
         omni::presets::paperXBase(cfg.wheels.radius_m, cfg.wheels.distance_m));
     omni::sim::SimRobot robot(cfg, 1);
     robot.resetPose(omni::Pose2{0.0, -0.5, 0.0});
-    const omni::Twist2 route[] = {{0.3, 0.0, 0.6}, {0.0, 0.0, -1.5}, {0.0, 0.2, 0.0},
-                                  {0.0, -0.2, 0.0}};
+    const omni::Twist2 route[] = {
+        {0.3, 0.0, 0.6}, {0.0, 0.0, -1.5}, {0.0, 0.2, 0.0}, {0.0, -0.2, 0.0}};
     const double period = robot.info().sample_period_s;
     const int samples_per_minute = static_cast<int>(std::lround(60.0 / period));
-    const int steps_per_sample = static_cast<int>(std::lround(period * cfg.simulation.physics_rate_hz));
-    std::printf("omni_sim_bench: profile %s, physics %.0f Hz, control %.0f Hz, sample %.0f ms, %d min\n",
-                profile.c_str(), cfg.simulation.physics_rate_hz, cfg.simulation.control_rate_hz,
-                period * 1e3, minutes);
+    const int steps_per_sample =
+        static_cast<int>(std::lround(period * cfg.simulation.physics_rate_hz));
+    std::printf(
+        "omni_sim_bench: profile %s, physics %.0f Hz, control %.0f Hz, sample %.0f ms, %d min\n",
+        profile.c_str(), cfg.simulation.physics_rate_hz, cfg.simulation.control_rate_hz,
+        period * 1e3, minutes);
     const long rss0 = rssKiB();
     omni::SensorSample s;
     double total_wall = 0.0;
@@ -75,7 +80,8 @@ int main(int argc, char** argv) {
         robot.setWheelSpeeds({w(0), w(1), w(2), w(3)});
         robot.waitForSample(s, 1.0);
       }
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       total_wall += wall;
       const long rss = rssKiB();
       if (m == 0) rss1 = rss;
@@ -86,8 +92,10 @@ int main(int argc, char** argv) {
     const omni::sim::GroundTruth g = robot.groundTruth();
     std::printf("total: %.0f s simulated in %.2f s wall: RTF %.1f x, %.2f us per physics step\n",
                 g.sim_time_s, total_wall, g.sim_time_s / total_wall, total_wall * 1e6 / steps);
-    std::printf("RSS: start %ld KiB, after minute 1 %ld KiB, end %ld KiB (growth after minute 1: %ld KiB)\n",
-                rss0, rss1, rssKiB(), rssKiB() - rss1);
+    std::printf(
+        "RSS: start %ld KiB, after minute 1 %ld KiB, end %ld KiB (growth after minute 1: %ld "
+        "KiB)\n",
+        rss0, rss1, rssKiB(), rssKiB() - rss1);
     std::printf("final pose (%.3f, %.3f, %.3f rad)\n", g.pose.x_m, g.pose.y_m, g.pose.yaw_rad);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());

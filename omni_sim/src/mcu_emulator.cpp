@@ -1,5 +1,5 @@
-#include "omni_core/angles.hpp"
 #include "omni_sim/mcu_emulator.hpp"
+#include "omni_core/angles.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -42,7 +42,8 @@ constexpr const char* kUsage =
     "  --noise NAME|FILE   noise profile (default realistic)\n"
     "  --seed N            seed of every random source (default 1)\n"
     "  --start X,Y,YAW     world start pose [m, m, deg] (default 0,0,0)\n"
-    "  --baud N            emulated UART rate, limits telemetry bytes/s; 0 = unlimited (default 115200)\n"
+    "  --baud N            emulated UART rate, limits telemetry bytes/s; 0 = unlimited (default "
+    "115200)\n"
     "  --speed X           time scale, plant seconds per wall second (default 1)\n"
     "  --period-ms N       telemetry period (default robot.yaml sample_period_s)\n"
     "  --watchdog-ms N     stop the motors after N ms without a set point (default 500)\n"
@@ -78,9 +79,11 @@ long parseInt(const std::string& flag, const std::string& v, long lo, long hi) {
   char* end = nullptr;
   errno = 0;
   const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || errno != 0) throw UsageError(flag + ": expected an integer, got '" + v + "'");
+  if (v.empty() || *end != '\0' || errno != 0)
+    throw UsageError(flag + ": expected an integer, got '" + v + "'");
   if (n < lo || n > hi)
-    throw UsageError(flag + ": " + v + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw UsageError(flag + ": " + v + " is out of range [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
   return n;
 }
 
@@ -91,7 +94,8 @@ double parseFraction(const std::string& flag, const std::string& v) {
 }
 
 std::string defaultRobotYaml() {
-  if (const char* dir = std::getenv("OMNI_ROBOT_CONFIG_DIR")) return std::string(dir) + "/robot.yaml";
+  if (const char* dir = std::getenv("OMNI_ROBOT_CONFIG_DIR"))
+    return std::string(dir) + "/robot.yaml";
   return std::string(OMNI_SIM_DEFAULT_CONFIG_DIR) + "/robot.yaml";
 }
 
@@ -99,12 +103,14 @@ std::string defaultRobotYaml() {
 /// from the walls), else the plant would start inside a wall.
 void checkStart(const EmulatorOptions& o, const sim::ArenaBounds& arena, double footprint_m) {
   const double room_x = arena.half_x_m - footprint_m, room_y = arena.half_y_m - footprint_m;
-  if (!(std::abs(o.start_x_m) <= room_x) || !(std::abs(o.start_y_m) <= room_y) || !std::isfinite(o.start_yaw_rad)) {
+  if (!(std::abs(o.start_x_m) <= room_x) || !(std::abs(o.start_y_m) <= room_y) ||
+      !std::isfinite(o.start_yaw_rad)) {
     char msg[320];
-    std::snprintf(msg, sizeof msg,
-                  "--start %g,%g: the robot (footprint radius %.3f m) does not fit the arena there; "
-                  "allowed x in [%.3f, %.3f] m, y in [%.3f, %.3f] m",
-                  o.start_x_m, o.start_y_m, footprint_m, -room_x, room_x, -room_y, room_y);
+    std::snprintf(
+        msg, sizeof msg,
+        "--start %g,%g: the robot (footprint radius %.3f m) does not fit the arena there; "
+        "allowed x in [%.3f, %.3f] m, y in [%.3f, %.3f] m",
+        o.start_x_m, o.start_y_m, footprint_m, -room_x, room_x, -room_y, room_y);
     throw std::runtime_error(msg);
   }
 }
@@ -125,7 +131,8 @@ std::uint32_t mix32(std::uint64_t x) {
 class EmulatedLine : public omni_fw::UartSink {
  public:
   EmulatedLine(double byte_time_s, const std::function<bool(std::uint8_t&)>& injure)
-      : byte_time_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(byte_time_s))),
+      : byte_time_(std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(byte_time_s))),
         injure_(injure) {}
 
   void connect(int fd) { fd_ = fd; }
@@ -156,7 +163,8 @@ class EmulatedLine : public omni_fw::UartSink {
       if (injure_(b)) out[m++] = b;
     }
     // A UART shifts bytes out whether or not anyone listens: a full pty buffer loses them.
-    if (m > 0) [[maybe_unused]] ssize_t r = ::write(fd_, out, m);
+    if (m > 0) [[maybe_unused]]
+      ssize_t r = ::write(fd_, out, m);
     return n;
   }
 
@@ -175,18 +183,22 @@ class Emulator {
       : o_(o),
         rng_(o.seed ^ 0xFA17ull),
         cfg_(loadConfig(o)),
-        sitl_(cfg_, o.seed, firmwareConfig(cfg_, static_cast<std::uint16_t>(o.watchdog_ms), bootId(1))),
-        line_(o.baud > 0 ? 10.0 / (o.baud * o.speed) : 0.0, [this](std::uint8_t& b) { return injure(b, true); }) {
+        sitl_(cfg_, o.seed,
+              firmwareConfig(cfg_, static_cast<std::uint16_t>(o.watchdog_ms), bootId(1))),
+        line_(o.baud > 0 ? 10.0 / (o.baud * o.speed) : 0.0,
+              [this](std::uint8_t& b) { return injure(b, true); }) {
     checkStart(o, sitl_.plant().arena(), footprintRadiusM(cfg_));
     sitl_.resetPose(Pose2{o.start_x_m, o.start_y_m, o.start_yaw_rad});
     sitl_.board().setUartSink(&line_);
     period_s_ = sitl_.ticksPerSample() * sitl_.tickS();
     if (!o.truth_out.empty()) {
       truth_ = std::fopen(o.truth_out.c_str(), "w");
-      if (!truth_) throw std::runtime_error("mcu-emulator: cannot write --truth-out " + o.truth_out + ": " +
-                                            std::strerror(errno));
-      std::fprintf(truth_, "# kind plant_time_s x_m y_m yaw_rad vx_m_s vy_m_s wz_rad_s watchdog_trips "
-                           "setpoints_rx resets\n");
+      if (!truth_)
+        throw std::runtime_error("mcu-emulator: cannot write --truth-out " + o.truth_out + ": " +
+                                 std::strerror(errno));
+      std::fprintf(truth_,
+                   "# kind plant_time_s x_m y_m yaw_rad vx_m_s vy_m_s wz_rad_s watchdog_trips "
+                   "setpoints_rx resets\n");
     }
   }
 
@@ -216,7 +228,8 @@ class Emulator {
       const std::string tmp = o_.link + ".tmp";
       ::unlink(tmp.c_str());
       if (::symlink(name, tmp.c_str()) != 0 || ::rename(tmp.c_str(), o_.link.c_str()) != 0)
-        throw std::runtime_error("mcu-emulator: cannot create --link " + o_.link + ": " + std::strerror(errno));
+        throw std::runtime_error("mcu-emulator: cannot create --link " + o_.link + ": " +
+                                 std::strerror(errno));
     }
     line_.connect(master_);
     log("pty %s%s%s", name, o_.link.empty() ? "" : " <- ", o_.link.c_str());
@@ -300,7 +313,8 @@ class Emulator {
 
  private:
   static sim::SimConfig loadConfig(const EmulatorOptions& o) {
-    sim::SimConfig c = sim::loadSimConfig(o.robot_yaml.empty() ? defaultRobotYaml() : o.robot_yaml, o.noise);
+    sim::SimConfig c =
+        sim::loadSimConfig(o.robot_yaml.empty() ? defaultRobotYaml() : o.robot_yaml, o.noise);
     if (o.period_ms > 0) c.simulation.sample_period_s = o.period_ms * 1e-3;
     return c;
   }
@@ -329,7 +343,8 @@ class Emulator {
 
   void schedule() {
     auto crossed = [&](double at) {
-      return at >= 0.0 && plant_tick_ == static_cast<std::uint64_t>(std::max<long long>(1, std::llround(at / period_s_)));
+      return at >= 0.0 && plant_tick_ == static_cast<std::uint64_t>(
+                                             std::max<long long>(1, std::llround(at / period_s_)));
     };
     if (crossed(o_.silence_at_s) && o_.silence_ms > 0) {
       silent_until_ = plant_t_ + o_.silence_ms * 1e-3;
@@ -351,18 +366,20 @@ class Emulator {
       closePty();
       unplugged_ = true;
       line_.setMuted(true);
-      replug_at_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>(o_.unplug_ms * 1e-3 / o_.speed));
+      replug_at_ =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(o_.unplug_ms * 1e-3 / o_.speed));
     }
   }
 
   void writeTruth(char kind) {
     const sim::GroundTruth g = sitl_.plant().truth();
     const auto& c = sitl_.firmware().counters();
-    std::fprintf(truth_, "%c %.4f %.6f %.6f %.6f %.5f %.5f %.5f %u %" PRIu64 " %u\n", kind, plant_t_, g.pose.x_m,
-                 g.pose.y_m, g.pose.yaw_rad, g.twist_world.vx_m_s, g.twist_world.vy_m_s, g.twist_world.wz_rad_s,
-                 total_watchdog_trips_ + c.watchdog_trips,
-                 static_cast<std::uint64_t>(setpoints_before_reset_ + c.setpoints_applied), resets_);
+    std::fprintf(
+        truth_, "%c %.4f %.6f %.6f %.6f %.5f %.5f %.5f %u %" PRIu64 " %u\n", kind, plant_t_,
+        g.pose.x_m, g.pose.y_m, g.pose.yaw_rad, g.twist_world.vx_m_s, g.twist_world.vy_m_s,
+        g.twist_world.wz_rad_s, total_watchdog_trips_ + c.watchdog_trips,
+        static_cast<std::uint64_t>(setpoints_before_reset_ + c.setpoints_applied), resets_);
     std::fflush(truth_);
   }
 
@@ -374,7 +391,8 @@ class Emulator {
   bool injure(std::uint8_t& b, bool tx) {
     if (!faultsOn(tx)) return true;
     if (o_.drop_rate > 0.0 && uni_(rng_) < o_.drop_rate) return false;
-    if (o_.corrupt_rate > 0.0 && uni_(rng_) < o_.corrupt_rate) b ^= static_cast<std::uint8_t>(1u << (rng_() % 8));
+    if (o_.corrupt_rate > 0.0 && uni_(rng_) < o_.corrupt_rate)
+      b ^= static_cast<std::uint8_t>(1u << (rng_() % 8));
     return true;
   }
 
@@ -461,7 +479,8 @@ int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
         const std::string s = value();
         double x = 0, y = 0, yaw = 0;
         char extra = 0;
-        // NOLINTNEXTLINE(cert-err34-c): n counts the fields read; overflow gives inf, refused below.
+        // NOLINTNEXTLINE(cert-err34-c): n counts the fields read; overflow gives inf, refused
+        // below.
         const int n = std::sscanf(s.c_str(), "%lf,%lf,%lf%c", &x, &y, &yaw, &extra);
         if (n < 2 || n > 3 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw))
           throw UsageError("--start: expected X,Y[,YAW_DEG], got '" + s + "'");
@@ -472,7 +491,8 @@ int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
         o.baud = static_cast<int>(parseInt(a, value(), 0, 20000000));
       } else if (a == "--speed") {
         o.speed = parseNumber(a, value());
-        if (!(o.speed >= 0.01 && o.speed <= 100.0)) throw UsageError("--speed: must be in [0.01, 100]");
+        if (!(o.speed >= 0.01 && o.speed <= 100.0))
+          throw UsageError("--speed: must be in [0.01, 100]");
       } else if (a == "--period-ms") {
         o.period_ms = static_cast<int>(parseInt(a, value(), 1, 1000));
       } else if (a == "--watchdog-ms") {

@@ -102,7 +102,7 @@ struct Plant::Impl {
   // Geometry (body frame).
   std::array<btVector3, kNumWheels> wheel_pos{};
   std::array<btVector3, kNumWheels> axle{};
-  std::array<btVector3, kNumFollowers> follower_pos{};   // contact point on the floor
+  std::array<btVector3, kNumFollowers> follower_pos{};  // contact point on the floor
   std::array<btVector3, kNumFollowers> follower_dir{};
 
   // Motors.
@@ -158,8 +158,10 @@ struct Plant::Impl {
 
   ~Impl() {
     if (world) {
-      for (auto& h : hinges) if (h) world->removeConstraint(h.get());
-      for (auto& w : wheels) if (w) world->removeRigidBody(w.get());
+      for (auto& h : hinges)
+        if (h) world->removeConstraint(h.get());
+      for (auto& w : wheels)
+        if (w) world->removeRigidBody(w.get());
       if (chassis) world->removeRigidBody(chassis.get());
       for (auto& b : static_bodies) world->removeRigidBody(b.get());
     }
@@ -201,7 +203,8 @@ struct Plant::Impl {
     si.m_numIterations = cfg.simulation.solver_iterations;
     // One friction row per contact, taken from m_lateralFrictionDir1 when the
     // contact is flagged: the wheel contacts are flagged in OmniWorld.
-    si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+    si.m_solverMode =
+        SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
 
     // Floor and walls.
     const auto& a = cfg.arena;
@@ -224,7 +227,7 @@ struct Plant::Impl {
     auto hull = std::make_unique<btConvexHullShape>();
     const double lx = 0.5 * c.length_m, ly = 0.5 * c.width_m, cut = c.corner_cut_m;
     const double z0 = c.ground_clearance_m - R, z1 = z0 + c.height_m;
-    const double pts[8][2] = {{lx, ly - cut}, {lx - cut, ly}, {-lx + cut, ly}, {-lx, ly - cut},
+    const double pts[8][2] = {{lx, ly - cut},   {lx - cut, ly},   {-lx + cut, ly}, {-lx, ly - cut},
                               {-lx, -ly + cut}, {-lx + cut, -ly}, {lx - cut, -ly}, {lx, -ly + cut}};
     for (const auto& p : pts) {
       hull->addPoint(toBt(p[0], p[1], z0), false);
@@ -255,7 +258,8 @@ struct Plant::Impl {
       wheel_pos[i] = toBt(g.position_m.x(), g.position_m.y(), 0);
       const btVector3 roll = toBt(g.rolling_direction.x(), g.rolling_direction.y(), 0);
       world->rolling_body[i] = roll;
-      axle[i] = btVector3(0, 0, 1).cross(roll);  // +w about this axle drives the contact along +roll
+      axle[i] =
+          btVector3(0, 0, 1).cross(roll);  // +w about this axle drives the contact along +roll
       btRigidBody::btRigidBodyConstructionInfo wci(
           static_cast<btScalar>(cfg.wheels.mass_kg), nullptr, sphere,
           toBt(wheel_inertia, wheel_inertia, wheel_inertia));
@@ -363,9 +367,9 @@ struct Plant::Impl {
         meas += nz.follower_slip_noise_m_sqrt_m * std::sqrt(std::abs(ds)) * rng_follower.gaussian();
       }
       follower_measured[k] += meas;
-      follower_count[k] = static_cast<std::int64_t>(std::floor(
-          follower_measured[k] / (kPi * follower_true_diameter[k]) *
-          cfg.followers.followers[k].counts_per_rev));
+      follower_count[k] = static_cast<std::int64_t>(
+          std::floor(follower_measured[k] / (kPi * follower_true_diameter[k]) *
+                     cfg.followers.followers[k].counts_per_rev));
     }
     if (steps % static_cast<std::uint64_t>(imu_div) == 0) imuTick();
   }
@@ -409,12 +413,13 @@ struct Plant::Impl {
     const btMatrix3x3& b = tf.getBasis();
     g.pose.x_m = static_cast<double>(tf.getOrigin().x());
     g.pose.y_m = static_cast<double>(tf.getOrigin().y());
-    g.pose.yaw_rad = wrapToPi(std::atan2(static_cast<double>(b[1][0]), static_cast<double>(b[0][0])));
+    g.pose.yaw_rad =
+        wrapToPi(std::atan2(static_cast<double>(b[1][0]), static_cast<double>(b[0][0])));
     g.chassis_z_m = static_cast<double>(tf.getOrigin().z());
     const btVector3 v = chassis->getLinearVelocity();
     const btVector3 w = chassis->getAngularVelocity();
-    g.twist_world = Twist2{static_cast<double>(v.x()), static_cast<double>(v.y()),
-                           static_cast<double>(w.z())};
+    g.twist_world =
+        Twist2{static_cast<double>(v.x()), static_cast<double>(v.y()), static_cast<double>(w.z())};
     worldToBody(g.pose.yaw_rad, g.twist_world.vx_m_s, g.twist_world.vy_m_s, g.twist_body.vx_m_s,
                 g.twist_body.vy_m_s);
     g.twist_body.wz_rad_s = g.twist_world.wz_rad_s;
@@ -429,13 +434,16 @@ struct Plant::Impl {
   }
 };
 
-Plant::Plant(const SimConfig& config, std::uint64_t seed) : impl_(std::make_unique<Impl>(config, seed)) {}
+Plant::Plant(const SimConfig& config, std::uint64_t seed)
+    : impl_(std::make_unique<Impl>(config, seed)) {}
 
 Plant::~Plant() = default;
 
 void Plant::step(const std::array<double, kNumWheels>& voltage_v) { impl_->step(voltage_v); }
 
-std::int64_t Plant::motorCount(int wheel) const { return impl_->motor_count[static_cast<std::size_t>(wheel)]; }
+std::int64_t Plant::motorCount(int wheel) const {
+  return impl_->motor_count[static_cast<std::size_t>(wheel)];
+}
 
 std::int64_t Plant::followerCount(int follower) const {
   return impl_->follower_count[static_cast<std::size_t>(follower)];

@@ -103,9 +103,10 @@ void validate(const SimConfig& c, const Locator& w) {
   requirePositive("wheels.mass_kg", wh.mass_kg, w);
   requirePositive("wheels.friction", wh.friction, w);
   if (!(ch.ground_clearance_m < 2.0 * wh.radius_m)) {
-    fail("chassis.ground_clearance_m", "= " + fmt(ch.ground_clearance_m) +
-                                           " must be below the wheel diameter " +
-                                           fmt(2.0 * wh.radius_m) + " (wheels.radius_m)", w);
+    fail("chassis.ground_clearance_m",
+         "= " + fmt(ch.ground_clearance_m) + " must be below the wheel diameter " +
+             fmt(2.0 * wh.radius_m) + " (wheels.radius_m)",
+         w);
   }
 
   const auto& m = c.motor;
@@ -157,9 +158,11 @@ void validate(const SimConfig& c, const Locator& w) {
   const auto& nz = c.noise;
   requireNonNegative("gyro.noise_density_rad_s_sqrt_hz", nz.gyro_noise_density_rad_s_sqrt_hz, w);
   requireNonNegative("gyro.bias_initial_max_rad_s", nz.gyro_bias_initial_max_rad_s, w);
-  requireNonNegative("gyro.bias_random_walk_rad_s_sqrt_s", nz.gyro_bias_random_walk_rad_s_sqrt_s, w);
+  requireNonNegative("gyro.bias_random_walk_rad_s_sqrt_s", nz.gyro_bias_random_walk_rad_s_sqrt_s,
+                     w);
   requireNonNegative("accel.noise_density_m_s2_sqrt_hz", nz.accel_noise_density_m_s2_sqrt_hz, w);
-  for (double b : nz.accel_bias_initial_max_m_s2) requireNonNegative("accel.bias_initial_max_m_s2", b, w);
+  for (double b : nz.accel_bias_initial_max_m_s2)
+    requireNonNegative("accel.bias_initial_max_m_s2", b, w);
   requireNonNegative("mag.noise_t", nz.mag_noise_t, w);
   for (double b : nz.mag_hard_iron_t) requireFinite("mag.hard_iron_t", b, w);
   for (double b : nz.mag_soft_iron) requireFinite("mag.soft_iron", b, w);
@@ -336,14 +339,16 @@ SimConfig loadSimConfig(const std::string& robot_yaml, const std::string& noise_
   readRobot(robot, c);
 
   // Resolve the noise profile: a bare name maps to config/noise/<name>.yaml.
-  const bool is_path = noise_profile_or_path.find('/') != std::string::npos ||
-                       (noise_profile_or_path.size() > 5 &&
-                        noise_profile_or_path.compare(noise_profile_or_path.size() - 5, 5, ".yaml") == 0);
+  const bool is_path =
+      noise_profile_or_path.find('/') != std::string::npos ||
+      (noise_profile_or_path.size() > 5 &&
+       noise_profile_or_path.compare(noise_profile_or_path.size() - 5, 5, ".yaml") == 0);
   std::string noise_file = noise_profile_or_path;
   if (!is_path) {
     noise_file = directoryOf(robot_yaml) + "/noise/" + noise_profile_or_path + ".yaml";
     if (!std::ifstream(noise_file)) {
-      throw ConfigError("unknown noise profile '" + noise_profile_or_path + "' (no file " + noise_file +
+      throw ConfigError("unknown noise profile '" + noise_profile_or_path + "' (no file " +
+                        noise_file +
                         "; profiles: ideal, realistic, paper-like, or a path to a YAML file)");
     }
   }

@@ -40,7 +40,8 @@ struct SimRobot::Impl {
   std::chrono::steady_clock::time_point wall_start;
   double sim_start = 0.0;
 
-  Impl(const SimConfig& c, std::uint64_t seed) : sitl(c, seed, firmwareConfig(c, kWatchdogMs, kSimBootId)) {
+  Impl(const SimConfig& c, std::uint64_t seed)
+      : sitl(c, seed, firmwareConfig(c, kWatchdogMs, kSimBootId)) {
     const omni_fw::Config& f = sitl.firmware().config();
     info.backend = "sim";
     info.sample_period_s = sitl.ticksPerSample() * sitl.tickS();
@@ -50,7 +51,9 @@ struct SimRobot::Impl {
     info.follower_counts_per_rev = c.followers.followers[0].counts_per_rev;
   }
 
-  double simTimeS() const { return static_cast<double>(sitl.plant().steps()) * sitl.plant().stepS(); }
+  double simTimeS() const {
+    return static_cast<double>(sitl.plant().steps()) * sitl.plant().stepS();
+  }
 
   /// The firmware's TELEMETRY as a SensorSample (the serial backend's units).
   void fillSample(SensorSample& out) {
@@ -72,7 +75,8 @@ struct SimRobot::Impl {
   }
 };
 
-SimRobot::SimRobot(const SimConfig& config, std::uint64_t seed) : impl_(std::make_unique<Impl>(config, seed)) {}
+SimRobot::SimRobot(const SimConfig& config, std::uint64_t seed)
+    : impl_(std::make_unique<Impl>(config, seed)) {}
 
 SimRobot::~SimRobot() = default;
 
@@ -150,9 +154,13 @@ const SimConfig& SimRobot::config() const { return impl_->sitl.plant().config();
 
 std::uint16_t SimRobot::firmwareFlags() const { return impl_->sitl.firmware().flags(); }
 
-std::uint16_t SimRobot::watchdogTrips() const { return impl_->sitl.firmware().counters().watchdog_trips; }
+std::uint16_t SimRobot::watchdogTrips() const {
+  return impl_->sitl.firmware().counters().watchdog_trips;
+}
 
-std::uint32_t SimRobot::setpointsClamped() const { return impl_->sitl.firmware().counters().setpoints_clamped; }
+std::uint32_t SimRobot::setpointsClamped() const {
+  return impl_->sitl.firmware().counters().setpoints_clamped;
+}
 
 }  // namespace sim
 }  // namespace omni

@@ -21,7 +21,8 @@ std::vector<double> pOnlyResponse(const SimConfig& config, double kp_v_per_rad_s
   c.wheel_pid.ti_s = std::numeric_limits<double>::infinity();
   c.wheel_pid.td_s = 0.0;
   SimRobot robot(c, 0);
-  const int n = config::toIntChecked("duration_s * physics_rate_hz", duration_s * c.simulation.physics_rate_hz);
+  const int n = config::toIntChecked("duration_s * physics_rate_hz",
+                                     duration_s * c.simulation.physics_rate_hz);
   std::vector<double> trace;
   trace.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
@@ -95,11 +96,13 @@ UltimateGain findUltimateGain(const SimConfig& config, double setpoint_rad_s, do
   }
   u.ku_v_per_rad_s = hi;
   u.pu_s = pu_stable;
-  if (!(u.pu_s > 0.0)) throw std::runtime_error("omni_sim: no oscillation period measured below Ku");
+  if (!(u.pu_s > 0.0))
+    throw std::runtime_error("omni_sim: no oscillation period measured below Ku");
   return u;
 }
 
-RelayAutotuneResult relayFeedbackExperiment(const SimConfig& c, double setpoint_rad_s, double amplitude_v) {
+RelayAutotuneResult relayFeedbackExperiment(const SimConfig& c, double setpoint_rad_s,
+                                            double amplitude_v) {
   DcMotor motor(c.motor);
   const double r = c.wheels.radius_m, d = c.wheels.distance_m;
   // The wheel's own inertia, the rotor's through the gearbox, and a quarter of
@@ -108,12 +111,15 @@ RelayAutotuneResult relayFeedbackExperiment(const SimConfig& c, double setpoint_
                          c.chassis.inertia_kg_m2[2] * r * r / (4.0 * d * d);
   const double dt = 1.0 / c.simulation.control_rate_hz;
   // speed_window_s * control_rate_hz is a whole number >= 1 (validateSimConfig).
-  const int window = std::max(1, config::toIntChecked("wheel_pid.speed_window_s", c.wheel_pid.speed_window_s / dt));
+  const int window = std::max(
+      1, config::toIntChecked("wheel_pid.speed_window_s", c.wheel_pid.speed_window_s / dt));
   // Bias: the steady voltage for the set point (back-EMF plus friction torque).
   const double motor_speed = c.motor.gear_ratio * setpoint_rad_s;
-  const double friction_nm = c.motor.coulomb_friction_nm + c.motor.viscous_friction_nm_s_per_rad * motor_speed;
-  const double bias_v = c.motor.back_emf_v_s_per_rad * motor_speed +
-                        c.motor.winding_resistance_ohm * friction_nm / c.motor.torque_constant_nm_per_a;
+  const double friction_nm =
+      c.motor.coulomb_friction_nm + c.motor.viscous_friction_nm_s_per_rad * motor_speed;
+  const double bias_v =
+      c.motor.back_emf_v_s_per_rad * motor_speed +
+      c.motor.winding_resistance_ohm * friction_nm / c.motor.torque_constant_nm_per_a;
   RelayAutotuneConfig rc;
   rc.relay_amplitude = amplitude_v;
   rc.output_bias = bias_v;
@@ -129,9 +135,11 @@ RelayAutotuneResult relayFeedbackExperiment(const SimConfig& c, double setpoint_
     const double torque = motor.step(u, w, dt);
     w += torque / inertia * dt;
     angle += w * dt;
-    for (std::size_t i = static_cast<std::size_t>(window); i > 0; --i) angle_hist[i] = angle_hist[i - 1];
+    for (std::size_t i = static_cast<std::size_t>(window); i > 0; --i)
+      angle_hist[i] = angle_hist[i - 1];
     angle_hist[0] = std::floor(angle * counts_per_rad) / counts_per_rad;
-    if (k >= window) measured = (angle_hist[0] - angle_hist[static_cast<std::size_t>(window)]) / (window * dt);
+    if (k >= window)
+      measured = (angle_hist[0] - angle_hist[static_cast<std::size_t>(window)]) / (window * dt);
   }
   return relay.result();
 }

@@ -41,8 +41,8 @@ std::string readAll(const std::string& path) {
 /// Runs `omni ARGS` (the test's shell adds the redirections), returns the exit code.
 int runOmni(const std::string& args, std::string& output, const std::string& prefix = "") {
   const std::string file = testing::TempDir() + "/omni_hardening_out.txt";
-  const std::string cmd = prefix + "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) + " " + args +
-                          " > " + q(file) + " 2>&1";
+  const std::string cmd = prefix + "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) +
+                          " " + args + " > " + q(file) + " 2>&1";
   const int rc = std::system(("/bin/bash -c " + q(cmd)).c_str());
   output = readAll(file);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -77,20 +77,30 @@ const std::string kShortRoute = "units: cm\nwaypoints:\n  - {x: 10, y: 0}\n";
 TEST(ShellInjection, RouteNameRunsNothing) {
   const std::string dir = freshDir("name");
   const std::string marker = dir + "/PWNED";
-  const std::string names[] = {"x\n!touch " + marker + "\n", "$(touch " + marker + ")", "`touch " + marker + "`",
-                               "'; system('touch " + marker + "'); '", "<svg onload='x'>&"};
+  const std::string names[] = {"x\n!touch " + marker + "\n", "$(touch " + marker + ")",
+                               "`touch " + marker + "`", "'; system('touch " + marker + "'); '",
+                               "<svg onload='x'>&"};
   int i = 0;
   for (const std::string& name : names) {
     std::string escaped;
-    for (char c : name) escaped += c == '\n' ? std::string("\\n") : c == '"' ? std::string("\\\"") : std::string(1, c);
-    const std::string route = write(dir + "/r" + std::to_string(i) + ".yaml", "name: \"" + escaped + "\"\n" + kShortRoute);
+    for (char c : name)
+      escaped += c == '\n'  ? std::string("\\n")
+                 : c == '"' ? std::string("\\\"")
+                            : std::string(1, c);
+    const std::string route = write(dir + "/r" + std::to_string(i) + ".yaml",
+                                    "name: \"" + escaped + "\"\n" + kShortRoute);
     std::string out;
-    EXPECT_EQ(runOmni("run " + q(route) + " --noise ideal --out " + q(dir + "/out" + std::to_string(i)), out), 0) << out;
+    EXPECT_EQ(
+        runOmni("run " + q(route) + " --noise ideal --out " + q(dir + "/out" + std::to_string(i)),
+                out),
+        0)
+        << out;
     EXPECT_FALSE(fs::exists(marker)) << name;
     ++i;
   }
   const std::string svg = readAll(dir + "/out4/_svg_onload__x___.svg");
-  EXPECT_NE(svg.find("&lt;svg onload=&apos;x&apos;&gt;&amp;"), std::string::npos) << svg.substr(0, 600);
+  EXPECT_NE(svg.find("&lt;svg onload=&apos;x&apos;&gt;&amp;"), std::string::npos)
+      << svg.substr(0, 600);
   EXPECT_EQ(svg.find("<svg onload"), std::string::npos);
 }
 
@@ -98,12 +108,14 @@ TEST(ShellInjection, OutPathRunsNothing) {
   const std::string dir = freshDir("outpath");
   const std::string marker = dir + "/PWNED";
   const std::string route = write(dir + "/r.yaml", kShortRoute);
-  for (const std::string& out_dir : {dir + "/a'; touch " + marker + "; '", dir + "/$(touch " + marker + ")",
-                                     dir + "/`touch " + marker + "`"}) {
+  for (const std::string& out_dir :
+       {dir + "/a'; touch " + marker + "; '", dir + "/$(touch " + marker + ")",
+        dir + "/`touch " + marker + "`"}) {
     std::string out;
     EXPECT_EQ(runOmni("run " + q(route) + " --noise ideal --out " + q(out_dir), out), 0) << out;
     EXPECT_FALSE(fs::exists(marker)) << out_dir;
-    EXPECT_TRUE(fs::exists(fs::path(out_dir) / "r.svg")) << out;  // written where it was asked, literally
+    EXPECT_TRUE(fs::exists(fs::path(out_dir) / "r.svg"))
+        << out;  // written where it was asked, literally
   }
 }
 
@@ -111,9 +123,11 @@ TEST(Writes, OutThatIsAFileFailsBeforeTheRun) {
   const std::string dir = freshDir("outfile");
   const std::string file = write(dir + "/plain", "x");
   std::string out;
-  EXPECT_EQ(runOmni("run " + q(kConfig + "/waypoints/square.yaml") + " --out " + q(file), out), 1) << out;
+  EXPECT_EQ(runOmni("run " + q(kConfig + "/waypoints/square.yaml") + " --out " + q(file), out), 1)
+      << out;
   EXPECT_NE(out.find("omni: cannot write to --out " + file), std::string::npos) << out;
-  EXPECT_EQ(out.find("reached every waypoint"), std::string::npos) << "ran before checking --out:\n" << out;
+  EXPECT_EQ(out.find("reached every waypoint"), std::string::npos) << "ran before checking --out:\n"
+                                                                   << out;
 }
 
 // A disk that fills up during the run (a file size limit stands in for it):
@@ -121,21 +135,25 @@ TEST(Writes, OutThatIsAFileFailsBeforeTheRun) {
 TEST(Writes, FailedWriteDuringTheRunExitsOneNamingPathAndReason) {
   const std::string dir = freshDir("full");
   std::string out;
-  const int rc = runOmni("run " + q(kConfig + "/waypoints/square.yaml") + " --noise ideal --out " + q(dir + "/o"), out,
-                      "trap '' XFSZ; ulimit -f 16; ");
+  const int rc = runOmni(
+      "run " + q(kConfig + "/waypoints/square.yaml") + " --noise ideal --out " + q(dir + "/o"), out,
+      "trap '' XFSZ; ulimit -f 16; ");
   EXPECT_EQ(rc, 1) << out;
   EXPECT_NE(out.find("cannot write " + dir + "/o/paper-square.csv"), std::string::npos) << out;
   EXPECT_NE(out.find("File too large"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/o/paper-square.csv"));
-  for (const auto& e : fs::directory_iterator(dir + "/o")) ADD_FAILURE() << "left behind: " << e.path();
+  for (const auto& e : fs::directory_iterator(dir + "/o"))
+    ADD_FAILURE() << "left behind: " << e.path();
 }
 
 TEST(Writes, StandardOutputOnAFullDiskExitsOne) {
   const std::string err = testing::TempDir() + "/omni_hardening_err.txt";
-  const int rc = std::system((q(OMNI_CLI_EXE) + " ik 0.1 0 0 --json --config " + q(kConfig + "/robot.yaml") +
-                              " >/dev/full 2>" + q(err)).c_str());
+  const int rc = std::system((q(OMNI_CLI_EXE) + " ik 0.1 0 0 --json --config " +
+                              q(kConfig + "/robot.yaml") + " >/dev/full 2>" + q(err))
+                                 .c_str());
   EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 1);
-  EXPECT_NE(readAll(err).find("omni: cannot write the standard output: No space left on device"), std::string::npos)
+  EXPECT_NE(readAll(err).find("omni: cannot write the standard output: No space left on device"),
+            std::string::npos)
       << readAll(err);
 }
 
@@ -151,8 +169,11 @@ TEST(Writes, FullDeviceIsReportedByOutputFileCommit) {
     OutputFile g("/nonexistent-dir/b.txt");
     FAIL() << "created a file in a missing directory";
   } catch (const WriteError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot write /nonexistent-dir/b.txt: "), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot write /nonexistent-dir/b.txt: "),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -162,7 +183,10 @@ TEST(Writes, TrialsStreamRowsToDiskNotToMemory) {
   const std::string dir = freshDir("trials");
   const std::string route = write(dir + "/r.yaml", kShortRoute);
   std::string out;
-  ASSERT_EQ(runOmni("run " + q(route) + " --noise ideal --trials 3 --seed 5 --out " + q(dir + "/o"), out), 0) << out;
+  ASSERT_EQ(
+      runOmni("run " + q(route) + " --noise ideal --trials 3 --seed 5 --out " + q(dir + "/o"), out),
+      0)
+      << out;
   for (int seed = 5; seed < 8; ++seed) {
     const std::string csv = readAll(dir + "/o/r-seed" + std::to_string(seed) + ".csv");
     EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 100) << seed;
@@ -189,22 +213,36 @@ TEST(DegenerateValues, ControlValuesThatWouldNeverEndAreRefused) {
     const char* to;
     const char* expect;
   } cases[] = {
-      {"max_speed_m_s: 0.3", "max_speed_m_s: 1e-9", "key 'route.max_speed_m_s' = 1e-9: allowed [0.001, 10]"},
-      {"max_accel_m_s2: 0.5", "max_accel_m_s2: 1e-9", "key 'route.max_accel_m_s2' = 1e-9: allowed [0.001, 100]"},
-      {"calibration_time_s: 2.0", "calibration_time_s: 1e6", "key 'estimator.calibration_time_s' = 1e6: allowed [0, 600]"},
-      {"calibration_time_s: 2.0", "calibration_time_s: 1e10", "key 'estimator.calibration_time_s' = 1e10: allowed [0, 600]"},
-      {"settle_timeout_s: 5.0", "settle_timeout_s: 1e300", "key 'route.settle_timeout_s' = 1e300: allowed [0, 600]"},
-      {"position_tolerance_m: 0.005", "position_tolerance_m: 1e-9", "key 'route.position_tolerance_m' = 1e-9: allowed [0.0001, 1]"},
-      {"kp_xy_per_s: 4.0", "kp_xy_per_s: -4", "key 'position_controller.kp_xy_per_s' = -4: allowed (0, 100]"},
-      {"kp_xy_per_s: 4.0", "kp_xy_per_s: 0", "key 'position_controller.kp_xy_per_s' = 0: allowed (0, 100]"},
-      {"kp_yaw_per_s: 4.0", "kp_yaw_per_s: -1", "key 'position_controller.kp_yaw_per_s' = -1: allowed (0, 100]"},
-      {"max_vx_m_s: 0.8", "max_vx_m_s: 0.8\n  max_vx_m_s: 5", "key 'limits.max_vx_m_s': given twice"},
+      {"max_speed_m_s: 0.3", "max_speed_m_s: 1e-9",
+       "key 'route.max_speed_m_s' = 1e-9: allowed [0.001, 10]"},
+      {"max_accel_m_s2: 0.5", "max_accel_m_s2: 1e-9",
+       "key 'route.max_accel_m_s2' = 1e-9: allowed [0.001, 100]"},
+      {"calibration_time_s: 2.0", "calibration_time_s: 1e6",
+       "key 'estimator.calibration_time_s' = 1e6: allowed [0, 600]"},
+      {"calibration_time_s: 2.0", "calibration_time_s: 1e10",
+       "key 'estimator.calibration_time_s' = 1e10: allowed [0, 600]"},
+      {"settle_timeout_s: 5.0", "settle_timeout_s: 1e300",
+       "key 'route.settle_timeout_s' = 1e300: allowed [0, 600]"},
+      {"position_tolerance_m: 0.005", "position_tolerance_m: 1e-9",
+       "key 'route.position_tolerance_m' = 1e-9: allowed [0.0001, 1]"},
+      {"kp_xy_per_s: 4.0", "kp_xy_per_s: -4",
+       "key 'position_controller.kp_xy_per_s' = -4: allowed (0, 100]"},
+      {"kp_xy_per_s: 4.0", "kp_xy_per_s: 0",
+       "key 'position_controller.kp_xy_per_s' = 0: allowed (0, 100]"},
+      {"kp_yaw_per_s: 4.0", "kp_yaw_per_s: -1",
+       "key 'position_controller.kp_yaw_per_s' = -1: allowed (0, 100]"},
+      {"max_vx_m_s: 0.8", "max_vx_m_s: 0.8\n  max_vx_m_s: 5",
+       "key 'limits.max_vx_m_s': given twice"},
   };
   int i = 0;
   for (const auto& c : cases) {
-    const std::string control = write(dir + "/c" + std::to_string(i++) + ".yaml", replaceOnce(base, c.from, c.to));
+    const std::string control =
+        write(dir + "/c" + std::to_string(i++) + ".yaml", replaceOnce(base, c.from, c.to));
     std::string out;
-    EXPECT_EQ(runOmni("run " + q(kConfig + "/waypoints/square.yaml") + " --control " + q(control), out), 2) << out;
+    EXPECT_EQ(
+        runOmni("run " + q(kConfig + "/waypoints/square.yaml") + " --control " + q(control), out),
+        2)
+        << out;
     EXPECT_NE(out.find(control + ":"), std::string::npos) << out;
     EXPECT_NE(out.find(c.expect), std::string::npos) << c.to << ": " << out;
   }
@@ -217,23 +255,30 @@ TEST(DegenerateValues, SimulatorValuesThatWouldNeverEndAreRefused) {
     fs::copy_file(kConfig + "/noise/" + p + ".yaml", dir + "/noise/" + p + ".yaml");
   }
   const std::string base = readAll(kConfig + "/robot.yaml");
-  const std::string robot = write(dir + "/robot.yaml", replaceOnce(base, "physics_rate_hz: 1000 ", "physics_rate_hz: 1e9 "));
+  const std::string robot = write(
+      dir + "/robot.yaml", replaceOnce(base, "physics_rate_hz: 1000 ", "physics_rate_hz: 1e9 "));
   try {
     sim::loadSimConfig(robot, "ideal");
     FAIL() << "physics_rate_hz 1e9 accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(robot + ":8:20: key 'simulation.physics_rate_hz' = 1e+09: allowed [1000, 100000]"),
-              std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find(
+            robot + ":8:20: key 'simulation.physics_rate_hz' = 1e+09: allowed [1000, 100000]"),
+        std::string::npos)
+        << e.what();
   }
   // Duplicate key: the first value used to win silently.
-  const std::string dup = write(dir + "/robot.yaml", replaceOnce(base, "  radius_m: 0.05", "  radius_m: 0.05\n  radius_m: -1"));
+  const std::string dup =
+      write(dir + "/robot.yaml",
+            replaceOnce(base, "  radius_m: 0.05", "  radius_m: 0.05\n  radius_m: -1"));
   for (int k = 0; k < 2; ++k) {
     try {
       if (k == 0) sim::loadSimConfig(dup, "ideal");
       if (k == 1) host::loadWheelGeometry(dup);
       ADD_FAILURE() << "duplicate radius_m accepted";
     } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("key 'wheels.radius_m': given twice"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("key 'wheels.radius_m': given twice"), std::string::npos)
+          << e.what();
     }
   }
 }
@@ -243,7 +288,9 @@ TEST(DegenerateValues, WaypointFileSpeedTooLowIsRefused) {
   const std::string route = write(dir + "/r.yaml", "max_speed: 0.000001\n" + kShortRoute);
   std::string out;
   EXPECT_EQ(runOmni("run " + q(route), out), 2) << out;
-  EXPECT_NE(out.find(route + ":1:12: key 'max_speed' = 0.000001: allowed [0.1, 1000]"), std::string::npos) << out;
+  EXPECT_NE(out.find(route + ":1:12: key 'max_speed' = 0.000001: allowed [0.1, 1000]"),
+            std::string::npos)
+      << out;
 }
 
 // A route of allowed values can still be long: the run-time cap refuses it
@@ -261,20 +308,26 @@ TEST(DegenerateValues, RunTimeCapRefusesARouteThatWouldRunForHours) {
 
 TEST(BadInput, EveryBadInputNamesItsFileAndExitsTwo) {
   const std::string dir = freshDir("bad");
-  const std::string complex = write(dir + "/complex.yaml", "? [1, 2]\n: 3\nwaypoints:\n  - {x: 1, y: 0}\n");
-  const std::string deep = write(dir + "/deep.yaml", "waypoints: " + std::string(5000, '[') + std::string(5000, ']') + "\n");
-  const std::string dup = write(dir + "/dup.yaml", "units: cm\nunits: m\nwaypoints:\n  - {x: 1, y: 0}\n");
+  const std::string complex =
+      write(dir + "/complex.yaml", "? [1, 2]\n: 3\nwaypoints:\n  - {x: 1, y: 0}\n");
+  const std::string deep = write(
+      dir + "/deep.yaml", "waypoints: " + std::string(5000, '[') + std::string(5000, ']') + "\n");
+  const std::string dup =
+      write(dir + "/dup.yaml", "units: cm\nunits: m\nwaypoints:\n  - {x: 1, y: 0}\n");
   const struct {
     std::string args;
     std::string expect;
   } cases[] = {
       {"run /tmp", "omni: /tmp: is a directory, expected a YAML file"},
-      {"run " + q(complex), complex + ":1:3: key a list in '(top level)': expected a plain name as key"},
+      {"run " + q(complex),
+       complex + ":1:3: key a list in '(top level)': expected a plain name as key"},
       {"run " + q(deep), deep + ":1:"},
       {"run " + q(dup), dup + ":2:1: key 'units': given twice (first at line 1)"},
-      {"ik 0 0 0 --config /nonexistent", "omni: /nonexistent: cannot open the file: No such file or directory"},
+      {"ik 0 0 0 --config /nonexistent",
+       "omni: /nonexistent: cannot open the file: No such file or directory"},
       {"fk 1 1 1 1 --config /nonexistent", "omni: /nonexistent: cannot open the file"},
-      {"run " + q(kConfig + "/waypoints/square.yaml") + " --config /nonexistent", "omni: /nonexistent: cannot open"},
+      {"run " + q(kConfig + "/waypoints/square.yaml") + " --config /nonexistent",
+       "omni: /nonexistent: cannot open"},
   };
   for (const auto& c : cases) {
     std::string out;
@@ -305,7 +358,9 @@ TEST(Json, NumbersReadBackToTheSameDouble) {
 TEST(Json, IkPipedToFkGivesBackTheTwistExactly) {
   std::string out;
   const std::string fk = q(OMNI_CLI_EXE) + " fk - --json";
-  ASSERT_EQ(runOmni("ik 0.25 0.4 -0.8 --json | OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + fk, out), 0) << out;
+  ASSERT_EQ(
+      runOmni("ik 0.25 0.4 -0.8 --json | OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + fk, out), 0)
+      << out;
   EXPECT_EQ(out, "{\"vx_m_s\": 0.25, \"vy_m_s\": 0.4, \"wz_rad_s\": -0.8}\n");
   ASSERT_EQ(runOmni("fk - --json <<< '4.8, 4.8, 4.8, 4.8'", out), 0) << out;
   EXPECT_NE(out.find("\"wz_rad_s\": 1"), std::string::npos) << out;

@@ -29,7 +29,8 @@ void expectError(const std::string& name, int line, const std::string& phrase) {
   const std::string file = kData + "/" + name;
   const std::string msg = errorOf(file);
   SCOPED_TRACE(msg);
-  const std::regex re("^" + std::regex_replace(file, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+  const std::regex re("^" +
+                      std::regex_replace(file, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
                       R"(:(\d+):(\d+): .+)");
   std::smatch m;
   ASSERT_TRUE(std::regex_match(msg, m, re)) << "not FILE:LINE:COL: " << msg;
@@ -85,20 +86,24 @@ TEST(RouteFile, MetresHeadingsToleranceAndSpeed) {
 
 TEST(RouteFile, BadFilesNameLineAndColumn) {
   expectError("syntax.yaml", 4, "YAML syntax error");
-  expectError("unknown_key.yaml", 4, "key 'waypoints[1].yy': unknown key (expected one of: x, y, heading)");
+  expectError("unknown_key.yaml", 4,
+              "key 'waypoints[1].yy': unknown key (expected one of: x, y, heading)");
   expectError("missing_y.yaml", 2, "key 'waypoints[0].y': missing");
-  expectError("not_a_number.yaml", 2, "key 'waypoints[0].x' = 'ten': expected a number in [-1e+06, 1e+06]");
+  expectError("not_a_number.yaml", 2,
+              "key 'waypoints[0].x' = 'ten': expected a number in [-1e+06, 1e+06]");
   expectError("nan.yaml", 2, "key 'waypoints[0].x' = .nan: allowed [-1e+06, 1e+06]");
   expectError("inf.yaml", 2, "key 'waypoints[0].y' = .inf: allowed");
   expectError("empty.yaml", 2, "key 'waypoints': a list of 0 entries; allowed 1 to 64");
   expectError("bad_units.yaml", 1, "key 'units' = 'inches': allowed one of: cm, m");
-  expectError("bad_mode.yaml", 1, "key 'mode' = 'zigzag': allowed one of: trajectory, centered_turn, drive_forward");
+  expectError("bad_mode.yaml", 1,
+              "key 'mode' = 'zigzag': allowed one of: trajectory, centered_turn, drive_forward");
 }
 
 TEST(RouteFile, MissingFile) {
   const std::string msg = errorOf(kData + "/does_not_exist.yaml");
   EXPECT_NE(msg.find("does_not_exist.yaml: cannot open the file: No such file or directory"),
-            std::string::npos) << msg;
+            std::string::npos)
+      << msg;
 }
 
 TEST(Placement, PaperSquareIsCentredInTheArena) {

@@ -45,7 +45,8 @@ int shell(const std::string& cmd, std::string& output) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-const std::string kOmni = std::string("OMNI_ROBOT_CONFIG_DIR=") + OMNI_TEST_CONFIG_DIR + " " + OMNI_CLI_EXE;
+const std::string kOmni =
+    std::string("OMNI_ROBOT_CONFIG_DIR=") + OMNI_TEST_CONFIG_DIR + " " + OMNI_CLI_EXE;
 }  // namespace
 
 // On `ideal` (no sensor noise) the only errors are the controller's and the
@@ -117,7 +118,8 @@ TEST(OmniCommand, BadFileExitsTwoWithPositionAndWritesNothing) {
   std::filesystem::remove_all(out_dir);
   std::string out;
   const std::string bad = std::string(OMNI_TEST_DATA_DIR) + "/unknown_key.yaml";
-  const int rc = shell(kOmni + " run " + kConfig + "/waypoints/square.yaml " + bad + " --out " + out_dir, out);
+  const int rc =
+      shell(kOmni + " run " + kConfig + "/waypoints/square.yaml " + bad + " --out " + out_dir, out);
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find(bad + ":4:13: key 'waypoints[1].yy': unknown key"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(out_dir));
@@ -127,8 +129,10 @@ TEST(OmniCommand, UsageErrorsExitTwo) {
   std::string out;
   EXPECT_EQ(shell(kOmni + " run", out), 2) << out;
   EXPECT_EQ(shell(kOmni + " run x.yaml --noise", out), 2) << out;
-  EXPECT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/square.yaml --frobnicate", out), 2) << out;
-  EXPECT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/square.yaml --noise bogus", out), 2) << out;
+  EXPECT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/square.yaml --frobnicate", out), 2)
+      << out;
+  EXPECT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/square.yaml --noise bogus", out), 2)
+      << out;
   EXPECT_EQ(shell(kOmni + " ik 1 2", out), 2) << out;
   EXPECT_EQ(shell(kOmni + " fk 1 2 3 x", out), 2) << out;
   EXPECT_EQ(shell(kOmni + " teleport", out), 2) << out;
@@ -154,11 +158,14 @@ TEST(OmniCommand, IkAndFkJson) {
 
 TEST(OmniCommand, RunJsonHasTheDocumentedKeys) {
   std::string out;
-  ASSERT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/triangle.yaml --json --noise ideal", out), 0) << out;
-  for (const char* k : {"name", "mode", "noise", "seed", "estimator", "reached", "final_position_error_m",
-                        "final_heading_error_deg", "max_cross_track_error_m", "rms_cross_track_error_m",
-                        "max_abs_error_x_m", "max_abs_error_y_m", "odometry_drift_m",
-                        "distance_travelled_m", "sim_time_s", "wall_time_s"}) {
+  ASSERT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/triangle.yaml --json --noise ideal", out),
+            0)
+      << out;
+  for (const char* k :
+       {"name", "mode", "noise", "seed", "estimator", "reached", "final_position_error_m",
+        "final_heading_error_deg", "max_cross_track_error_m", "rms_cross_track_error_m",
+        "max_abs_error_x_m", "max_abs_error_y_m", "odometry_drift_m", "distance_travelled_m",
+        "sim_time_s", "wall_time_s"}) {
     EXPECT_NE(out.find(std::string("\"") + k + "\": "), std::string::npos) << k;
   }
 }

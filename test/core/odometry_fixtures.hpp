@@ -22,7 +22,8 @@ class FollowerCountSynth {
     std::array<std::int64_t, 3> out{};
     for (int k = 0; k < 3; ++k) {
       travel_m_[k] += s[k];
-      const auto counts = static_cast<std::int64_t>(std::floor(travel_m_[k] / model_.metresPerCount(k)));
+      const auto counts =
+          static_cast<std::int64_t>(std::floor(travel_m_[k] / model_.metresPerCount(k)));
       out[k] = counts - emitted_[k];
       emitted_[k] = counts;
     }

@@ -14,9 +14,9 @@
 using namespace omni;
 
 namespace {
-constexpr double kDenc = 0.2;        // follower distance from the centre [m]
-constexpr double kDiam = 0.058;      // follower wheel diameter [m]
-constexpr double kCpr = 2000.0;      // 500 lines x 4
+constexpr double kDenc = 0.2;    // follower distance from the centre [m]
+constexpr double kDiam = 0.058;  // follower wheel diameter [m]
+constexpr double kCpr = 2000.0;  // 500 lines x 4
 const FollowerLayout kPaperLayout = presets::paperFollowerLayout(kDenc, kDiam, kCpr);
 }  // namespace
 
@@ -39,7 +39,8 @@ TEST(FollowerOdometry, SpinInPlaceIsNotTranslation) {
   EXPECT_NEAR(d.dy_m, 0.0, 1e-15);
   EXPECT_NEAR(d.dyaw_rad, kPi / 2.0, 1e-15);
   // The paper's eq. (13) would report 0.314 m of x travel for the same readings.
-  paper::PaperOdometry paper(paper::PaperOdometryConfig{{kDiam, kDiam, kDiam}, {kCpr, kCpr, kCpr}, kDenc, true});
+  paper::PaperOdometry paper(
+      paper::PaperOdometryConfig{{kDiam, kDiam, kDiam}, {kCpr, kCpr, kCpr}, kDenc, true});
   const auto counts = static_cast<std::int64_t>(std::llround(s / (kPi * kDiam / kCpr)));
   const Pose2 p = paper.update({counts, counts, counts}, kPi / 2.0);
   EXPECT_GT(std::hypot(p.x_m, p.y_m), 0.3);

@@ -30,7 +30,8 @@ TEST(PaperBlend, WrapSafeBlendsOnTheCircle) {
   EXPECT_NEAR(omni::paper::blendWrapSafe(degToRad(10.0), degToRad(30.0)), degToRad(20.0), 1e-15);
   EXPECT_NEAR(std::abs(omni::paper::blendWrapSafe(degToRad(179.0), degToRad(-179.0))), kPi, 1e-12);
   EXPECT_NEAR(std::abs(omni::paper::blendWrapSafe(degToRad(-179.0), degToRad(179.0))), kPi, 1e-12);
-  EXPECT_NEAR(omni::paper::blendWrapSafe(degToRad(170.0), degToRad(-176.0)), degToRad(177.0), 1e-12);
+  EXPECT_NEAR(omni::paper::blendWrapSafe(degToRad(170.0), degToRad(-176.0)), degToRad(177.0),
+              1e-12);
 }
 
 // -------------------------------------------------- complementary filter ----
@@ -49,8 +50,8 @@ TEST(ComplementaryHeading, ValidatesTau) {
     EXPECT_NE(msg.find("-2.5"), std::string::npos) << msg;
     EXPECT_NE(msg.find("(0, inf)"), std::string::npos) << msg;
   }
-  EXPECT_THROW(omni::ComplementaryHeadingFilter(omni::ComplementaryHeadingConfig{
-                   1.0, std::numeric_limits<double>::quiet_NaN()}),
+  EXPECT_THROW(omni::ComplementaryHeadingFilter(
+                   omni::ComplementaryHeadingConfig{1.0, std::numeric_limits<double>::quiet_NaN()}),
                std::invalid_argument);
 }
 
@@ -181,9 +182,9 @@ TEST(ComplementaryHeading, RejectsBadRunTimeInput) {
   omni::ComplementaryHeadingFilter f(1.0);
   f.reset(0.5);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_DOUBLE_EQ(f.step(nan, 0.01, 0.0), 0.5);            // whole step rejected
-  EXPECT_NEAR(f.step(0.1, 0.01, nan), 0.6, 1e-15);          // delta kept, no correction
-  EXPECT_NEAR(f.step(0.1, -0.01, 0.0), 0.7, 1e-15);         // negative dt: no correction
+  EXPECT_DOUBLE_EQ(f.step(nan, 0.01, 0.0), 0.5);     // whole step rejected
+  EXPECT_NEAR(f.step(0.1, 0.01, nan), 0.6, 1e-15);   // delta kept, no correction
+  EXPECT_NEAR(f.step(0.1, -0.01, 0.0), 0.7, 1e-15);  // negative dt: no correction
   f.reset(nan);
   EXPECT_NEAR(f.yaw_rad(), 0.7, 1e-15);
   EXPECT_EQ(f.rejectedInputs(), 4u);
@@ -222,7 +223,8 @@ TEST(GyroBias, RecoversBiasFromNoisyStationaryData) {
   for (int k = 0; k < 50; ++k) est.update(0.5, true, dt);
   EXPECT_DOUBLE_EQ(est.bias().bias_rad_s, 0.0);  // nothing used during settle
   EXPECT_FALSE(est.bias().valid);
-  for (int k = 0; k < 50; ++k) est.update(bias + noise(rng), true, dt);  // rest of the 1 s (also ignored)
+  for (int k = 0; k < 50; ++k)
+    est.update(bias + noise(rng), true, dt);  // rest of the 1 s (also ignored)
   omni::GyroBias b{};
   for (int k = 0; k < 3000; ++k) b = est.update(bias + noise(rng), true, dt);  // 30 s
   EXPECT_TRUE(b.valid);
@@ -237,7 +239,7 @@ TEST(GyroBias, RunningMeanStartThenValidAfterTau) {
   omni::GyroBias b = est.update(-0.03, true, 0.01);
   EXPECT_NEAR(b.bias_rad_s, -0.03, 1e-15);
   EXPECT_FALSE(b.valid);
-  EXPECT_DOUBLE_EQ(est.corrected(-0.03), -0.03);  // not valid yet: unchanged
+  EXPECT_DOUBLE_EQ(est.corrected(-0.03), -0.03);                    // not valid yet: unchanged
   for (int k = 0; k < 150; ++k) b = est.update(-0.03, true, 0.01);  // 1.51 s < tau
   EXPECT_FALSE(b.valid);
   for (int k = 0; k < 60; ++k) b = est.update(-0.03, true, 0.01);  // 2.11 s >= tau
@@ -259,7 +261,7 @@ TEST(GyroBias, ForgetsNothingWhileMovingAndResettles) {
   for (int k = 0; k < 40; ++k) est.update(0.8, true, 0.01);
   EXPECT_DOUBLE_EQ(est.bias().bias_rad_s, before.bias_rad_s);
   // After settling, a new bias (temperature drift) is tracked with tau.
-  for (int k = 0; k < 10; ++k) est.update(0.01, true, 0.01);  // finish the settle window
+  for (int k = 0; k < 10; ++k) est.update(0.01, true, 0.01);    // finish the settle window
   for (int k = 0; k < 1000; ++k) est.update(0.02, true, 0.01);  // 10 tau
   EXPECT_NEAR(est.bias().bias_rad_s, 0.02, 0.01 * std::exp(-9.0));
   // Bad samples are ignored and counted.

@@ -49,7 +49,9 @@ Eigen::Vector3d earthFieldEnu(double inclination_rad, double declination_rad) {
 }
 
 /// FLU body vector -> FRD body vector.
-Eigen::Vector3d fluToFrd(const Eigen::Vector3d& v) { return Eigen::Vector3d(v.x(), -v.y(), -v.z()); }
+Eigen::Vector3d fluToFrd(const Eigen::Vector3d& v) {
+  return Eigen::Vector3d(v.x(), -v.y(), -v.z());
+}
 
 omni::TiltCompensatedCompass plainCompass(double declination_rad = 0.0) {
   omni::MagnetometerConfig c;
@@ -104,8 +106,9 @@ TEST(ImuAttitudeTilt, ScaleInvariantAndFreeFallIsFinite) {
 // ------------------------------------------------------------ euler rates ---
 
 TEST(ImuAttitudeEulerRates, LevelBodyRatesAreEulerRates) {
-  const omni::EulerRates e = omni::eulerRatesFromBodyRates(Eigen::Vector3d(0.1, -0.2, 0.3), 0.0, 0.0);
-  EXPECT_DOUBLE_EQ(e.roll_rate_rad_s, 0.1);   // first row is roll-dot (paper labels it theta)
+  const omni::EulerRates e =
+      omni::eulerRatesFromBodyRates(Eigen::Vector3d(0.1, -0.2, 0.3), 0.0, 0.0);
+  EXPECT_DOUBLE_EQ(e.roll_rate_rad_s, 0.1);  // first row is roll-dot (paper labels it theta)
   EXPECT_DOUBLE_EQ(e.pitch_rate_rad_s, -0.2);
   EXPECT_DOUBLE_EQ(e.yaw_rate_rad_s, 0.3);
   EXPECT_FALSE(e.near_singularity);
@@ -164,9 +167,8 @@ TEST(ImuAttitudeEulerRates, MatchFiniteDifferencesOfKnownTrajectory) {
 
     // Same kinematics in the paper's FRD/NED frame: body rates (p, -q, -r),
     // angles (roll, -pitch, pi/2 - yaw) -> rates (roll', -pitch', -yaw').
-    const omni::EulerRates n = omni::eulerRatesFromBodyRates(fluToFrd(body_rate),
-                                                             Trajectory::roll(t),
-                                                             -Trajectory::pitch(t));
+    const omni::EulerRates n = omni::eulerRatesFromBodyRates(
+        fluToFrd(body_rate), Trajectory::roll(t), -Trajectory::pitch(t));
     EXPECT_NEAR(n.roll_rate_rad_s, Trajectory::rollDot(t), 1e-8);
     EXPECT_NEAR(n.pitch_rate_rad_s, -Trajectory::pitchDot(t), 1e-8);
     EXPECT_NEAR(n.yaw_rate_rad_s, -Trajectory::yawDot(t), 1e-8);
@@ -238,9 +240,7 @@ TEST(ImuAttitudeCompass, HardAndSoftIronCorrection) {
   // symmetric A (scale, cross-coupling, small rotation). The compass with
   // S = A^-1 and offset b recovers m exactly and the heading with it.
   Eigen::Matrix3d a;
-  a << 1.20, 0.05, -0.02,
-       0.03, 0.85, 0.04,
-      -0.01, 0.06, 1.05;
+  a << 1.20, 0.05, -0.02, 0.03, 0.85, 0.04, -0.01, 0.06, 1.05;
   const Eigen::Vector3d b(12e-6, -30e-6, 7e-6);
   omni::MagnetometerConfig cfg;
   cfg.hard_iron_offset_tesla = b;
@@ -290,8 +290,9 @@ TEST(ImuAttitudeCompass, ConstructionValidatesParameters) {
       message([](omni::MagnetometerConfig& c) { c.hard_iron_offset_tesla.y() = 30.0; });
   EXPECT_NE(off.find("hard_iron_offset_tesla.y"), std::string::npos) << off;
   EXPECT_NE(off.find("[-0.01, 0.01]"), std::string::npos) << off;
-  const std::string refl = message(
-      [](omni::MagnetometerConfig& c) { c.soft_iron_matrix = Eigen::Vector3d(1, -1, 1).asDiagonal(); });
+  const std::string refl = message([](omni::MagnetometerConfig& c) {
+    c.soft_iron_matrix = Eigen::Vector3d(1, -1, 1).asDiagonal();
+  });
   EXPECT_NE(refl.find("determinant"), std::string::npos) << refl;
   const std::string cond = message([](omni::MagnetometerConfig& c) {
     c.soft_iron_matrix = Eigen::Vector3d(1000.0, 1.0, 1.0).asDiagonal();
@@ -392,12 +393,13 @@ TEST(ImuAttitudeProperty, RandomAttitudesRecoveredInFluAndAgreeWithPaperNed) {
     const double pitch_p = omni::paper::pitchNed(f_frd);
     EXPECT_NEAR(roll_p, roll_ned, 1e-9);
     EXPECT_NEAR(pitch_p, pitch_ned, 1e-9);
-    EXPECT_NEAR(omni::paper::rollNedAsPrinted(f_frd), roll_ned, 1e-9);  // |roll| < 90 here
+    EXPECT_NEAR(omni::paper::rollNedAsPrinted(f_frd), roll_ned, 1e-9);     // |roll| < 90 here
     EXPECT_NEAR(omni::paper::pitchNedAsPrinted(f_frd), -pitch_ned, 1e-9);  // printed sign flip
     const double magnetic_yaw_ned = omni::paper::yawNed(m_frd, roll_p, pitch_p);
     EXPECT_NEAR(omni::angleDifference(magnetic_yaw_ned + declination, yaw_ned), 0.0, 1e-9);
-    EXPECT_NEAR(omni::angleDifference(omni::paper::nedYawToEnu(magnetic_yaw_ned + declination), yaw),
-                0.0, 1e-9);
+    EXPECT_NEAR(
+        omni::angleDifference(omni::paper::nedYawToEnu(magnetic_yaw_ned + declination), yaw), 0.0,
+        1e-9);
     // Without declination the FLU formula is minus eq. (11) plus pi/2.
     EXPECT_NEAR(omni::angleDifference(omni::magneticYawFlu(m, roll, pitch),
                                       omni::paper::nedYawToEnu(magnetic_yaw_ned)),

@@ -12,8 +12,8 @@
 using namespace omni;
 
 namespace {
-constexpr double kR = 0.05;  // wheel radius [m]
-constexpr double kD = 0.24;  // wheel-to-centre distance [m]
+constexpr double kR = 0.05;                 // wheel radius [m]
+constexpr double kD = 0.24;                 // wheel-to-centre distance [m]
 constexpr double kS = 0.70710678118654752;  // sin 45 deg
 
 const OmniKinematics<4>& paper() {
@@ -63,7 +63,8 @@ TEST(PaperIk, SpinInPlaceUsesLeverDNotR) {
 }
 
 TEST(PaperIk, MixedTwistMatchesHandDerivedCheck) {
-  // Hand check (docs/conventions.md): R = d = 1, (0.3, -0.2, 0.5) -> (0.5707, 0.8536, 0.4293, 0.1464).
+  // Hand check (docs/conventions.md): R = d = 1, (0.3, -0.2, 0.5) -> (0.5707, 0.8536, 0.4293,
+  // 0.1464).
   const OmniKinematics<4> unit(presets::paperXBase(1.0, 1.0));
   // Row i: sin(a_i)*0.3 + cos(a_i)*(-0.2) + 0.5 = 0.5 + s*(+-0.3 -+ 0.2).
   expectWheels(unit.inverse({0.3, -0.2, 0.5}), 0.5 + 0.1 * kS, 0.5 + 0.5 * kS, 0.5 - 0.1 * kS,
@@ -98,10 +99,8 @@ TEST(PaperIk, RotationAboutWheelOneLeavesItStill) {
 
 TEST(PaperFk, HandDerivedScenarios) {
   expectTwist(paper().forward(WheelVector<4>(4.8, 4.8, 4.8, 4.8)), 0.0, 0.0, 1.0);
-  expectTwist(paper().forward(WheelVector<4>(10 * kS, 10 * kS, -10 * kS, -10 * kS)), 0.5, 0.0,
-              0.0);
-  expectTwist(paper().forward(WheelVector<4>(10 * kS, -10 * kS, -10 * kS, 10 * kS)), 0.0, 0.5,
-              0.0);
+  expectTwist(paper().forward(WheelVector<4>(10 * kS, 10 * kS, -10 * kS, -10 * kS)), 0.5, 0.0, 0.0);
+  expectTwist(paper().forward(WheelVector<4>(10 * kS, -10 * kS, -10 * kS, 10 * kS)), 0.0, 0.5, 0.0);
   // Diagonal: only wheels 1 and 3 turn for motion along +x+y at 45 deg.
   // v = 0.5*(s, s): w1 = (s*0.5s + s*0.5s)/R = 0.5/0.05 = 10, w3 = -10, w2 = w4 = 0.
   expectTwist(paper().forward(WheelVector<4>(10.0, 0.0, -10.0, 0.0)), 0.5 * kS, 0.5 * kS, 0.0);

@@ -21,7 +21,8 @@ struct MotorCountSynth {
     std::array<std::uint32_t, 4> out{};
     const std::uint64_t mask = bits == 32 ? 0xFFFFFFFFull : ((1ull << bits) - 1);
     for (int i = 0; i < 4; ++i) {
-      const auto c = static_cast<std::int64_t>(std::floor(angle_rad[i] / kTwoPi * kCountsPerWheelRev));
+      const auto c =
+          static_cast<std::int64_t>(std::floor(angle_rad[i] / kTwoPi * kCountsPerWheelRev));
       out[i] = static_cast<std::uint32_t>(static_cast<std::uint64_t>(c + offset[i]) & mask);
     }
     return out;
@@ -57,8 +58,8 @@ TEST(MotorOdometry, FightingWheelsProduceNoMotion) {
   const OmniKinematics<4> kin(presets::paperXBase(kR, kD));
   MotorOdometry<4> odo(kin, kCountsPerWheelRev, 32);
   odo.update({0, 0, 0, 0});
-  const BodyDelta d = odo.update({100, static_cast<std::uint32_t>(-100), 100,
-                                  static_cast<std::uint32_t>(-100)});
+  const BodyDelta d =
+      odo.update({100, static_cast<std::uint32_t>(-100), 100, static_cast<std::uint32_t>(-100)});
   EXPECT_NEAR(d.dx_m, 0.0, 1e-15);
   EXPECT_NEAR(d.dy_m, 0.0, 1e-15);
   EXPECT_NEAR(d.dyaw_rad, 0.0, 1e-15);

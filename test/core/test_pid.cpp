@@ -124,8 +124,8 @@ TEST(PidGains, ToIdealRejectsZeroKp) {
 
 TEST(PidScenario, ProportionalOnly) {
   Pid pid(makeConfig(2.0));
-  EXPECT_DOUBLE_EQ(pid.update(1.0, 0.25, 0.01), 1.5);    // 2 * (1 - 0.25)
-  EXPECT_DOUBLE_EQ(pid.update(0.0, 0.75, 0.01), -1.5);   // 2 * (0 - 0.75)
+  EXPECT_DOUBLE_EQ(pid.update(1.0, 0.25, 0.01), 1.5);   // 2 * (1 - 0.25)
+  EXPECT_DOUBLE_EQ(pid.update(0.0, 0.75, 0.01), -1.5);  // 2 * (0 - 0.75)
   EXPECT_DOUBLE_EQ(pid.lastOutput(), -1.5);
   EXPECT_EQ(pid.integral(), 0.0);
 }
@@ -498,8 +498,8 @@ TEST(PidRejection, BadDtAndNonFiniteInputAreIgnoredAndCounted) {
   twin.update(1.0, 0.2, 0.01);
   const double integral = pid.integral();
 
-  const double bad[][3] = {{1.0, 0.2, 0.0},  {1.0, 0.2, -0.01}, {1.0, 0.2, kNaN},
-                           {1.0, 0.2, kInf}, {kNaN, 0.2, 0.01}, {kInf, 0.2, 0.01},
+  const double bad[][3] = {{1.0, 0.2, 0.0},   {1.0, 0.2, -0.01}, {1.0, 0.2, kNaN},
+                           {1.0, 0.2, kInf},  {kNaN, 0.2, 0.01}, {kInf, 0.2, 0.01},
                            {1.0, kNaN, 0.01}, {1.0, -kInf, 0.01}};
   long expected_rejections = 0;
   for (const auto& b : bad) {
@@ -545,8 +545,8 @@ TEST(PidValidation, MessagesNameParameterValueAndRange) {
 }
 
 TEST(PidValidation, ValidEdgeCasesAccepted) {
-  EXPECT_NO_THROW(Pid(makeConfig(0.0)));         // kp = 0 is allowed (output from I only)
-  EXPECT_NO_THROW(Pid(makeConfig(-3.0, 1.0)));   // reverse acting
+  EXPECT_NO_THROW(Pid(makeConfig(0.0)));        // kp = 0 is allowed (output from I only)
+  EXPECT_NO_THROW(Pid(makeConfig(-3.0, 1.0)));  // reverse acting
   PidConfig c = makeConfig(1.0);
   c.output_min = -kInf;
   c.output_max = 1.0;

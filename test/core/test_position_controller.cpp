@@ -79,10 +79,10 @@ TEST(PositionController, ZeroErrorGivesFeedForwardInBodyFrame) {
   const double h = 0.2 * std::sqrt(2.0);
   const FrameCase cases[] = {
       {0.0, {0.2, 0.0, 0.0}, {0.2, 0.0, 0.0}},
-      {90.0, {0.2, 0.0, 0.0}, {0.0, -0.2, 0.0}},   // facing +y, world +x is on the right
-      {-90.0, {0.0, 0.2, 0.0}, {-0.2, 0.0, 0.0}},  // facing -y, world +y is behind
+      {90.0, {0.2, 0.0, 0.0}, {0.0, -0.2, 0.0}},    // facing +y, world +x is on the right
+      {-90.0, {0.0, 0.2, 0.0}, {-0.2, 0.0, 0.0}},   // facing -y, world +y is behind
       {-180.0, {0.2, 0.0, 0.5}, {-0.2, 0.0, 0.5}},  // facing -x; yaw rate passes through
-      {45.0, {0.2, 0.2, -0.3}, {h, 0.0, -0.3}},    // moving straight ahead
+      {45.0, {0.2, 0.2, -0.3}, {h, 0.0, -0.3}},     // moving straight ahead
       {135.0, {0.2, 0.2, 0.0}, {0.0, -h, 0.0}},
   };
   for (const FrameCase& c : cases) {
@@ -189,12 +189,12 @@ TEST(PositionController, YawErrorAcrossPiTakesTheShortWayAndDecays) {
 
 TEST(PositionController, YawErrorSignAtTheSeam) {
   PositionController a(pOnlyConfig(2.0, 3.0));
-  const Twist2 ccw = a.update(Pose2{0, 0, degToRad(-179.0)}, WorldVelocity{},
-                              Pose2{0, 0, degToRad(179.0)}, kDt);
+  const Twist2 ccw =
+      a.update(Pose2{0, 0, degToRad(-179.0)}, WorldVelocity{}, Pose2{0, 0, degToRad(179.0)}, kDt);
   EXPECT_NEAR(ccw.wz_rad_s, 3.0 * degToRad(2.0), 1e-12);
   PositionController b(pOnlyConfig(2.0, 3.0));
-  const Twist2 cw = b.update(Pose2{0, 0, degToRad(179.0)}, WorldVelocity{},
-                             Pose2{0, 0, degToRad(-179.0)}, kDt);
+  const Twist2 cw =
+      b.update(Pose2{0, 0, degToRad(179.0)}, WorldVelocity{}, Pose2{0, 0, degToRad(-179.0)}, kDt);
   EXPECT_NEAR(cw.wz_rad_s, -3.0 * degToRad(2.0), 1e-12);
 }
 

@@ -50,7 +50,7 @@ Eigen::Matrix3d cascadeTransition(double t_s, double tau_s) {
   const double s = t_s / tau_s;
   const double e = std::exp(-s);
   Eigen::Matrix3d m;
-  m << e, 0.0, 0.0,  //
+  m << e, 0.0, 0.0,   //
       e * s, e, 0.0,  //
       e * s * s / 2.0, e * s, e;
   return m;
@@ -492,8 +492,8 @@ TEST(RelayOnThirdOrderPlant, SeededNoiseWithHysteresis) {
 // ---------------------------------------------------------------------------
 
 // Feeds c + A exp(-sigma t) cos(w t) for `duration_s`.
-SustainedOscillationAnalyser feedDampedCosine(double c, double amplitude, double sigma,
-                                              double w, double duration_s, double dt_s,
+SustainedOscillationAnalyser feedDampedCosine(double c, double amplitude, double sigma, double w,
+                                              double duration_s, double dt_s,
                                               double noise_band = 0.0) {
   SustainedOscillationAnalyser an(noise_band);
   const long n = std::lround(duration_s / dt_s);

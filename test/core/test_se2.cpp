@@ -49,9 +49,10 @@ TEST(Se2, ManySmallStepsEqualOneBigStep) {
 
 TEST(Se2, SmallAngleBranchMatchesTheExactCoefficients) {
   // On both sides of the branch threshold the coefficients equal the exact
-  // sin(t)/t and (1 - cos t)/t, evaluated in long double, to ~2 ulp (the naive 1 - cos t loses 8 digits at 1e-4).
-  for (double t : {0.0, 1e-9, 3e-5, kSmallAngleRad * 0.999, kSmallAngleRad * 1.001, 1e-3, 0.5,
-                   -0.7, 3.0}) {
+  // sin(t)/t and (1 - cos t)/t, evaluated in long double, to ~2 ulp (the naive 1 - cos t loses 8
+  // digits at 1e-4).
+  for (double t :
+       {0.0, 1e-9, 3e-5, kSmallAngleRad * 0.999, kSmallAngleRad * 1.001, 1e-3, 0.5, -0.7, 3.0}) {
     SCOPED_TRACE(testing::Message() << "t = " << t);
     double a, b;
     arcCoefficients(t, a, b);

@@ -137,15 +137,16 @@ void expectAllReached(const WaypointFollower<Max>& f) {
 /// the reference polyline, measured against the segment (previous waypoint ->
 /// waypoint being approached). This counts both sideways error and overshoot
 /// past a segment's end.
-double maxDistanceFromPolyline(const RunLog& r, const Pose2& start, const std::vector<Waypoint>& w) {
+double maxDistanceFromPolyline(const RunLog& r, const Pose2& start,
+                               const std::vector<Waypoint>& w) {
   double worst = 0.0;
   for (const Sample& s : r.samples) {
     const int i = s.out.waypoint_index;
     if (i < 0) continue;
     const double ax = i == 0 ? start.x_m : w[i - 1].x_m;
     const double ay = i == 0 ? start.y_m : w[i - 1].y_m;
-    worst = std::max(worst, distanceToSegment(s.estimate.x_m, s.estimate.y_m, ax, ay, w[i].x_m,
-                                              w[i].y_m));
+    worst = std::max(worst,
+                     distanceToSegment(s.estimate.x_m, s.estimate.y_m, ax, ay, w[i].x_m, w[i].y_m));
   }
   return worst;
 }
@@ -481,7 +482,7 @@ TEST(WaypointFollower, HoldsTheFinalPoseAfterDone) {
   RunLog r = run(f, Pose2{}, 30.0);
   ASSERT_TRUE(f.done());
   Pose2 pose = r.final_pose;
-  pose.y_m += 0.05;  // shoved 5 cm sideways
+  pose.y_m += 0.05;          // shoved 5 cm sideways
   const double y_ref = 0.0;  // the held reference
   for (int k = 1; k <= 2000; ++k) {
     const FollowerOutput out = f.update(pose, kDt);

@@ -58,8 +58,7 @@ TEST(ZieglerNichols, PessenIntegralRule) {
 
 TEST(ZieglerNichols, SomeOvershootRule) {
   // Kp = 0.33 * 10 = 3.3, Ti = 1.2, Td = 2.4 / 3 = 0.8.
-  expectGains(omni::zieglerNichols(ZieglerNicholsRule::kSomeOvershoot, kKu, kPu_s), 3.3, 1.2,
-              0.8);
+  expectGains(omni::zieglerNichols(ZieglerNicholsRule::kSomeOvershoot, kKu, kPu_s), 3.3, 1.2, 0.8);
 }
 
 TEST(ZieglerNichols, NoOvershootRule) {
@@ -82,9 +81,12 @@ TEST(ZieglerNichols, ClassicRuleFixesTiOverTdAtFour) {
 }
 
 TEST(ZieglerNichols, GainsScaleLinearlyWithKuAndTimesWithPu) {
-  const auto rules = {ZieglerNicholsRule::kP,          ZieglerNicholsRule::kPI,
-                      ZieglerNicholsRule::kClassicPid, ZieglerNicholsRule::kPessenIntegral,
-                      ZieglerNicholsRule::kSomeOvershoot, ZieglerNicholsRule::kNoOvershoot};
+  const auto rules = {ZieglerNicholsRule::kP,
+                      ZieglerNicholsRule::kPI,
+                      ZieglerNicholsRule::kClassicPid,
+                      ZieglerNicholsRule::kPessenIntegral,
+                      ZieglerNicholsRule::kSomeOvershoot,
+                      ZieglerNicholsRule::kNoOvershoot};
   for (ZieglerNicholsRule rule : rules) {
     SCOPED_TRACE(static_cast<int>(rule));
     const PidIdealGains a = omni::zieglerNichols(rule, 2.0, 3.0);
@@ -111,8 +113,7 @@ TEST(ZieglerNichols, RejectsNonPositiveOrNonFiniteKuAndPu) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (double ku : {0.0, -1.0, nan, kInf}) {
     SCOPED_TRACE(ku);
-    expectInvalid([&] { omni::zieglerNichols(ZieglerNicholsRule::kClassicPid, ku, 1.0); },
-                  "'ku'");
+    expectInvalid([&] { omni::zieglerNichols(ZieglerNicholsRule::kClassicPid, ku, 1.0); }, "'ku'");
   }
   for (double pu_s : {0.0, -2.0, nan, kInf}) {
     SCOPED_TRACE(pu_s);
@@ -136,10 +137,16 @@ TEST(ZieglerNichols, SamplePeriodsToSecondsScalesTiAndTdOnly) {
 TEST(ZieglerNichols, SamplePeriodsToSecondsValidates) {
   expectInvalid([] { omni::samplePeriodsToSeconds(PidIdealGains{}, 0.0); }, "'sample_period_s'");
   expectInvalid([] { omni::samplePeriodsToSeconds(PidIdealGains{}, kInf); }, "'sample_period_s'");
-  expectInvalid([] { omni::samplePeriodsToSeconds(PidIdealGains{1.0, 0.0, 0.0}, 0.01); },
-                "'ti_samples'");
-  expectInvalid([] { omni::samplePeriodsToSeconds(PidIdealGains{1.0, 1.0, -0.5}, 0.01); },
-                "'td_samples'");
+  expectInvalid(
+      [] {
+        omni::samplePeriodsToSeconds(PidIdealGains{1.0, 0.0, 0.0}, 0.01);
+      },
+      "'ti_samples'");
+  expectInvalid(
+      [] {
+        omni::samplePeriodsToSeconds(PidIdealGains{1.0, 1.0, -0.5}, 0.01);
+      },
+      "'td_samples'");
 }
 
 }  // namespace

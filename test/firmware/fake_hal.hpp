@@ -42,7 +42,9 @@ class FakeHal final : public omni_fw::Hal {
     }
     return s;
   }
-  void setMotor(int wheel, const omni_fw::MotorCommand& c) override { command[static_cast<std::size_t>(wheel)] = c; }
+  void setMotor(int wheel, const omni_fw::MotorCommand& c) override {
+    command[static_cast<std::size_t>(wheel)] = c;
+  }
   std::size_t uartRead(std::uint8_t* out, std::size_t capacity) override {
     std::size_t n = 0;
     while (n < capacity && !rx.empty()) {

@@ -192,8 +192,8 @@ TEST(FirmwareGains, BadValuesRefusedGainsKept) {
   openSession(fw, hal);
   const float inf = std::numeric_limits<float>::infinity();
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const proto::SetGainsMsg bad[] = {gains(-1, 0.01f, 0), gains(0, 0.01f, 0),  gains(nan, 0.01f, 0),
-                                    gains(inf, 0.01f, 0), gains(1, 0, 0),     gains(1, -0.1f, 0),
+  const proto::SetGainsMsg bad[] = {gains(-1, 0.01f, 0),  gains(0, 0.01f, 0),  gains(nan, 0.01f, 0),
+                                    gains(inf, 0.01f, 0), gains(1, 0, 0),      gains(1, -0.1f, 0),
                                     gains(1, nan, 0),     gains(1, 0.01f, -1), gains(1, 0.01f, inf),
                                     gains(1, 0.01f, nan)};
   std::uint16_t seq = 20;
@@ -442,7 +442,8 @@ TEST(FirmwareSession, CorruptFramesAreCountedAndSurvived) {
   proto::encodeMessage(speeds(257, 257, 257, 257), 0x0303, w);
   w.bytes[4] ^= 0x02;
   hal.rx.push_back(0);
-  hal.rx.insert(hal.rx.end(), w.bytes.begin(), w.bytes.begin() + static_cast<std::ptrdiff_t>(w.size));
+  hal.rx.insert(hal.rx.end(), w.bytes.begin(),
+                w.bytes.begin() + static_cast<std::ptrdiff_t>(w.size));
   for (int i = 0; i < 100; ++i) hal.rx.push_back(static_cast<std::uint8_t>(0x55));
   hal.rx.push_back(0);
   hal.hostSends(speeds(200, 200, 200, 200), 3);
@@ -485,7 +486,8 @@ TEST(FirmwareFaults, InvalidConfigKeepsTheMotorsOffAndSaysWhich) {
   Config c = testConfig();
   c.follower_counter_bits = 20;  // the protocol carries 16
   EXPECT_EQ(omni_fw::validate(c), omni_fw::ConfigError::kFollowerCounterBits);
-  EXPECT_NE(std::string(omni_fw::describe(omni_fw::validate(c))).find("follower_counter_bits"), std::string::npos);
+  EXPECT_NE(std::string(omni_fw::describe(omni_fw::validate(c))).find("follower_counter_bits"),
+            std::string::npos);
   Firmware fw(hal, c);
   EXPECT_EQ(fw.configError(), omni_fw::ConfigError::kFollowerCounterBits);
   fw.commandSpeeds({1000, 1000, 1000, 1000}, 1);
@@ -569,7 +571,8 @@ TEST(FirmwarePid, FloatLoopTracksTheDoubleLoop) {
 TEST(FirmwarePid, SetGainsRefusesBadGainsAndKeepsTheOldOnes) {
   omni::BasicPid<float> pid(omni::BasicPidConfig<float>{});
   EXPECT_EQ(pid.setGains({1.0f, 0.0f, 0.0f}), omni::PidParam::kTi);
-  EXPECT_EQ(pid.setGains({std::numeric_limits<float>::quiet_NaN(), 1.0f, 0.0f}), omni::PidParam::kKp);
+  EXPECT_EQ(pid.setGains({std::numeric_limits<float>::quiet_NaN(), 1.0f, 0.0f}),
+            omni::PidParam::kKp);
   EXPECT_EQ(pid.setGains({1.0f, 1.0f, -1.0f}), omni::PidParam::kTd);
   EXPECT_EQ(pid.config().gains.kp, 1.0f);
   EXPECT_EQ(pid.setGains({2.0f, 0.5f, 0.0f}), omni::PidParam::kNone);

@@ -65,14 +65,15 @@ class FakeRobot : public omni::RobotIO {
     for (int i = 0; i < 4; ++i) {
       motor_angle_[i] += wheel[i] * dt;
       out.wheel_speed_rad_s[i] = wheel[i];
-      out.motor_counts[i] = static_cast<std::uint32_t>(
-          static_cast<std::int64_t>(std::floor(motor_angle_[i] / omni::kTwoPi * cfg_.motor_counts_per_wheel_rev)));
+      out.motor_counts[i] = static_cast<std::uint32_t>(static_cast<std::int64_t>(
+          std::floor(motor_angle_[i] / omni::kTwoPi * cfg_.motor_counts_per_wheel_rev)));
     }
     const std::uint32_t mask = (1u << cfg_.follower_counter_bits) - 1u;
     for (int k = 0; k < 3; ++k) {
       const double jitter = (jitter_counts != 0 && (seq_ % 2 == 0)) ? jitter_counts : 0;
-      out.follower_counts[k] =
-          static_cast<std::uint32_t>(static_cast<std::int64_t>(std::floor(follower_counts_[k] + jitter))) & mask;
+      out.follower_counts[k] = static_cast<std::uint32_t>(static_cast<std::int64_t>(
+                                   std::floor(follower_counts_[k] + jitter))) &
+                               mask;
     }
     out.stamp_s = t_s;
     out.sequence = seq_++;
@@ -98,14 +99,14 @@ class FakeRobot : public omni::RobotIO {
   }
 
   // Test controls and observations.
-  double t_s = 0.0;            ///< robot clock [s]
-  double gap_s = 0.0;          ///< extra time before the next sample (an outage) [s]
-  bool silent = false;         ///< waitForSample() times out
-  bool stuck = false;          ///< the wheels do not turn (set points ignored)
-  omni::Twist2 push{};         ///< external body twist (a hand pushing)
-  int jitter_counts = 0;       ///< follower counts toggle by this every other sample
+  double t_s = 0.0;       ///< robot clock [s]
+  double gap_s = 0.0;     ///< extra time before the next sample (an outage) [s]
+  bool silent = false;    ///< waitForSample() times out
+  bool stuck = false;     ///< the wheels do not turn (set points ignored)
+  omni::Twist2 push{};    ///< external body twist (a hand pushing)
+  int jitter_counts = 0;  ///< follower counts toggle by this every other sample
   double gyro_bias_rad_s = 0.01;
-  omni::Pose2 pose{};          ///< true pose (odom frame = world here)
+  omni::Pose2 pose{};                       ///< true pose (odom frame = world here)
   std::vector<std::array<double, 4>> sent;  ///< every set point vector received
 
  private:

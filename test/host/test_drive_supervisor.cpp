@@ -50,7 +50,9 @@ struct Fixture {
   SupervisorConfig sc{};
   std::unique_ptr<DriveSupervisor> sup;
 
-  explicit Fixture(const SupervisorConfig& c = {}, bool injected_clock = true) : sc(c) { make(injected_clock); }
+  explicit Fixture(const SupervisorConfig& c = {}, bool injected_clock = true) : sc(c) {
+    make(injected_clock);
+  }
   void make(bool injected_clock = true) {
     omni::host::SupervisorClock clock;
     if (injected_clock) clock = [this] { return clock_s; };
@@ -75,8 +77,9 @@ TEST(DriveSupervisor, CalibratesForTwoSecondsHeldStillThenGoesIdle) {
   EXPECT_EQ(calibrate(*f.sup), 200);
   EXPECT_EQ(f.sup->state(), DriveState::kIdle);
   EXPECT_TRUE(f.sup->gyroBiasValid());
-  EXPECT_NEAR(f.sup->base().state().estimate.pose.yaw_rad, 0.0, 1e-12);  // the 0.01 rad/s bias did not turn it
-  for (const auto& w : f.robot.sent) EXPECT_TRUE(allZero(w));            // held still throughout
+  EXPECT_NEAR(f.sup->base().state().estimate.pose.yaw_rad, 0.0,
+              1e-12);  // the 0.01 rad/s bias did not turn it
+  for (const auto& w : f.robot.sent) EXPECT_TRUE(allZero(w));  // held still throughout
   EXPECT_EQ(f.robot.sent.size(), 200u);
 }
 
@@ -197,7 +200,8 @@ TEST(DriveSupervisor, CommandTimeoutRunsWithoutSamples) {
 }
 
 TEST(DriveSupervisor, EmergencyStopFromEveryStateIsImmediate) {
-  for (DriveState from : {DriveState::kCalibrating, DriveState::kIdle, DriveState::kVelocity, DriveState::kRoute}) {
+  for (DriveState from :
+       {DriveState::kCalibrating, DriveState::kIdle, DriveState::kVelocity, DriveState::kRoute}) {
     SCOPED_TRACE(omni::host::toString(from));
     Fixture f;
     if (from != DriveState::kCalibrating) f.calibrated();
@@ -227,7 +231,8 @@ TEST(DriveSupervisor, EmergencyStopFromEveryStateIsImmediate) {
       EXPECT_TRUE(allZero(f.robot.sent.back()));
     }
     f.sup->setEmergencyStop(false);
-    EXPECT_EQ(f.sup->state(), from == DriveState::kCalibrating ? DriveState::kCalibrating : DriveState::kIdle);
+    EXPECT_EQ(f.sup->state(),
+              from == DriveState::kCalibrating ? DriveState::kCalibrating : DriveState::kIdle);
   }
 }
 

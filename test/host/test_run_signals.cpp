@@ -26,7 +26,8 @@ namespace {
 /// of its stdout instead.
 class Child {
  public:
-  Child(const std::vector<std::string>& args, const std::string& log, bool read_first_line = false) {
+  Child(const std::vector<std::string>& args, const std::string& log,
+        bool read_first_line = false) {
     int out[2];
     if (pipe(out) != 0) throw std::runtime_error("pipe failed");
     pid_ = fork();
@@ -79,10 +80,12 @@ class Child {
     std::string line;
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     while (line.find('\n') == std::string::npos) {
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                            end - std::chrono::steady_clock::now())
+                            .count();
       pollfd p{out_fd_, POLLIN, 0};
-      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0) throw std::runtime_error("child: no output line");
+      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0)
+        throw std::runtime_error("child: no output line");
       char c[256];
       const ssize_t n = read(out_fd_, c, sizeof c);
       if (n <= 0) throw std::runtime_error("child exited before printing a line");
@@ -114,7 +117,8 @@ struct TempDir {
 std::string writeLongRoute(const TempDir& dir) {
   const std::string file = (dir.path / "long.yaml").string();
   std::ofstream f(file);
-  f << "name: long-zigzag\nunits: cm\nmode: trajectory\nmax_speed: 1\nstart: {x: 0, y: 0, heading: 0}\n"
+  f << "name: long-zigzag\nunits: cm\nmode: trajectory\nmax_speed: 1\nstart: {x: 0, y: 0, heading: "
+       "0}\n"
        "waypoints:\n";
   for (int i = 0; i < 30; ++i) f << "  - {x: " << (i % 2 == 0 ? 60 : 0) << ", y: 0}\n";
   return file;
@@ -167,8 +171,10 @@ TEST(RunSignals, SigintMidRouteOnTheSimulatorStopsTheWheelsWritesOutputsAndExits
   TempDir dir;
   const std::string route = writeLongRoute(dir);
   const fs::path out = dir.path / "out";
-  Child run({OMNI_CLI_EXE, "run", route, "--noise", "ideal", "--out", out.string()}, (dir.path / "log").string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // calibrated and driving (unpaced simulator)
+  Child run({OMNI_CLI_EXE, "run", route, "--noise", "ideal", "--out", out.string()},
+            (dir.path / "log").string());
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(2500));  // calibrated and driving (unpaced simulator)
   run.signal(SIGINT);
   const int rc = run.wait(60.0);
   const std::string log = slurp(dir.path / "log");
@@ -184,7 +190,7 @@ TEST(RunSignals, SigintMidRouteOnTheSimulatorStopsTheWheelsWritesOutputsAndExits
   for (double w : last) EXPECT_EQ(w, 0.0);  // the last set points sent: zero
   double moving = 0.0;
   for (double w : before) moving = std::max(moving, std::abs(w));
-  EXPECT_GT(moving, 0.1);  // it was cut mid-route, while driving
+  EXPECT_GT(moving, 0.1);                               // it was cut mid-route, while driving
   EXPECT_NE(log.find("NO"), std::string::npos) << log;  // a cut run is not "reached"
 }
 
@@ -192,11 +198,14 @@ TEST(RunSignals, SigtermMidRouteOnTheSerialBackendLeavesTheRobotStillAndExits143
   TempDir dir;
   const std::string route = writeLongRoute(dir);
   const std::string truth = (dir.path / "truth.txt").string();
-  Child emu({OMNI_CLI_EXE, "mcu-emulator", "--truth-out", truth}, (dir.path / "emu.log").string(), true);
+  Child emu({OMNI_CLI_EXE, "mcu-emulator", "--truth-out", truth}, (dir.path / "emu.log").string(),
+            true);
   const std::string pty = emu.firstLine();
   ASSERT_FALSE(pty.empty());
-  Child run({OMNI_CLI_EXE, "run", route, "--backend", "serial", "--port", pty}, (dir.path / "log").string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(3500));  // 2 s calibration, then driving in real time
+  Child run({OMNI_CLI_EXE, "run", route, "--backend", "serial", "--port", pty},
+            (dir.path / "log").string());
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(3500));  // 2 s calibration, then driving in real time
   run.signal(SIGTERM);
   const int rc = run.wait(20.0);
   EXPECT_EQ(rc, 143) << slurp(dir.path / "log");
@@ -223,7 +232,7 @@ TEST(RunSignals, SigtermMidRouteOnTheSerialBackendLeavesTheRobotStillAndExits143
   double t, x, y, yaw, vx, vy, wz;
   unsigned trips = 99;
   is >> kind >> t >> x >> y >> yaw >> vx >> vy >> wz >> trips;
-  EXPECT_GT(max_speed_before, 0.005);             // it was driving
+  EXPECT_GT(max_speed_before, 0.005);              // it was driving
   EXPECT_LT(std::hypot(vx, vy), 1e-3) << final_f;  // and is now still
   EXPECT_EQ(trips, 0u) << final_f;                 // stopped by the host, not by the MCU watchdog
 }

@@ -20,7 +20,8 @@ std::vector<std::uint8_t> telemetryBytes(std::uint16_t seq, std::uint32_t t_us =
   m.flags = kFlagImuNew;
   WireFrame w;
   encodeMessage(m, seq, w);
-  return std::vector<std::uint8_t>(w.bytes.begin(), w.bytes.begin() + static_cast<std::ptrdiff_t>(w.size));
+  return std::vector<std::uint8_t>(w.bytes.begin(),
+                                   w.bytes.begin() + static_cast<std::ptrdiff_t>(w.size));
 }
 
 struct Collect {
@@ -34,7 +35,9 @@ std::vector<Frame> parseAll(FrameParser& p, const std::vector<std::uint8_t>& byt
   return c.frames;
 }
 
-void append(std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) { a.insert(a.end(), b.begin(), b.end()); }
+void append(std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+}
 
 }  // namespace
 
@@ -60,10 +63,12 @@ TEST(Parser, GarbageBeforeBetweenAndAfterFrames) {
 TEST(Parser, SplitFramesByteByByteAndInChunks) {
   std::vector<std::uint8_t> s;
   for (int k = 0; k < 10; ++k) append(s, telemetryBytes(static_cast<std::uint16_t>(k)));
-  for (std::size_t chunk : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{62}, std::size_t{64}}) {
+  for (std::size_t chunk :
+       {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{62}, std::size_t{64}}) {
     FrameParser p;
     Collect c;
-    for (std::size_t i = 0; i < s.size(); i += chunk) p.feed(s.data() + i, std::min(chunk, s.size() - i), c);
+    for (std::size_t i = 0; i < s.size(); i += chunk)
+      p.feed(s.data() + i, std::min(chunk, s.size() - i), c);
     ASSERT_EQ(c.frames.size(), 10u) << "chunk " << chunk;
     for (int k = 0; k < 10; ++k) EXPECT_EQ(c.frames[k].seq, k);
     EXPECT_EQ(p.counters().dropped(), 0u);
@@ -92,7 +97,8 @@ TEST(Parser, EverySingleBitFlipIsRejected) {
       // A flip may turn a byte into 0x00 and split the frame: the pieces are
       // rejected too. Nothing but the intact frame (seq 10) is passed on.
       ASSERT_GE(f.size(), 1u);
-      for (const auto& fr : f) EXPECT_EQ(fr.seq, 10) << "corrupt frame passed at byte " << i << " bit " << b;
+      for (const auto& fr : f)
+        EXPECT_EQ(fr.seq, 10) << "corrupt frame passed at byte " << i << " bit " << b;
       rejected += p.counters().dropped() > 0;
     }
   }
@@ -113,11 +119,13 @@ TEST(Parser, RandomMultiBitCorruptionNeverPassesACorruptValue) {
   for (int trial = 0; trial < 20000; ++trial) {
     auto bad = original;
     const int flips = 2 + static_cast<int>(rng() % 2);
-    for (int k = 0; k < flips; ++k) bad[rng() % (bad.size() - 1)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+    for (int k = 0; k < flips; ++k)
+      bad[rng() % (bad.size() - 1)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
     FrameParser p;
     for (const auto& f : parseAll(p, bad)) {
       const bool same = f.type == ref_frames[0].type && f.seq == ref_frames[0].seq &&
-                        f.payload_size == ref_frames[0].payload_size && f.payload == ref_frames[0].payload;
+                        f.payload_size == ref_frames[0].payload_size &&
+                        f.payload == ref_frames[0].payload;
       corrupt_passed += !same;
     }
   }

@@ -65,7 +65,9 @@ TEST(Cobs, RandomRoundTripsIncludingLongRuns) {
     const std::size_t size = 1 + rng() % 600;
     std::vector<std::uint8_t> in(size);
     const bool sparse = trial % 2 == 0;  // long runs without zeros cross the 254-byte block limit
-    for (auto& b : in) b = sparse ? static_cast<std::uint8_t>(1 + rng() % 255) : static_cast<std::uint8_t>(rng() % 4);
+    for (auto& b : in)
+      b = sparse ? static_cast<std::uint8_t>(1 + rng() % 255)
+                 : static_cast<std::uint8_t>(rng() % 4);
     std::vector<std::uint8_t> enc(size + size / 254 + 1), dec(size);
     const std::size_t n = cobsEncode(in.data(), size, enc.data(), enc.size());
     ASSERT_GT(n, 0u);
@@ -94,7 +96,8 @@ TEST(Protocol, PayloadSizesAndBudget) {
   EXPECT_EQ(payloadSize(0x7F), 0u);
   // Telemetry: 3 header + 56 + 2 CRC = 61, +1 COBS, +1 delimiter.
   EXPECT_EQ(wireSize(0x42), 63u);
-  for (int t = 0; t < 256; ++t) EXPECT_LE(kHeaderSize + payloadSize(static_cast<std::uint8_t>(t)) + kCrcSize, kMaxBodySize);
+  for (int t = 0; t < 256; ++t)
+    EXPECT_LE(kHeaderSize + payloadSize(static_cast<std::uint8_t>(t)) + kCrcSize, kMaxBodySize);
 }
 
 TEST(Protocol, TelemetryRoundTripLittleEndian) {

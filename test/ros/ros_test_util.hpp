@@ -24,7 +24,8 @@ struct OdomSample {
 class OdomRecorder {
  public:
   OdomRecorder(ros::NodeHandle& nh, const std::string& topic)
-      : sub_(nh.subscribe(topic, 200, &OdomRecorder::cb, this, ros::TransportHints().tcpNoDelay())) {}
+      : sub_(nh.subscribe(topic, 200, &OdomRecorder::cb, this,
+                          ros::TransportHints().tcpNoDelay())) {}
 
   /// Samples received since wall time t.
   std::vector<OdomSample> since(const ros::WallTime& t) const {
@@ -97,7 +98,8 @@ inline bool waitFor(const std::function<bool()>& pred, double timeout_s, double 
 }
 
 /// Streams `twist` on `pub` at `rate_hz` for `duration_s` (wall clock).
-inline void drive(ros::Publisher& pub, double vx, double vy, double wz, double duration_s, double rate_hz = 50.0) {
+inline void drive(ros::Publisher& pub, double vx, double vy, double wz, double duration_s,
+                  double rate_hz = 50.0) {
   geometry_msgs::Twist t;
   t.linear.x = vx;
   t.linear.y = vy;

@@ -19,7 +19,8 @@ struct Result {
 /// returns its exit code and output. The driver exits at once on a bad
 /// parameter; `timeout 60` guards against a driver that would keep running.
 Result runDriver(const std::string& name) {
-  const std::string cmd = std::string("timeout 60 ") + OMNI_DRIVER_EXECUTABLE + " __name:=" + name + " 2>&1";
+  const std::string cmd =
+      std::string("timeout 60 ") + OMNI_DRIVER_EXECUTABLE + " __name:=" + name + " 2>&1";
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;

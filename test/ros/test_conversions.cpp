@@ -25,7 +25,8 @@ TEST(Conversions, TwistRejectsNonFinite) {
   EXPECT_DOUBLE_EQ(t.vx_m_s, 0.1);
   EXPECT_DOUBLE_EQ(t.vy_m_s, -0.2);
   EXPECT_DOUBLE_EQ(t.wz_rad_s, 0.3);
-  for (double* field : {&m.linear.x, &m.linear.y, &m.linear.z, &m.angular.x, &m.angular.y, &m.angular.z}) {
+  for (double* field :
+       {&m.linear.x, &m.linear.y, &m.linear.z, &m.angular.x, &m.angular.y, &m.angular.z}) {
     geometry_msgs::Twist bad = m;
     const double saved = *field;
     *field = std::numeric_limits<double>::quiet_NaN();
@@ -104,7 +105,7 @@ TEST(Conversions, ImuIsRep145) {
   double yaw;
   ASSERT_TRUE(quaternionToYaw(m.orientation, yaw));
   EXPECT_NEAR(yaw, 1.0, 1e-12);
-  EXPECT_NEAR(m.orientation.x, 0.0, 1e-12);  // level
+  EXPECT_NEAR(m.orientation.x, 0.0, 1e-12);               // level
   EXPECT_NEAR(m.orientation_covariance[0], 0.01, 1e-15);  // roll, pitch: the tilt's
   EXPECT_NEAR(m.orientation_covariance[4], 0.01, 1e-15);
   EXPECT_EQ(m.orientation_covariance[8], 0.5);  // yaw: odometry's own variance
@@ -181,7 +182,8 @@ TEST(Conversions, Markers) {
   const auto empty = waypointMarkers(Pose2{}, {}, "odom");
   ASSERT_EQ(empty.markers.size(), 1u);
   EXPECT_EQ(empty.markers[0].action, visualization_msgs::Marker::DELETEALL);
-  const auto arr = waypointMarkers(Pose2{}, {Waypoint{1, 0, false, 0}, Waypoint{1, 1, true, 1.0}}, "odom");
+  const auto arr =
+      waypointMarkers(Pose2{}, {Waypoint{1, 0, false, 0}, Waypoint{1, 1, true, 1.0}}, "odom");
   ASSERT_EQ(arr.markers.size(), 4u);  // clear, line, spheres, one heading arrow
   EXPECT_EQ(arr.markers[1].points.size(), 3u);
   const auto arena = arenaMarker(1.2, 1.2, "world");
@@ -256,10 +258,12 @@ TEST(Conversions, GoalsFarAwayAreRefused) {
   // Inside the coordinate bound but beyond ~max_goal_distance from the robot at (1, 1):
   // (101, 1) is 100 m away (accepted at 100 m), (1, 101.5) is 100.5 m away (refused).
   EXPECT_TRUE(checkReach({Waypoint{101.0, 1.0, false, 0.0}}, Pose2{1.0, 1.0, 0.0}, 100.0, err));
-  EXPECT_FALSE(checkReach({Waypoint{0.0, 0.0, false, 0.0}, Waypoint{1.0, 101.5, false, 0.0}}, Pose2{1.0, 1.0, 0.0},
-                          100.0, err));
-  EXPECT_NE(err.find("waypoint 1 at (1, 101.5) is 100.5 m from the robot; at most ~max_goal_distance = 100 m"),
-            std::string::npos)
+  EXPECT_FALSE(checkReach({Waypoint{0.0, 0.0, false, 0.0}, Waypoint{1.0, 101.5, false, 0.0}},
+                          Pose2{1.0, 1.0, 0.0}, 100.0, err));
+  EXPECT_NE(
+      err.find(
+          "waypoint 1 at (1, 101.5) is 100.5 m from the robot; at most ~max_goal_distance = 100 m"),
+      std::string::npos)
       << err;
 }
 
@@ -345,8 +349,8 @@ TEST(Reconfigure, AppliesValuesInRangeAndRefusesOthersWithTheRange) {
   };
   expectRefused("max_vx_m_s", 9.0, "parameter '~max_vx_m_s' = 9: allowed range [0.001, 5]");
   expectRefused("max_alpha_rad_s2", 0.0, "allowed range [0.001, 100]");
-  expectRefused("cmd_vel_timeout", std::numeric_limits<double>::quiet_NaN(), "'~cmd_vel_timeout' = nan");
+  expectRefused("cmd_vel_timeout", std::numeric_limits<double>::quiet_NaN(),
+                "'~cmd_vel_timeout' = nan");
   expectRefused("pose_covariance_yaw", -1.0, "[0, 1e+09]");
   expectRefused("max_speed", 1.0, "not a number parameter");
 }
-

@@ -26,8 +26,8 @@ pid_t startDriver(const std::string& ns, const std::string& pty) {
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string ns_arg = "__ns:=" + ns, port_arg = "_serial/port:=" + pty;
-    execl(OMNI_DRIVER_EXECUTABLE, OMNI_DRIVER_EXECUTABLE, "__name:=omni_driver", ns_arg.c_str(), "_backend:=serial",
-          port_arg.c_str(), static_cast<char*>(nullptr));
+    execl(OMNI_DRIVER_EXECUTABLE, OMNI_DRIVER_EXECUTABLE, "__name:=omni_driver", ns_arg.c_str(),
+          "_backend:=serial", port_arg.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   return pid;
@@ -56,7 +56,8 @@ void stopOnSignal(int sig, const std::string& ns) {
   const pid_t driver = startDriver(ns, emu.pty());
   ASSERT_GT(driver, 0);
   // Gyro calibration (2 s of samples), then drive.
-  ASSERT_TRUE(waitFor([&] { return odom.count() > 300; }, 90.0)) << "no odom from the serial driver";
+  ASSERT_TRUE(waitFor([&] { return odom.count() > 300; }, 90.0))
+      << "no odom from the serial driver";
   waitForSubscribers(cmd);
   bool moving = false;
   for (int attempt = 0; attempt < 3 && !moving; ++attempt) {
@@ -80,7 +81,8 @@ void stopOnSignal(int sig, const std::string& ns) {
   for (const auto& l : lines) max_vx = std::max(max_vx, l.vx);
   EXPECT_GT(max_vx, 0.2) << "the emulated robot never moved";
   const auto& last = lines.back();
-  EXPECT_EQ(last.watchdog_trips, 0u) << "the MCU watchdog had to stop the wheels after signal " << sig;
+  EXPECT_EQ(last.watchdog_trips, 0u)
+      << "the MCU watchdog had to stop the wheels after signal " << sig;
   EXPECT_NEAR(last.vx, 0.0, 0.01);
 }
 

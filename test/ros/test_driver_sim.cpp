@@ -1,15 +1,15 @@
 // rostest: omni_driver in simulation (driver_sim.test). Velocity tracking,
 // tf, watchdog, goal, emergency stop, non-finite commands, odometry reset.
 // Timeouts are generous and nothing asserts wall-clock performance.
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Path.h>
+#include <omni_robot/SetPose.h>
 #include <sensor_msgs/Imu.h>
 #include <std_srvs/Empty.h>
 #include <std_srvs/SetBool.h>
-#include <dynamic_reconfigure/Reconfigure.h>
-#include <geometry_msgs/PoseWithCovarianceStamped.h>
-#include <omni_robot/SetPose.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <limits>
@@ -53,17 +53,20 @@ struct Fixture {
         std::lock_guard<std::mutex> l(mu);
         joints = *m;
       });
-  ros::Subscriber imu_sub = nh.subscribe<sensor_msgs::Imu>("imu/data", 10, [this](const sensor_msgs::Imu::ConstPtr& m) {
-    std::lock_guard<std::mutex> l(mu);
-    imu = *m;
-    have_imu = true;
-    if (imu_data.size() < 20000) imu_data.push_back(*m);
-  });
-  ros::Subscriber imu_raw_sub = nh.subscribe<sensor_msgs::Imu>("imu/data_raw", 10, [this](const sensor_msgs::Imu::ConstPtr& m) {
-    std::lock_guard<std::mutex> l(mu);
-    if (imu_raw.size() < 20000) imu_raw.push_back(*m);
-  });
-  ros::Publisher initialpose = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("initialpose", 1);
+  ros::Subscriber imu_sub =
+      nh.subscribe<sensor_msgs::Imu>("imu/data", 10, [this](const sensor_msgs::Imu::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        imu = *m;
+        have_imu = true;
+        if (imu_data.size() < 20000) imu_data.push_back(*m);
+      });
+  ros::Subscriber imu_raw_sub = nh.subscribe<sensor_msgs::Imu>(
+      "imu/data_raw", 10, [this](const sensor_msgs::Imu::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        if (imu_raw.size() < 20000) imu_raw.push_back(*m);
+      });
+  ros::Publisher initialpose =
+      nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("initialpose", 1);
   tf2_ros::Buffer tf_buffer;
   tf2_ros::TransformListener tf_listener{tf_buffer};
 
@@ -104,9 +107,13 @@ TEST(DriverSim, PublishesAndFinishesCalibration) {
 }
 
 TEST(DriverSim, ForwardStrafeSpinTrackWithinFivePercent) {
-  struct Case { double vx, vy, wz; const char* name; };
-  const Case cases[] = {{0.3, 0.0, 0.0, "forward"},  {-0.3, 0.0, 0.0, "backward"}, {0.0, 0.3, 0.0, "strafe left"},
-                        {0.0, -0.3, 0.0, "strafe right"}, {0.0, 0.0, 1.0, "spin CCW"}, {0.0, 0.0, -1.0, "spin CW"}};
+  struct Case {
+    double vx, vy, wz;
+    const char* name;
+  };
+  const Case cases[] = {{0.3, 0.0, 0.0, "forward"},     {-0.3, 0.0, 0.0, "backward"},
+                        {0.0, 0.3, 0.0, "strafe left"}, {0.0, -0.3, 0.0, "strafe right"},
+                        {0.0, 0.0, 1.0, "spin CCW"},    {0.0, 0.0, -1.0, "spin CW"}};
   for (const Case& c : cases) {
     // On a loaded machine a process may be descheduled long enough for the
     // watchdog to stop the robot mid-window: up to three attempts per case,
@@ -122,10 +129,12 @@ TEST(DriverSim, ForwardStrafeSpinTrackWithinFivePercent) {
       ros::WallDuration(0.2).sleep();  // let the window's last messages arrive
       const auto window = f->odom.stamped(t0, t1);
       meanTwist(window, vx, vy, wz);
-      ok = window.size() > 20 && std::abs(vx - c.vx) <= 0.05 * mag && std::abs(vy - c.vy) <= 0.05 * mag &&
-           std::abs(wz - c.wz) <= 0.05 * mag;
+      ok = window.size() > 20 && std::abs(vx - c.vx) <= 0.05 * mag &&
+           std::abs(vy - c.vy) <= 0.05 * mag && std::abs(wz - c.wz) <= 0.05 * mag;
       f->stopAndSettle(0.5);
-      if (!ok) ROS_WARN("%s: attempt %d off (%.4f, %.4f, %.4f), retrying", c.name, attempt + 1, vx, vy, wz);
+      if (!ok)
+        ROS_WARN("%s: attempt %d off (%.4f, %.4f, %.4f), retrying", c.name, attempt + 1, vx, vy,
+                 wz);
     }
     EXPECT_NEAR(vx, c.vx, 0.05 * mag) << c.name;
     EXPECT_NEAR(vy, c.vy, 0.05 * mag) << c.name;
@@ -134,15 +143,21 @@ TEST(DriverSim, ForwardStrafeSpinTrackWithinFivePercent) {
 }
 
 TEST(DriverSim, TfHasOdomBaseAndWheelFrames) {
-  const char* frames[] = {"wheel_1_link", "wheel_2_link", "wheel_3_link", "wheel_4_link", "follower_1_link",
-                          "follower_2_link", "follower_3_link", "imu_link"};
+  const char* frames[] = {"wheel_1_link",    "wheel_2_link",    "wheel_3_link",    "wheel_4_link",
+                          "follower_1_link", "follower_2_link", "follower_3_link", "imu_link"};
   std::string err;
-  EXPECT_TRUE(f->tf_buffer.canTransform("odom", "base_footprint", ros::Time(0), ros::Duration(20.0), &err)) << err;
-  EXPECT_TRUE(f->tf_buffer.canTransform("base_footprint", "base_link", ros::Time(0), ros::Duration(20.0), &err)) << err;
+  EXPECT_TRUE(
+      f->tf_buffer.canTransform("odom", "base_footprint", ros::Time(0), ros::Duration(20.0), &err))
+      << err;
+  EXPECT_TRUE(f->tf_buffer.canTransform("base_footprint", "base_link", ros::Time(0),
+                                        ros::Duration(20.0), &err))
+      << err;
   for (const char* fr : frames) {
-    EXPECT_TRUE(f->tf_buffer.canTransform("base_link", fr, ros::Time(0), ros::Duration(20.0), &err)) << fr << err;
+    EXPECT_TRUE(f->tf_buffer.canTransform("base_link", fr, ros::Time(0), ros::Duration(20.0), &err))
+        << fr << err;
   }
-  EXPECT_TRUE(f->tf_buffer.canTransform("world", "odom", ros::Time(0), ros::Duration(20.0), &err)) << err;
+  EXPECT_TRUE(f->tf_buffer.canTransform("world", "odom", ros::Time(0), ros::Duration(20.0), &err))
+      << err;
   // joint_states names = the URDF's joints
   std::lock_guard<std::mutex> l(f->mu);
   ASSERT_EQ(f->joints.name.size(), 7u);
@@ -152,7 +167,12 @@ TEST(DriverSim, TfHasOdomBaseAndWheelFrames) {
 }
 
 TEST(DriverSim, ImuIsRep145) {
-  ASSERT_TRUE(waitFor([] { std::lock_guard<std::mutex> l(f->mu); return f->have_imu; }, 10.0));
+  ASSERT_TRUE(waitFor(
+      [] {
+        std::lock_guard<std::mutex> l(f->mu);
+        return f->have_imu;
+      },
+      10.0));
   std::lock_guard<std::mutex> l(f->mu);
   EXPECT_EQ(f->imu.header.frame_id, "imu_link");
   EXPECT_NEAR(f->imu.linear_acceleration.z, 9.81, 1.0);  // at rest: +g on z
@@ -173,7 +193,12 @@ TEST(DriverSim, ImuDataIsBiasCorrectedAndDataRawIsRaw) {
     EXPECT_EQ(f->imu_raw.back().orientation_covariance[0], -1.0);
     EXPECT_GT(f->imu.orientation_covariance[0], 0.0);
   }
-  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> l(f->mu); return f->imu_data.size() > n0 + 100; }, 30.0));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> l(f->mu);
+        return f->imu_data.size() > n0 + 100;
+      },
+      30.0));
   std::lock_guard<std::mutex> l(f->mu);
   double mean[3] = {0, 0, 0};
   const std::size_t n = f->imu_data.size() - n0;
@@ -215,16 +240,20 @@ TEST(DriverSim, WatchdogStopsTheWheels) {
         if (e.first > t_last && e.second > 0.1 * cruise && e.second < 0.9 * cruise) ++ramp_steps;
       }
     }
-    if (ramp_steps < 3) ROS_WARN("watchdog attempt %d: %d intermediate set points", attempt + 1, ramp_steps);
+    if (ramp_steps < 3)
+      ROS_WARN("watchdog attempt %d: %d intermediate set points", attempt + 1, ramp_steps);
     ok = stopped && after_last >= 0.3 && ramp_steps >= 3;
     // ... and the robot comes to rest.
     ok = ok && waitFor([] { return std::abs(f->lastOdom().twist.twist.linear.x) < 0.01; }, 5.0);
-    if (!ok) ROS_WARN("watchdog attempt %d: stopped %d, last non-zero set point %.3f s after the last cmd_vel",
-                      attempt + 1, stopped, after_last);
+    if (!ok)
+      ROS_WARN(
+          "watchdog attempt %d: stopped %d, last non-zero set point %.3f s after the last cmd_vel",
+          attempt + 1, stopped, after_last);
     drive(f->cmd, -0.3, 0.0, 0.0, 1.0);  // back to where it started
     f->stopAndSettle(0.3);
   }
-  EXPECT_TRUE(ok) << "last non-zero set point " << after_last << " s after the last cmd_vel (timeout 0.5 s)";
+  EXPECT_TRUE(ok) << "last non-zero set point " << after_last
+                  << " s after the last cmd_vel (timeout 0.5 s)";
 }
 
 TEST(DriverSim, GoalIsReachedWithinTolerance) {
@@ -238,14 +267,18 @@ TEST(DriverSim, GoalIsReachedWithinTolerance) {
   g.pose.orientation.w = std::cos(yaw / 2);
   f->goal.publish(g);
   // Route tolerance (control.yaml): 5 mm, 0.5 deg. Test bound: 1 cm, 1 deg, at rest.
-  const bool reached = waitFor([&] {
-    const auto o = f->lastOdom();
-    return std::hypot(o.pose.pose.position.x - g.pose.position.x, o.pose.pose.position.y - g.pose.position.y) < 0.01 &&
-           std::abs(yawOf(o) - yaw) < 0.0175 && std::abs(o.twist.twist.linear.x) < 0.01 &&
-           std::abs(o.twist.twist.linear.y) < 0.01;
-  }, 60.0);
+  const bool reached = waitFor(
+      [&] {
+        const auto o = f->lastOdom();
+        return std::hypot(o.pose.pose.position.x - g.pose.position.x,
+                          o.pose.pose.position.y - g.pose.position.y) < 0.01 &&
+               std::abs(yawOf(o) - yaw) < 0.0175 && std::abs(o.twist.twist.linear.x) < 0.01 &&
+               std::abs(o.twist.twist.linear.y) < 0.01;
+      },
+      60.0);
   const auto o = f->lastOdom();
-  EXPECT_TRUE(reached) << "at " << o.pose.pose.position.x << ", " << o.pose.pose.position.y << ", yaw " << yawOf(o);
+  EXPECT_TRUE(reached) << "at " << o.pose.pose.position.x << ", " << o.pose.pose.position.y
+                       << ", yaw " << yawOf(o);
   // The simulated robot is really there (world -> odom is the start pose, identity here).
   nav_msgs::Odometry t;
   ASSERT_TRUE(f->truth.last(t));
@@ -273,11 +306,14 @@ TEST(DriverSim, WaypointPathIsFollowed) {
     p.poses.push_back(ps);
   }
   f->path.publish(p);
-  EXPECT_TRUE(waitFor([&] {
-    const auto o = f->lastOdom();
-    return std::hypot(o.pose.pose.position.x - pts[1][0], o.pose.pose.position.y - pts[1][1]) < 0.01 &&
-           std::abs(o.twist.twist.linear.y) < 0.01;
-  }, 60.0));
+  EXPECT_TRUE(waitFor(
+      [&] {
+        const auto o = f->lastOdom();
+        return std::hypot(o.pose.pose.position.x - pts[1][0], o.pose.pose.position.y - pts[1][1]) <
+                   0.01 &&
+               std::abs(o.twist.twist.linear.y) < 0.01;
+      },
+      60.0));
 }
 
 TEST(DriverSim, EmergencyStopHolds) {
@@ -379,11 +415,13 @@ TEST(DriverSim, SetPoseAndInitialPose) {
   ip.pose.pose.orientation.w = std::cos(-0.5);  // yaw -1 rad
   waitForSubscribers(f->initialpose);
   f->initialpose.publish(ip);
-  EXPECT_TRUE(waitFor([] {
-    const auto o = f->lastOdom();
-    return std::abs(o.pose.pose.position.x + 0.25) < 0.005 && std::abs(o.pose.pose.position.y - 0.75) < 0.005 &&
-           std::abs(yawOf(o) + 1.0) < 0.01;
-  }, 10.0));
+  EXPECT_TRUE(waitFor(
+      [] {
+        const auto o = f->lastOdom();
+        return std::abs(o.pose.pose.position.x + 0.25) < 0.005 &&
+               std::abs(o.pose.pose.position.y - 0.75) < 0.005 && std::abs(yawOf(o) + 1.0) < 0.01;
+      },
+      10.0));
   // The simulated world is unchanged: world -> odom -> base_footprint is still the true pose.
   nav_msgs::Odometry t;
   ASSERT_TRUE(f->truth.last(t));
@@ -398,7 +436,8 @@ TEST(DriverSim, SetPoseAndInitialPose) {
 // dynamic_reconfigure (what `dynparam set` calls): a new max_vx_m_s takes
 // effect at once; a value outside its range is refused and changes nothing.
 TEST(DriverSim, ReconfigureLimitsAtRunTime) {
-  ros::ServiceClient rc = f->nh.serviceClient<dynamic_reconfigure::Reconfigure>("omni_driver/set_parameters");
+  ros::ServiceClient rc =
+      f->nh.serviceClient<dynamic_reconfigure::Reconfigure>("omni_driver/set_parameters");
   ASSERT_TRUE(rc.waitForExistence(ros::Duration(30.0)));
   auto setVx = [&](double v) {
     dynamic_reconfigure::Reconfigure srv;
@@ -432,8 +471,12 @@ TEST(DriverSim, ResetOdometry) {
   ros::ServiceClient reset = f->nh.serviceClient<std_srvs::Empty>("omni_driver/reset_odometry");
   ASSERT_TRUE(reset.waitForExistence(ros::Duration(30.0)));
   f->stopAndSettle(0.3);
-  EXPECT_TRUE(waitFor([] { const auto o = f->lastOdom(); return std::abs(o.twist.twist.linear.x) < 0.005 &&
-                                                                std::abs(o.twist.twist.linear.y) < 0.005; }, 10.0));
+  EXPECT_TRUE(waitFor(
+      [] {
+        const auto o = f->lastOdom();
+        return std::abs(o.twist.twist.linear.x) < 0.005 && std::abs(o.twist.twist.linear.y) < 0.005;
+      },
+      10.0));
   std_srvs::Empty srv;
   ASSERT_TRUE(reset.call(srv));
   ros::WallDuration(0.5).sleep();

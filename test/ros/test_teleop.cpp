@@ -30,7 +30,8 @@ std::string tmux(const std::vector<std::string>& args) {
     dup2(out[1], STDOUT_FILENO);
     close(out[0]);
     close(out[1]);
-    std::vector<char*> argv{const_cast<char*>("tmux"), const_cast<char*>("-L"), const_cast<char*>(kSocket.c_str())};
+    std::vector<char*> argv{const_cast<char*>("tmux"), const_cast<char*>("-L"),
+                            const_cast<char*>(kSocket.c_str())};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     execvp("tmux", argv.data());
@@ -40,7 +41,8 @@ std::string tmux(const std::vector<std::string>& args) {
   std::string text;
   std::array<char, 4096> buf{};
   ssize_t n;
-  while ((n = read(out[0], buf.data(), buf.size())) > 0) text.append(buf.data(), static_cast<std::size_t>(n));
+  while ((n = read(out[0], buf.data(), buf.size())) > 0)
+    text.append(buf.data(), static_cast<std::size_t>(n));
   close(out[0]);
   int st = 0;
   waitpid(pid, &st, 0);
@@ -53,7 +55,8 @@ void key(const std::string& k) { tmux({"send-keys", "-t", "teleop", "-l", k}); }
 struct Teleop {
   explicit Teleop(const std::string& params) {
     tmux({"kill-server"});
-    tmux({"new-session", "-d", "-s", "teleop", "-x", "110", "-y", "40", std::string(OMNI_TELEOP) + " " + params});
+    tmux({"new-session", "-d", "-s", "teleop", "-x", "110", "-y", "40",
+          std::string(OMNI_TELEOP) + " " + params});
   }
   ~Teleop() { tmux({"kill-server"}); }
 };
@@ -73,7 +76,8 @@ TEST(Teleop, KeysDriveTheSimRobotThroughATerminal) {
   ASSERT_TRUE(waitFor([&] { return odom.count() > 300; }, 90.0)) << "no odom (calibration)";
   // ~key_timeout 0: each command is held until the next key (no auto-repeat in tmux).
   Teleop t("_key_timeout:=0 _speed:=0.3 _turn:=1.0");
-  ASSERT_TRUE(waitFor([] { return screen().find("currently:") != std::string::npos; }, 60.0)) << screen();
+  ASSERT_TRUE(waitFor([] { return screen().find("currently:") != std::string::npos; }, 60.0))
+      << screen();
   const std::string help = screen();
   EXPECT_NE(help.find("i / ,  forward / back"), std::string::npos) << help;
   EXPECT_NE(help.find("J / L  strafe left / right"), std::string::npos) << help;
@@ -111,8 +115,10 @@ TEST(Teleop, LettingGoStopsTheRobot) {
   OdomRecorder odom(nh, "odom");
   ASSERT_TRUE(waitFor([&] { return odom.count() > 10; }, 30.0));
   // Default ~key_timeout (0.6 s): one press of 'j' turns until 0.6 s after it, then stops.
-  Teleop t("_turn:=1.0 _key_timeout:=0.6");  // private parameters persist on the master: set it again
-  ASSERT_TRUE(waitFor([] { return screen().find("currently:") != std::string::npos; }, 60.0)) << screen();
+  Teleop t(
+      "_turn:=1.0 _key_timeout:=0.6");  // private parameters persist on the master: set it again
+  ASSERT_TRUE(waitFor([] { return screen().find("currently:") != std::string::npos; }, 60.0))
+      << screen();
   key("j");
   const ros::Time t0 = ros::Time::now();
   ros::WallDuration(2.0).sleep();
@@ -120,9 +126,12 @@ TEST(Teleop, LettingGoStopsTheRobot) {
   double peak = 0.0;
   for (const auto& o : w) peak = std::max(peak, o.msg.twist.twist.angular.z);
   EXPECT_GT(peak, 0.9) << "'j' did not turn the robot";
-  EXPECT_NEAR(meanOver(odom, t0 + ros::Duration(1.4), t0 + ros::Duration(2.0), 2), 0.0, 0.02) << "still turning:\n" << screen();
+  EXPECT_NEAR(meanOver(odom, t0 + ros::Duration(1.4), t0 + ros::Duration(2.0), 2), 0.0, 0.02)
+      << "still turning:\n"
+      << screen();
   key("\x03");  // Ctrl-C quits the teleop (raw terminal)
-  EXPECT_TRUE(waitFor([] { return screen().find("currently:") == std::string::npos; }, 10.0)) << screen();
+  EXPECT_TRUE(waitFor([] { return screen().find("currently:") == std::string::npos; }, 10.0))
+      << screen();
 }
 
 int main(int argc, char** argv) {

@@ -29,7 +29,8 @@ TEST(TwoRobots, IndependentTopicsFramesAndCommands) {
   EXPECT_EQ(o2.header.frame_id, "robot2/odom");
   EXPECT_EQ(o2.child_frame_id, "robot2/base_footprint");
 
-  // Judged on the drivers' stamps: [t0 + 0.8 s, t1] for robot1 (after the ramp), [t0, t1 + 0.5 s] for robot2.
+  // Judged on the drivers' stamps: [t0 + 0.8 s, t1] for robot1 (after the ramp), [t0, t1 + 0.5 s]
+  // for robot2.
   const ros::Time t0 = ros::Time::now();
   drive(cmd1, 0.0, 0.2, 0.0, 1.5);
   const ros::Time t1 = ros::Time::now();
@@ -49,37 +50,44 @@ TEST(TwoRobots, IndependentTopicsFramesAndCommands) {
   for (const std::string r : {"robot1", "robot2"}) {
     // The whole tree of each robot, with its prefix: driver (odom -> base_footprint)
     // and robot_state_publisher (base_footprint -> base_link -> wheels, followers, IMU).
-    for (const char* child : {"base_footprint", "base_link", "wheel_1_link", "wheel_4_link", "follower_3_link",
-                              "imu_link"}) {
-      EXPECT_TRUE(tf.canTransform(r + "/odom", r + "/" + child, ros::Time(0), ros::Duration(20.0), &err))
+    for (const char* child : {"base_footprint", "base_link", "wheel_1_link", "wheel_4_link",
+                              "follower_3_link", "imu_link"}) {
+      EXPECT_TRUE(
+          tf.canTransform(r + "/odom", r + "/" + child, ros::Time(0), ros::Duration(20.0), &err))
           << r << "/" << child << ": " << err;
     }
-    EXPECT_TRUE(tf.canTransform("world", r + "/odom", ros::Time(0), ros::Duration(20.0), &err)) << err;
+    EXPECT_TRUE(tf.canTransform("world", r + "/odom", ros::Time(0), ros::Duration(20.0), &err))
+        << err;
   }
   // laser:=true on robot1 only.
-  EXPECT_TRUE(tf.canTransform("robot1/base_link", "robot1/laser_link", ros::Time(0), ros::Duration(20.0), &err)) << err;
+  EXPECT_TRUE(tf.canTransform("robot1/base_link", "robot1/laser_link", ros::Time(0),
+                              ros::Duration(20.0), &err))
+      << err;
   EXPECT_FALSE(tf._frameExists("robot2/laser_link"));
   // No unprefixed frame: the trees do not share links.
   EXPECT_FALSE(tf._frameExists("base_link"));
   EXPECT_FALSE(tf._frameExists("odom"));
 
   // robot2 has accept_goals false: nobody subscribes to its goal topic.
-  ros::Publisher goal1 = nh.advertise<geometry_msgs::PoseStamped>("robot1/move_base_simple/goal", 1);
-  ros::Publisher goal2 = nh.advertise<geometry_msgs::PoseStamped>("robot2/move_base_simple/goal", 1);
+  ros::Publisher goal1 =
+      nh.advertise<geometry_msgs::PoseStamped>("robot1/move_base_simple/goal", 1);
+  ros::Publisher goal2 =
+      nh.advertise<geometry_msgs::PoseStamped>("robot2/move_base_simple/goal", 1);
   EXPECT_TRUE(waitFor([&] { return goal1.getNumSubscribers() > 0; }, 20.0));
   ros::WallDuration(1.0).sleep();
   EXPECT_EQ(goal2.getNumSubscribers(), 0u);
 
   // /diagnostics_agg (one aggregator for both) has the analyzer groups with both robots' statuses.
-  const auto agg = ros::topic::waitForMessage<diagnostic_msgs::DiagnosticArray>("/diagnostics_agg", nh,
-                                                                                 ros::Duration(30.0));
+  const auto agg = ros::topic::waitForMessage<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics_agg", nh, ros::Duration(30.0));
   ASSERT_TRUE(agg != nullptr) << "no /diagnostics_agg";
   int found = 0;
   std::string names;
   for (const auto& st : agg->status) {
     names += st.name + "\n";
     for (const char* want : {"/omni_robot/Link/robot1 omni_driver: backend link",
-                             "/omni_robot/Motors/robot2 omni_driver: motors", "/omni_robot/IMU/robot1 omni_driver: imu",
+                             "/omni_robot/Motors/robot2 omni_driver: motors",
+                             "/omni_robot/IMU/robot1 omni_driver: imu",
                              "/omni_robot/Control loop/robot2 omni_driver: sample loop"}) {
       if (st.name == want) ++found;
     }

@@ -20,7 +20,8 @@ struct Loaded {
   urdf::Model model;
   omni::sim::SimConfig cfg;
   Loaded() {
-    if (!model.initFile(OMNI_URDF_FILE)) throw std::runtime_error("cannot parse " + std::string(OMNI_URDF_FILE));
+    if (!model.initFile(OMNI_URDF_FILE))
+      throw std::runtime_error("cannot parse " + std::string(OMNI_URDF_FILE));
     cfg = omni::sim::loadSimConfig(OMNI_CONFIG_DIR "/robot.yaml", "ideal");
   }
 };
@@ -121,7 +122,8 @@ TEST(UrdfMatchesConfig, ChassisOctagon) {
     EXPECT_NEAR(box->dim.y, side, kTol);
     EXPECT_NEAR(box->dim.z, c.height_m, kTol);
     // Box centre: underside at the ground clearance (base_link at axle height R).
-    EXPECT_NEAR(col->origin.position.z - 0.5 * box->dim.z, c.ground_clearance_m - l.cfg.wheels.radius_m, kTol);
+    EXPECT_NEAR(col->origin.position.z - 0.5 * box->dim.z,
+                c.ground_clearance_m - l.cfg.wheels.radius_m, kTol);
     double roll, pitch, yaw;
     col->origin.rotation.getRPY(roll, pitch, yaw);
     EXPECT_NEAR(std::remainder(yaw - k * omni::kPi / 4.0, omni::kTwoPi), 0.0, 1e-6);

@@ -37,8 +37,8 @@ inline std::vector<TruthLine> readTruth(const std::string& file) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream is(line);
     TruthLine t;
-    is >> t.kind >> t.t >> t.x >> t.y >> t.yaw >> t.vx >> t.vy >> t.wz >> t.watchdog_trips >> t.setpoints_rx >>
-        t.resets;
+    is >> t.kind >> t.t >> t.x >> t.y >> t.yaw >> t.vx >> t.vy >> t.wz >> t.watchdog_trips >>
+        t.setpoints_rx >> t.resets;
     if (is) out.push_back(t);
   }
   return out;
@@ -82,9 +82,11 @@ class EmulatorProcess {
     std::string line;
     while (line.find('\n') == std::string::npos) {
       pollfd p{out_fd_, POLLIN, 0};
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0) throw std::runtime_error("emulator: no pty path");
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                            deadline - std::chrono::steady_clock::now())
+                            .count();
+      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0)
+        throw std::runtime_error("emulator: no pty path");
       char c[256];
       const ssize_t n = read(out_fd_, c, sizeof c);
       if (n <= 0) throw std::runtime_error("emulator exited before printing its pty path");

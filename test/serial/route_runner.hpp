@@ -33,20 +33,20 @@ inline std::vector<omni::Waypoint> paperSquare() {
 
 struct RouteResult {
   bool done = false;
-  double robot_time_s = 0.0;      ///< stamp of the last sample minus the first
-  omni::Pose2 estimate{};         ///< final odometry estimate (odom frame)
+  double robot_time_s = 0.0;  ///< stamp of the last sample minus the first
+  omni::Pose2 estimate{};     ///< final odometry estimate (odom frame)
   int samples = 0;
-  int timeouts = 0;               ///< waitForSample time-outs (link outages)
-  bool saw_fault = false;         ///< status().fault was seen during the run
-  std::string fault_message;      ///< the first fault message seen
+  int timeouts = 0;           ///< waitForSample time-outs (link outages)
+  bool saw_fault = false;     ///< status().fault was seen during the run
+  std::string fault_message;  ///< the first fault message seen
 };
 
 /// Runs calibration + route through omni_host::DriveSupervisor (the drive
 /// loop of `omni run` and the driver) on the robot's sample clock.
 /// `max_robot_time_s` bounds the run in robot time; `max_wall_timeouts`
 /// bounds consecutive timeouts (the link is gone for good).
-inline RouteResult runRoute(omni::RobotIO& io, const std::vector<omni::Waypoint>& route, double max_robot_time_s,
-                            int max_wall_timeouts = 100) {
+inline RouteResult runRoute(omni::RobotIO& io, const std::vector<omni::Waypoint>& route,
+                            double max_robot_time_s, int max_wall_timeouts = 100) {
   const omni::host::HostConfig cfg = hostConfig();
   omni::host::DriveSupervisor sup(cfg, io);
   RouteResult r;

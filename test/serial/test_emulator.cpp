@@ -86,5 +86,7 @@ TEST(McuEmulator, StartOutsideTheArenaOrNonFiniteIsRefused) {
     EXPECT_EQ(EmulatorProcess::runToExit({"--start", bad, "--duration", "0.1"}, &err), 2) << bad;
     EXPECT_NE(err.find("--start"), std::string::npos) << err;
   }
-  EXPECT_EQ(EmulatorProcess::runToExit({"--start", "0.9,-0.9,45", "--duration", "0.1", "--speed", "10"}), 0);
+  EXPECT_EQ(
+      EmulatorProcess::runToExit({"--start", "0.9,-0.9,45", "--duration", "0.1", "--speed", "10"}),
+      0);
 }

@@ -55,7 +55,8 @@ TEST(SerialLink, HandshakeInfoAndCleanTelemetry) {
     ++n;
   }
   EXPECT_GT(imu, 150);
-  EXPECT_NEAR(az / imu, 9.81, 0.8);  // raw IMU scaled back to SI (realistic: z bias up to 0.785 m/s^2)
+  EXPECT_NEAR(az / imu, 9.81,
+              0.8);  // raw IMU scaled back to SI (realistic: z bias up to 0.785 m/s^2)
   // Spinning in place at 1 rad/s per wheel for ~2 s.
   EXPECT_NEAR(s.wheel_speed_rad_s[0], 1.0, 0.1);
   const auto st = robot.stats();
@@ -108,7 +109,8 @@ TEST(SerialLink, EmulatorCliExitCodes) {
 
 TEST(SerialLink, McuWatchdogStopsMotorsWithoutSetPoints) {
   TempDir dir;
-  EmulatorProcess emu({"--speed", "4", "--watchdog-ms", "200", "--truth-out", dir.file("truth.txt")});
+  EmulatorProcess emu(
+      {"--speed", "4", "--watchdog-ms", "200", "--truth-out", dir.file("truth.txt")});
   SerialRobot robot(linkOptions(emu.pty()));
   omni::SensorSample s;
   for (int i = 0; i < 50; ++i) {

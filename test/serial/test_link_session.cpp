@@ -78,7 +78,8 @@ class ScriptedMcu {
     say(host, i, now_s);
   }
 
-  TelemetryMsg telemetry(std::uint32_t mcu_time_us, std::uint32_t motor, std::uint16_t follower) const {
+  TelemetryMsg telemetry(std::uint32_t mcu_time_us, std::uint32_t motor,
+                         std::uint16_t follower) const {
     TelemetryMsg t;
     t.mcu_time_us = mcu_time_us;
     t.motor_counts = {motor, motor, motor, motor};
@@ -151,7 +152,9 @@ TEST(LinkSession, HandshakeIsRetriedWithBackOff) {
   // 0, +0.1, +0.2, +0.4, +0.8, +1.0 (ceiling): 0, 0.1, 0.3, 0.7, 1.5, 2.5
   const std::vector<double> expected = {0.0, 0.1, 0.3, 0.7, 1.5, 2.5};
   ASSERT_EQ(sent_at.size(), expected.size());
-  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(sent_at[i], expected[i], 5e-3) << i;  // each retry fires up to 1 ms late (1 ms polling)
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_NEAR(sent_at[i], expected[i], 5e-3)
+        << i;  // each retry fires up to 1 ms late (1 ms polling)
 }
 
 TEST(LinkSession, ProtocolVersionMismatchIsAFaultNamingBothVersions) {
@@ -164,7 +167,8 @@ TEST(LinkSession, ProtocolVersionMismatchIsAFaultNamingBothVersions) {
   mcu.answerHello(host, 0.001);
   EXPECT_FALSE(host.sessionUp());
   EXPECT_TRUE(host.stats().fault);
-  EXPECT_NE(host.stats().message.find("MCU speaks 2, host 1"), std::string::npos) << host.stats().message;
+  EXPECT_NE(host.stats().message.find("MCU speaks 2, host 1"), std::string::npos)
+      << host.stats().message;
 }
 
 TEST(LinkSession, TelemetryBecomesSamplesAndGapsAreCountedAsLost) {
@@ -298,7 +302,8 @@ TEST(LinkSession, CorruptBytesAreDroppedAndCounted) {
   const omni::LinkStatus st = l.host.status();
   bool found = false;
   for (int i = 0; i < st.num_counters; ++i) {
-    if (std::string(st.counters[i].name) == "crc_errors" || std::string(st.counters[i].name) == "cobs_errors")
+    if (std::string(st.counters[i].name) == "crc_errors" ||
+        std::string(st.counters[i].name) == "cobs_errors")
       found = found || st.counters[i].value >= 1u;
   }
   EXPECT_TRUE(found);

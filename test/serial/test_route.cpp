@@ -31,10 +31,13 @@ SerialOptions linkOptions(const std::string& port, double speed) {
   return o;
 }
 
-std::vector<std::string> emulatorArgs(const TempDir& dir, double speed, std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {"--speed", std::to_string(speed), "--seed", std::to_string(kSeed), "--start",
-                                std::to_string(kStartX) + "," + std::to_string(kStartY) + ",0", "--truth-out",
-                                dir.file("truth.txt")};
+std::vector<std::string> emulatorArgs(const TempDir& dir, double speed,
+                                      std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {
+      "--speed",     std::to_string(speed),
+      "--seed",      std::to_string(kSeed),
+      "--start",     std::to_string(kStartX) + "," + std::to_string(kStartY) + ",0",
+      "--truth-out", dir.file("truth.txt")};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -82,11 +85,13 @@ TEST(SerialRoute, SquareThroughTheLinkMatchesTheDirectSimulatorWithin1cm) {
   const TruthLine& end = truth.back();
   EXPECT_EQ(end.kind, 'F');
   const double serial_err = finalError(end.x, end.y, route.back());
-  std::printf("square: direct final error %.2f cm (%.1f s), serial %.2f cm (%.1f s); finals %.2f cm apart; "
-              "samples %lu lost %lu, rtt mean %.2f ms\n",
-              100 * direct_err, direct.robot_time_s, 100 * serial_err, serial.robot_time_s,
-              100 * dist(g.pose.x_m, g.pose.y_m, end.x, end.y), static_cast<unsigned long>(st.samples_received),
-              static_cast<unsigned long>(st.samples_lost), 1e3 * st.rtt_mean_s);
+  std::printf(
+      "square: direct final error %.2f cm (%.1f s), serial %.2f cm (%.1f s); finals %.2f cm apart; "
+      "samples %lu lost %lu, rtt mean %.2f ms\n",
+      100 * direct_err, direct.robot_time_s, 100 * serial_err, serial.robot_time_s,
+      100 * dist(g.pose.x_m, g.pose.y_m, end.x, end.y),
+      static_cast<unsigned long>(st.samples_received), static_cast<unsigned long>(st.samples_lost),
+      1e3 * st.rtt_mean_s);
   EXPECT_LT(std::abs(serial_err - direct_err), 0.01);
   EXPECT_LT(dist(g.pose.x_m, g.pose.y_m, end.x, end.y), 0.01);
   EXPECT_NEAR(serial.robot_time_s, direct.robot_time_s, 1.0);
@@ -112,11 +117,15 @@ TEST(SerialRoute, SquareCompletesWithOnePercentOfBytesCorrupted) {
   const auto truth = readTruth(dir.file("truth.txt"));
   ASSERT_FALSE(truth.empty());
   const double err = finalError(truth.back().x, truth.back().y, route.back());
-  std::printf("square, 1%% corrupt: final error %.2f cm; samples %lu, lost %lu (%.1f%%), crc %lu cobs %lu other %lu\n",
-              100 * err, static_cast<unsigned long>(st.samples_received), static_cast<unsigned long>(st.samples_lost),
-              100.0 * st.samples_lost / (st.samples_received + st.samples_lost),
-              static_cast<unsigned long>(st.parser.crc_errors), static_cast<unsigned long>(st.parser.cobs_errors),
-              static_cast<unsigned long>(st.parser.oversize + st.parser.unknown_type + st.parser.bad_size));
+  std::printf(
+      "square, 1%% corrupt: final error %.2f cm; samples %lu, lost %lu (%.1f%%), crc %lu cobs %lu "
+      "other %lu\n",
+      100 * err, static_cast<unsigned long>(st.samples_received),
+      static_cast<unsigned long>(st.samples_lost),
+      100.0 * st.samples_lost / (st.samples_received + st.samples_lost),
+      static_cast<unsigned long>(st.parser.crc_errors),
+      static_cast<unsigned long>(st.parser.cobs_errors),
+      static_cast<unsigned long>(st.parser.oversize + st.parser.unknown_type + st.parser.bad_size));
   EXPECT_GT(st.samples_lost, 0u);  // the faults were real
   EXPECT_GT(st.parser.dropped(), 0u);
   EXPECT_LT(err, 0.05);
@@ -160,7 +169,8 @@ TEST(SerialRoute, DeviceDisappearsAndReturnsOdometryContinues) {
   const double speed = 2.0;
   TempDir dir;
   const std::string link = dir.file("ttyOMNI");
-  EmulatorProcess emu(emulatorArgs(dir, speed, {"--link", link, "--unplug-at", "3.5", "--unplug-ms", "600"}));
+  EmulatorProcess emu(
+      emulatorArgs(dir, speed, {"--link", link, "--unplug-at", "3.5", "--unplug-ms", "600"}));
   RouteResult r;
   omni::serial::SerialStats st;
   {
@@ -179,7 +189,8 @@ TEST(SerialRoute, DeviceDisappearsAndReturnsOdometryContinues) {
   ASSERT_FALSE(truth.empty());
   // Odometry kept counting through the outage (the MCU's counters did):
   // the estimate agrees with the truth, so the route ended where it should.
-  const double est_vs_truth = dist(kStartX + r.estimate.x_m, kStartY + r.estimate.y_m, truth.back().x, truth.back().y);
+  const double est_vs_truth =
+      dist(kStartX + r.estimate.x_m, kStartY + r.estimate.y_m, truth.back().x, truth.back().y);
   EXPECT_LT(est_vs_truth, 0.02);
   EXPECT_LT(finalError(truth.back().x, truth.back().y, route.back()), 0.03);
 }
@@ -206,6 +217,7 @@ TEST(SerialRoute, McuResetMidRouteIsDetectedAndOdometryHasNoJump) {
   // Counters restarted at 0 on the MCU; without the re-base the estimate
   // would jump by the pre-reset travel (~0.3 m). Only motion between the last
   // pre-reset sample and the boot is lost.
-  const double est_vs_truth = dist(kStartX + r.estimate.x_m, kStartY + r.estimate.y_m, truth.back().x, truth.back().y);
+  const double est_vs_truth =
+      dist(kStartX + r.estimate.x_m, kStartY + r.estimate.y_m, truth.back().x, truth.back().y);
   EXPECT_LT(est_vs_truth, 0.02);
 }

@@ -47,7 +47,8 @@ void drive(SimRobot& robot, const OmniKinematics<4>& k, const Twist2& twist, dou
   }
 }
 
-inline void drive(SimRobot& robot, const OmniKinematics<4>& k, const Twist2& twist, double seconds) {
+inline void drive(SimRobot& robot, const OmniKinematics<4>& k, const Twist2& twist,
+                  double seconds) {
   drive(robot, k, twist, seconds, [](const SensorSample&) {});
 }
 

@@ -34,7 +34,8 @@ struct TempConfig {
     robot = dir + "/robot.yaml";
     std::ofstream(robot) << robot_text;
     for (const char* p : {"ideal", "realistic", "paper-like"}) {
-      std::ofstream(dir + "/noise/" + p + ".yaml") << readAll(configDir() + "/noise/" + p + ".yaml");
+      std::ofstream(dir + "/noise/" + p + ".yaml")
+          << readAll(configDir() + "/noise/" + p + ".yaml");
     }
   }
 };
@@ -123,8 +124,9 @@ TEST(SimConfigLoad, UnknownNoiseProfileAndBadNoiseValuesAreNamed) {
 }
 
 TEST(SimConfigLoad, MissingFileAndSyntaxErrorAreReported) {
-  EXPECT_NE(loadError("/nonexistent/robot.yaml", "/nonexistent/n.yaml").find("/nonexistent/robot.yaml"),
-            std::string::npos);
+  EXPECT_NE(
+      loadError("/nonexistent/robot.yaml", "/nonexistent/n.yaml").find("/nonexistent/robot.yaml"),
+      std::string::npos);
   TempConfig t(readAll(robotYaml()) + "\nbroken: [1, 2\n", "syntax");
   const std::string msg = loadError(t.robot, "ideal");
   EXPECT_NE(msg.find(t.robot), std::string::npos) << msg;

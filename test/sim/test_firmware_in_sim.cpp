@@ -29,7 +29,8 @@ TEST(SimFirmware, WatchdogStopsWheelsLeftWithoutSetPoints) {
   bool counted = false;
   const LinkStatus st = robot.status();
   for (int k = 0; k < st.num_counters; ++k)
-    if (std::string(st.counters[k].name) == "mcu_watchdog_trips") counted = st.counters[k].value == 1;
+    if (std::string(st.counters[k].name) == "mcu_watchdog_trips")
+      counted = st.counters[k].value == 1;
   EXPECT_TRUE(counted);
 }
 

@@ -25,7 +25,8 @@ struct TwistCase {
 };
 
 /// Mean body twist from ground truth over `seconds` while commanding `twist`.
-Twist2 meanBodyTwist(SimRobot& robot, const OmniKinematics<4>& k, const Twist2& twist, double seconds) {
+Twist2 meanBodyTwist(SimRobot& robot, const OmniKinematics<4>& k, const Twist2& twist,
+                     double seconds) {
   Twist2 sum{};
   int n = 0;
   drive(robot, k, twist, seconds, [&](const SensorSample&) {
@@ -59,7 +60,8 @@ TEST(SimMotion, CommandedTwistsFollowInverseKinematicsWithin3Percent) {
     ramp(robot, k, Twist2{}, c.twist, 0.5);
     drive(robot, k, c.twist, 0.5);
     const Twist2 m = meanBodyTwist(robot, k, c.twist, 1.5);
-    const double mag = std::max(std::hypot(c.twist.vx_m_s, c.twist.vy_m_s), std::abs(c.twist.wz_rad_s) * d);
+    const double mag =
+        std::max(std::hypot(c.twist.vx_m_s, c.twist.vy_m_s), std::abs(c.twist.wz_rad_s) * d);
     const double tol = 0.03 * mag;
     std::printf("%-15s cmd (%.3f %.3f %.3f) got (%.4f %.4f %.4f)\n", c.name, c.twist.vx_m_s,
                 c.twist.vy_m_s, c.twist.wz_rad_s, m.vx_m_s, m.vy_m_s, m.wz_rad_s);
@@ -81,7 +83,7 @@ TEST(SimMotion, ConstantTwistDrivesACircleNotARectangle) {
   const Twist2 t{0.3, 0.0, 0.6};
   const double r_expected = t.vx_m_s / t.wz_rad_s;  // 0.5 m
   SimRobot robot(cfg, 1);
-  robot.resetPose(Pose2{0.0, -r_expected, 0.0});    // circle centred on the arena
+  robot.resetPose(Pose2{0.0, -r_expected, 0.0});  // circle centred on the arena
   ramp(robot, k, Twist2{}, t, 0.5);
   drive(robot, k, t, 1.0);
   std::vector<double> xs, ys;
@@ -106,8 +108,8 @@ TEST(SimMotion, ConstantTwistDrivesACircleNotARectangle) {
   for (std::size_t i = 0; i < xs.size(); ++i) {
     worst = std::max(worst, std::abs(std::hypot(xs[i] - cx, ys[i] - cy) - r));
   }
-  std::printf("circle: r = %.5f m (expected %.3f), centre (%.4f, %.4f), max radial dev %.5f m\n",
-              r, r_expected, cx, cy, worst);
+  std::printf("circle: r = %.5f m (expected %.3f), centre (%.4f, %.4f), max radial dev %.5f m\n", r,
+              r_expected, cx, cy, worst);
   EXPECT_NEAR(r, r_expected, 0.01 * r_expected);
   EXPECT_LT(worst, 0.003);
 }
@@ -128,9 +130,8 @@ TEST(SimMotion, DrivingIntoAWallStopsAtTheWall) {
   const double x_stop = robot.arena().half_x_m - 0.5 * cfg.chassis.length_m;
   double x_max = -1e9;
   ramp(robot, k, Twist2{}, Twist2{1.0, 0.0, 0.0}, 0.3);
-  drive(robot, k, Twist2{1.0, 0.0, 0.0}, 3.0, [&](const SensorSample&) {
-    x_max = std::max(x_max, robot.groundTruth().pose.x_m);
-  });
+  drive(robot, k, Twist2{1.0, 0.0, 0.0}, 3.0,
+        [&](const SensorSample&) { x_max = std::max(x_max, robot.groundTruth().pose.x_m); });
   const GroundTruth g = robot.groundTruth();
   std::printf("wall: x_stop %.4f, x_max %.4f, final (%.4f, %.4f, %.3f deg), z %.4f\n", x_stop,
               x_max, g.pose.x_m, g.pose.y_m, radToDeg(g.pose.yaw_rad), g.chassis_z_m);
@@ -175,17 +176,27 @@ TEST(SimMotion, MotorEncoderOdometryMatchesGroundTruthOnIdeal) {
   robot.waitForSample(s0, 1.0);
   on(s0);
   const Twist2 zero{}, fwd{0.3, 0, 0}, left{0, 0.3, 0}, spin{0, 0, 1.2}, arc{0.2, 0, 0.5};
-  ramp(robot, k, zero, fwd, 0.6, on);  drive(robot, k, fwd, 2.4, on);  ramp(robot, k, fwd, zero, 0.6, on);
-  ramp(robot, k, zero, left, 0.6, on); drive(robot, k, left, 1.4, on); ramp(robot, k, left, zero, 0.6, on);
-  ramp(robot, k, zero, spin, 0.6, on); drive(robot, k, spin, 2.0, on); ramp(robot, k, spin, zero, 0.6, on);
-  ramp(robot, k, zero, arc, 0.6, on);  drive(robot, k, arc, 2.0, on);  ramp(robot, k, arc, zero, 0.6, on);
+  ramp(robot, k, zero, fwd, 0.6, on);
+  drive(robot, k, fwd, 2.4, on);
+  ramp(robot, k, fwd, zero, 0.6, on);
+  ramp(robot, k, zero, left, 0.6, on);
+  drive(robot, k, left, 1.4, on);
+  ramp(robot, k, left, zero, 0.6, on);
+  ramp(robot, k, zero, spin, 0.6, on);
+  drive(robot, k, spin, 2.0, on);
+  ramp(robot, k, spin, zero, 0.6, on);
+  ramp(robot, k, zero, arc, 0.6, on);
+  drive(robot, k, arc, 2.0, on);
+  ramp(robot, k, arc, zero, 0.6, on);
   drive(robot, k, zero, 0.3, on);
   const GroundTruth g = robot.groundTruth();
   const double pos_err = std::hypot(odom.x_m - g.pose.x_m, odom.y_m - g.pose.y_m);
   const double yaw_err = std::abs(angleDifference(odom.yaw_rad, g.pose.yaw_rad));
-  std::printf("odometry: travelled %.3f m, turned %.1f deg; error %.3f mm (%.4f %%), %.4f deg (%.4f deg/100deg)\n",
-              dist, radToDeg(turned), pos_err * 1e3, 100.0 * pos_err / dist, radToDeg(yaw_err),
-              radToDeg(yaw_err) / (radToDeg(turned) / 100.0));
+  std::printf(
+      "odometry: travelled %.3f m, turned %.1f deg; error %.3f mm (%.4f %%), %.4f deg (%.4f "
+      "deg/100deg)\n",
+      dist, radToDeg(turned), pos_err * 1e3, 100.0 * pos_err / dist, radToDeg(yaw_err),
+      radToDeg(yaw_err) / (radToDeg(turned) / 100.0));
   EXPECT_LT(pos_err, 0.001 * dist);
   EXPECT_LT(radToDeg(yaw_err), 0.05 * radToDeg(turned) / 100.0);
 }

@@ -32,8 +32,10 @@ TEST(SimMotor, ZieglerNicholsOnTheSimulatedMotorGivesTheConfiguredGains) {
   // Sanity of the criterion: 0.8 Ku decays, 1.25 Ku keeps oscillating.
   const double dt = 1.0 / cfg.simulation.physics_rate_hz;
   const double sp = rpmToRadPerSec(100.0);
-  const auto below = analyseOscillation(pOnlyResponse(cfg, 0.8 * u.ku_v_per_rad_s, sp, 1.0), dt, 0.1, 0.5, 1.0);
-  const auto above = analyseOscillation(pOnlyResponse(cfg, 1.25 * u.ku_v_per_rad_s, sp, 1.0), dt, 0.1, 0.5, 1.0);
+  const auto below =
+      analyseOscillation(pOnlyResponse(cfg, 0.8 * u.ku_v_per_rad_s, sp, 1.0), dt, 0.1, 0.5, 1.0);
+  const auto above =
+      analyseOscillation(pOnlyResponse(cfg, 1.25 * u.ku_v_per_rad_s, sp, 1.0), dt, 0.1, 0.5, 1.0);
   EXPECT_FALSE(below.sustained(0.9, 0.05 * sp));
   EXPECT_TRUE(above.sustained(0.9, 0.05 * sp));
 }
@@ -81,7 +83,8 @@ TEST(SimMotor, StepTo150RpmSettlesWithin1RpmWithZieglerNicholsGains) {
     robot.waitForSample(s, 1.0);
     for (int i = 0; i < 4; ++i) mean_meas[i] += s.wheel_speed_rad_s[i] / 100.0;
   }
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(radPerSecToRpm(mean_meas[i]), 150.0, 1.0) << "wheel " << i + 1;
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(radPerSecToRpm(mean_meas[i]), 150.0, 1.0) << "wheel " << i + 1;
 }
 
 // The paper's Table II: set points 110..200 rpm, mean of 100 samples per motor.

@@ -8,9 +8,9 @@
 #include <LinearMath/btAlignedAllocator.h>
 
 #include <atomic>
-#include <cstdint>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -76,7 +76,8 @@ TEST(SimSensors, EncoderCountsAgreeWithGroundTruthOnIdeal) {
       const auto& f = cfg.followers.followers[j];
       const long long c = follower[j].update(s.follower_counts[j]);
       if (std::abs(c) > 32768) wrapped = true;
-      const double expected = g.follower_travel_m[j] / (kPi * f.wheel_diameter_m) * f.counts_per_rev;
+      const double expected =
+          g.follower_travel_m[j] / (kPi * f.wheel_diameter_m) * f.counts_per_rev;
       worst_follower_counts = std::max(worst_follower_counts, std::abs(c - expected));
     }
   };
@@ -179,7 +180,8 @@ bool identical(const SensorSample& a, const SensorSample& b) {
   bool same = a.sequence == b.sequence && sameBits(a.stamp_s, b.stamp_s) &&
               a.motor_counts == b.motor_counts && a.follower_counts == b.follower_counts &&
               a.imu_valid == b.imu_valid;
-  for (int i = 0; i < 4; ++i) same = same && sameBits(a.wheel_speed_rad_s[i], b.wheel_speed_rad_s[i]);
+  for (int i = 0; i < 4; ++i)
+    same = same && sameBits(a.wheel_speed_rad_s[i], b.wheel_speed_rad_s[i]);
   for (int j = 0; j < 3; ++j) {
     same = same && sameBits(a.imu.accel_m_s2[j], b.imu.accel_m_s2[j]) &&
            sameBits(a.imu.gyro_rad_s[j], b.imu.gyro_rad_s[j]) &&
@@ -198,7 +200,8 @@ TEST(SimSensors, SameSeedGivesIdenticalRunsDifferentSeedsDiffer) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_TRUE(identical(a[i], b[i])) << "sample " << i;
-    ASSERT_TRUE(sameBits(ta[i].pose.x_m, tb[i].pose.x_m) && sameBits(ta[i].pose.y_m, tb[i].pose.y_m) &&
+    ASSERT_TRUE(sameBits(ta[i].pose.x_m, tb[i].pose.x_m) &&
+                sameBits(ta[i].pose.y_m, tb[i].pose.y_m) &&
                 sameBits(ta[i].pose.yaw_rad, tb[i].pose.yaw_rad))
         << "truth " << i;
   }

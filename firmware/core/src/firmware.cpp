@@ -38,7 +38,8 @@ Firmware::Firmware(Hal& hal, const Config& config)
     : hal_(hal),
       config_(config),
       config_error_(validate(config)),
-      pids_{Pid(pidConfig(config)), Pid(pidConfig(config)), Pid(pidConfig(config)), Pid(pidConfig(config))} {
+      pids_{Pid(pidConfig(config)), Pid(pidConfig(config)), Pid(pidConfig(config)),
+            Pid(pidConfig(config))} {
   if (config_error_ == ConfigError::kNone) {
     dt_s_ = static_cast<Real>(config_.tick_period_us) / Real(1e6);
     counts_to_rad_s_ = kTwoPi / (static_cast<Real>(config_.motor_counts_per_rev) *
@@ -47,10 +48,11 @@ Firmware::Firmware(Hal& hal, const Config& config)
     follower_mask_ = maskOf(config_.follower_counter_bits);
     // In double, once at boot: a float quotient like 32.9f / 0.002f may land
     // just below the whole number it stands for.
-    max_speed_raw_ = static_cast<std::int16_t>(
-        std::floor(static_cast<double>(config_.max_wheel_speed_rad_s) / proto::kSpeedLsbRadS + 1e-6));
-    watchdog_ticks_ = (static_cast<std::uint64_t>(config_.watchdog_ms) * 1000u + config_.tick_period_us - 1u) /
-                      config_.tick_period_us;
+    max_speed_raw_ = static_cast<std::int16_t>(std::floor(
+        static_cast<double>(config_.max_wheel_speed_rad_s) / proto::kSpeedLsbRadS + 1e-6));
+    watchdog_ticks_ =
+        (static_cast<std::uint64_t>(config_.watchdog_ms) * 1000u + config_.tick_period_us - 1u) /
+        config_.tick_period_us;
     led_half_period_ticks_ = std::max<std::uint32_t>(1u, 125000u / config_.tick_period_us);
   }
   bootState();
@@ -104,7 +106,8 @@ void Firmware::restartLoops() {
 }
 
 void Firmware::stopAndResetLoops() {
-  for (int i = 0; i < kNumMotors; ++i) motor_counts_[i] = (hal_.motorCounter(i) - motor_base_[i]) & motor_mask_;
+  for (int i = 0; i < kNumMotors; ++i)
+    motor_counts_[i] = (hal_.motorCounter(i) - motor_base_[i]) & motor_mask_;
   restartLoops();
 }
 
@@ -136,9 +139,11 @@ void Firmware::tick() {
 }
 
 void Firmware::readSensors() {
-  for (int i = 0; i < kNumMotors; ++i) motor_counts_[i] = (hal_.motorCounter(i) - motor_base_[i]) & motor_mask_;
+  for (int i = 0; i < kNumMotors; ++i)
+    motor_counts_[i] = (hal_.motorCounter(i) - motor_base_[i]) & motor_mask_;
   for (int k = 0; k < kNumFollowers; ++k)
-    follower_counts_[k] = static_cast<std::uint16_t>((hal_.followerCounter(k) - follower_base_[k]) & follower_mask_);
+    follower_counts_[k] =
+        static_cast<std::uint16_t>((hal_.followerCounter(k) - follower_base_[k]) & follower_mask_);
   ImuRaw sample;
   switch (hal_.readImu(sample)) {
     case ImuStatus::kNewSample:
@@ -175,9 +180,11 @@ void Firmware::runLoops() {
   const std::size_t oldest = (ring_head_ + 1) % (window + 1);
   for (int i = 0; i < kNumMotors; ++i) {
     count_ring_[i][ring_head_] = motor_counts_[i];
-    const std::int32_t delta = signedDelta(motor_counts_[i], count_ring_[i][oldest], config_.motor_counter_bits);
+    const std::int32_t delta =
+        signedDelta(motor_counts_[i], count_ring_[i][oldest], config_.motor_counter_bits);
     speed_rad_s_[i] = static_cast<Real>(delta) * counts_to_rad_s_;
-    const Real u = pids_[i].update(static_cast<Real>(setpoint_raw_[i]) * kSpeedLsb, speed_rad_s_[i], dt_s_);
+    const Real u =
+        pids_[i].update(static_cast<Real>(setpoint_raw_[i]) * kSpeedLsb, speed_rad_s_[i], dt_s_);
     output_v_[i] = u;
     MotorCommand cmd;
     cmd.duty = static_cast<float>(std::min(Real(1), std::abs(u) / config_.supply_voltage_v));
@@ -204,7 +211,8 @@ void Firmware::packTelemetry() {
   t.mcu_time_us = mcuTimeUs();
   t.motor_counts = motor_counts_;
   t.follower_counts = follower_counts_;
-  for (int i = 0; i < kNumMotors; ++i) t.wheel_speed_raw[i] = proto::toRaw16(speed_rad_s_[i], kSpeedLsb);
+  for (int i = 0; i < kNumMotors; ++i)
+    t.wheel_speed_raw[i] = proto::toRaw16(speed_rad_s_[i], kSpeedLsb);
   t.accel_raw = imu_.accel;
   t.gyro_raw = imu_.gyro;
   t.mag_raw = imu_.mag;
@@ -220,7 +228,8 @@ void Firmware::sendStatus() {
   proto::StatusMsg s;
   s.boot_id = config_.boot_id;
   s.mcu_time_us = mcuTimeUs();
-  s.flags = static_cast<std::uint16_t>((flags() & ~proto::kFlagImuNew) | (session_ ? 0 : proto::kFlagNoSession));
+  s.flags = static_cast<std::uint16_t>((flags() & ~proto::kFlagImuNew) |
+                                       (session_ ? 0 : proto::kFlagNoSession));
   s.rx_frames_ok = counters_.rx_frames_ok;
   s.rx_crc_errors = counters_.rx_crc_errors;
   s.rx_framing_errors = counters_.rx_framing_errors;
@@ -244,7 +253,8 @@ void Firmware::blinkLed() {
 
 // --- commands ------------------------------------------------------------------
 
-bool Firmware::commandSpeeds(const std::array<std::int16_t, kNumMotors>& speed_raw, std::uint16_t seq) {
+bool Firmware::commandSpeeds(const std::array<std::int16_t, kNumMotors>& speed_raw,
+                             std::uint16_t seq) {
   bool clamped = false;
   const std::int16_t lim = max_speed_raw_;
   for (int i = 0; i < kNumMotors; ++i) {
@@ -267,14 +277,16 @@ bool Firmware::commandSpeeds(const std::array<std::int16_t, kNumMotors>& speed_r
 
 bool Firmware::atRest() const {
   for (int i = 0; i < kNumMotors; ++i) {
-    if (setpoint_raw_[i] != 0 || !(std::abs(speed_rad_s_[i]) <= config_.at_rest_rad_s)) return false;
+    if (setpoint_raw_[i] != 0 || !(std::abs(speed_rad_s_[i]) <= config_.at_rest_rad_s))
+      return false;
   }
   return true;
 }
 
 proto::AckResult Firmware::setGains(Real kp, Real ti_s, Real td_s) {
   const Pid::Gains gains{kp, ti_s, td_s};
-  if (omni::checkPidGains(gains) != omni::PidParam::kNone || !(kp > Real(0))) return proto::AckResult::kBadValue;
+  if (omni::checkPidGains(gains) != omni::PidParam::kNone || !(kp > Real(0)))
+    return proto::AckResult::kBadValue;
   if (config_error_ != ConfigError::kNone || !atRest()) return proto::AckResult::kBusy;
   for (Pid& pid : pids_) pid.setGains(gains);  // cannot fail: checked above
   config_.kp_v_per_rad_s = kp;
@@ -303,7 +315,8 @@ void Firmware::updateRxCounters() {
   const proto::ParserCounters& c = parser_.counters();
   counters_.rx_frames_ok = static_cast<std::uint16_t>(c.frames_ok);
   counters_.rx_crc_errors = static_cast<std::uint16_t>(c.crc_errors);
-  counters_.rx_framing_errors = static_cast<std::uint16_t>(c.cobs_errors + c.oversize + c.unknown_type + c.bad_size);
+  counters_.rx_framing_errors =
+      static_cast<std::uint16_t>(c.cobs_errors + c.oversize + c.unknown_type + c.bad_size);
 }
 
 void Firmware::handle(const proto::Frame& f) {
@@ -319,7 +332,8 @@ void Firmware::handle(const proto::Frame& f) {
     case proto::MsgType::kSetGains: {
       proto::SetGainsMsg g;
       if (!session_ || !proto::unpack(f, g)) return;
-      const proto::AckResult r = setGains(static_cast<Real>(g.kp), static_cast<Real>(g.ti_s), static_cast<Real>(g.td_s));
+      const proto::AckResult r =
+          setGains(static_cast<Real>(g.kp), static_cast<Real>(g.ti_s), static_cast<Real>(g.td_s));
       send(proto::AckMsg{f.type, f.seq, static_cast<std::uint8_t>(r)});
       return;
     }

@@ -16,7 +16,7 @@ namespace cli {
 
 /// What the paper reported for one of its four tests (Sec. IV.B, V).
 struct PaperFigures {
-  std::string test;                          ///< "square", "triangle", ...
+  std::string test;  ///< "square", "triangle", ...
   std::optional<double> max_abs_error_x_m;
   std::optional<double> max_abs_error_y_m;
   std::optional<double> final_position_error_m;
@@ -62,7 +62,8 @@ class CsvArtefact {
 /// DIR/<stem>.svg: the path (reference, ground truth, estimate) and the error
 /// over time of one run, written directly as SVG (no plotting program, no
 /// generated script). Text from the route is escaped for XML. Throws WriteError.
-std::string writeSvgPlot(const std::string& path, const RunResult& run, const std::vector<RunRow>& rows);
+std::string writeSvgPlot(const std::string& path, const RunResult& run,
+                         const std::vector<RunRow>& rows);
 
 /// A JSON number that reads back to the same double (shortest round-trip
 /// form); null for NaN and infinities, which JSON does not have.

@@ -22,11 +22,11 @@ struct FileMark {
 /// A route as read from a file, converted to metres and radians.
 struct Route {
   std::string file;
-  std::string name;               ///< `name`, or the file's stem
-  std::string units = "cm";       ///< as written: cm | m
+  std::string name;          ///< `name`, or the file's stem
+  std::string units = "cm";  ///< as written: cm | m
   MotionMode mode = MotionMode::kTrajectory;
   std::string mode_name = "trajectory";
-  Pose2 start{};                  ///< route frame [m, rad]
+  Pose2 start{};                                ///< route frame [m, rad]
   std::optional<double> position_tolerance_m;   ///< `tolerance.position`
   std::optional<double> heading_tolerance_rad;  ///< `tolerance.heading` (degrees in the file)
   std::optional<double> max_speed_m_s;          ///< `max_speed` (file units per second)
@@ -53,7 +53,8 @@ inline constexpr double kMaxRunTimeS = 3600.0;
 
 /// The follower configuration of a route: `defaults` (control.yaml route.*)
 /// with the file's max_speed and tolerances.
-WaypointFollowerConfig followerConfigFor(const Route& route, const WaypointFollowerConfig& defaults);
+WaypointFollowerConfig followerConfigFor(const Route& route,
+                                         const WaypointFollowerConfig& defaults);
 
 /// The margin of a route's time budget (WaypointFollower::timeBudgetS) [s]:
 /// checkRunTime caps it and runRoute gives it to the drive loop.

@@ -29,7 +29,7 @@ struct RunOptions {
   /// With record: each row goes here instead of RunResult::rows (streamed to
   /// disk by --out; rows of many trials are never all held in memory).
   std::function<void(const RunRow&)> row_sink;
-  double settle_after_s = 0.5;   ///< hold time after the last waypoint before measuring [s]
+  double settle_after_s = 0.5;  ///< hold time after the last waypoint before measuring [s]
 };
 
 /// One row of the recorded time series (route frame, metres, radians).
@@ -46,7 +46,7 @@ struct RunRow {
 struct RunResult {
   std::string file, name, mode, noise, estimator, backend;
   std::uint64_t seed = 0;
-  bool has_truth = false;   ///< false on hardware: errors then use the estimate
+  bool has_truth = false;  ///< false on hardware: errors then use the estimate
   /// Every waypoint passed within tolerance AND the robot ended within
   /// tolerance of the last one (its estimate, re-checked at the end: no flag
   /// latched while passing).
@@ -54,7 +54,7 @@ struct RunResult {
   int stopped_by_signal = 0;  ///< SIGINT/SIGTERM that cut the run short (wheels stopped), else 0
   int waypoints = 0;
   int waypoints_reached = 0;
-  Pose2 target{};           ///< final waypoint (route frame)
+  Pose2 target{};  ///< final waypoint (route frame)
   Pose2 final_truth{};
   Pose2 final_estimate{};
   double final_position_error_m = 0.0;
@@ -63,10 +63,10 @@ struct RunResult {
   double rms_cross_track_error_m = 0.0;
   double max_abs_error_x_m = 0.0;
   double max_abs_error_y_m = 0.0;
-  double odometry_drift_m = 0.0;          ///< |estimate - truth| at the end, driving estimator
+  double odometry_drift_m = 0.0;  ///< |estimate - truth| at the end, driving estimator
   double odometry_drift_heading_deg = 0.0;
-  double other_odometry_drift_m = 0.0;    ///< same for the estimator not driving
-  double distance_travelled_m = 0.0;      ///< length of the true path
+  double other_odometry_drift_m = 0.0;  ///< same for the estimator not driving
+  double distance_travelled_m = 0.0;    ///< length of the true path
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   LinkStatus link{};

@@ -27,7 +27,8 @@ namespace config {
 /// levels deep).
 inline constexpr std::size_t kMaxFileBytes = 1 << 20;
 inline constexpr int kMaxNesting = 32;
-inline constexpr std::size_t kMaxNodes = 100000;  ///< also bounds alias ("billion laughs") expansion
+inline constexpr std::size_t kMaxNodes =
+    100000;  ///< also bounds alias ("billion laughs") expansion
 
 /// Where each key of one file was read: dotted key -> position of its value.
 class KeyMarks {
@@ -77,7 +78,8 @@ class Section {
   template <std::size_t N>
   std::array<double, N> numbers(const std::string& k, const Range& range = finite()) {
     const YAML::Node n = value(k);
-    if (!n.IsSequence() || n.size() != N) fail(k, "expected a list of " + std::to_string(N) + " numbers");
+    if (!n.IsSequence() || n.size() != N)
+      fail(k, "expected a list of " + std::to_string(N) + " numbers");
     std::array<double, N> out{};
     for (std::size_t i = 0; i < N; ++i) {
       out[i] = toNumber(n[i], key(k) + "[" + std::to_string(i) + "]", range);
@@ -101,8 +103,8 @@ class Section {
     try {
       return f();
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(where(file(), mark()) + ": key '" + (path_.empty() ? "(top level)" : path_) +
-                        "': " + e.what());
+      throw ConfigError(where(file(), mark()) + ": key '" +
+                        (path_.empty() ? "(top level)" : path_) + "': " + e.what());
     }
   }
 

@@ -37,24 +37,24 @@ namespace omni {
 /// Ideal (ISA) form gains. ti_s = +inf disables the integral; td_s = 0 the derivative.
 template <class T>
 struct BasicPidIdealGains {
-  T kp = T(1);                                       ///< proportional gain [output/error]
-  T ti_s = std::numeric_limits<T>::infinity();       ///< integral time [s], (0, inf]
-  T td_s = T(0);                                     ///< derivative time [s], [0, inf)
+  T kp = T(1);                                  ///< proportional gain [output/error]
+  T ti_s = std::numeric_limits<T>::infinity();  ///< integral time [s], (0, inf]
+  T td_s = T(0);                                ///< derivative time [s], [0, inf)
 };
 
 enum class AntiWindup {
-  kNone,              ///< integrate always (for tests and comparison only)
-  kClamping,          ///< conditional integration while saturated
-  kBackCalculation,   ///< integrator tracks the saturated output with time Tt
+  kNone,             ///< integrate always (for tests and comparison only)
+  kClamping,         ///< conditional integration while saturated
+  kBackCalculation,  ///< integrator tracks the saturated output with time Tt
 };
 
 /// Full PID configuration, checked by checkPidConfig().
 template <class T>
 struct BasicPidConfig {
   BasicPidIdealGains<T> gains{};
-  T derivative_filter_tau_s = T(0);                          ///< measurement filter for the D term [s], [0, inf)
-  T output_min = -std::numeric_limits<T>::infinity();        ///< lower output limit
-  T output_max = std::numeric_limits<T>::infinity();         ///< upper output limit
+  T derivative_filter_tau_s = T(0);  ///< measurement filter for the D term [s], [0, inf)
+  T output_min = -std::numeric_limits<T>::infinity();  ///< lower output limit
+  T output_max = std::numeric_limits<T>::infinity();   ///< upper output limit
   AntiWindup anti_windup = AntiWindup::kClamping;
   T tracking_time_s = T(0);  ///< Tt for back-calculation [s]; 0 picks sqrt(Ti*Td) or Ti
 };
@@ -65,13 +65,20 @@ enum class PidParam { kNone, kKp, kTi, kTd, kDerivativeFilterTau, kOutputLimits,
 /// Name of the parameter as the configuration files and messages spell it.
 constexpr const char* pidParamName(PidParam p) {
   switch (p) {
-    case PidParam::kNone: return "";
-    case PidParam::kKp: return "kp";
-    case PidParam::kTi: return "ti_s";
-    case PidParam::kTd: return "td_s";
-    case PidParam::kDerivativeFilterTau: return "derivative_filter_tau_s";
-    case PidParam::kOutputLimits: return "output_min";
-    case PidParam::kTrackingTime: return "tracking_time_s";
+    case PidParam::kNone:
+      return "";
+    case PidParam::kKp:
+      return "kp";
+    case PidParam::kTi:
+      return "ti_s";
+    case PidParam::kTd:
+      return "td_s";
+    case PidParam::kDerivativeFilterTau:
+      return "derivative_filter_tau_s";
+    case PidParam::kOutputLimits:
+      return "output_min";
+    case PidParam::kTrackingTime:
+      return "tracking_time_s";
   }
   return "";
 }
@@ -93,7 +100,8 @@ constexpr PidParam checkPidConfig(const BasicPidConfig<T>& c) {
     return PidParam::kDerivativeFilterTau;
   if (std::isnan(c.output_min) || std::isnan(c.output_max) || !(c.output_min < c.output_max))
     return PidParam::kOutputLimits;
-  if (!(c.tracking_time_s >= T(0)) || !std::isfinite(c.tracking_time_s)) return PidParam::kTrackingTime;
+  if (!(c.tracking_time_s >= T(0)) || !std::isfinite(c.tracking_time_s))
+    return PidParam::kTrackingTime;
   return PidParam::kNone;
 }
 
@@ -106,7 +114,8 @@ class BasicPid {
   using Config = BasicPidConfig<T>;
   using Gains = BasicPidIdealGains<T>;
 
-  explicit BasicPid(const Config& config) : cfg_(config), configured_tracking_time_s_(config.tracking_time_s) {
+  explicit BasicPid(const Config& config)
+      : cfg_(config), configured_tracking_time_s_(config.tracking_time_s) {
     applyGains();
   }
 
@@ -197,9 +206,9 @@ class BasicPid {
     initialized_ = true;
   }
 
-  T integral() const { return integral_; }                   ///< integral term, output units
-  T lastOutput() const { return last_output_; }              ///< last returned output
-  long rejectedUpdates() const { return rejected_updates_; } ///< updates ignored (bad dt/input)
+  T integral() const { return integral_; }                    ///< integral term, output units
+  T lastOutput() const { return last_output_; }               ///< last returned output
+  long rejectedUpdates() const { return rejected_updates_; }  ///< updates ignored (bad dt/input)
   const Config& config() const { return cfg_; }
 
  private:
@@ -209,7 +218,9 @@ class BasicPid {
     if (cfg_.anti_windup == AntiWindup::kBackCalculation && cfg_.tracking_time_s == T(0)) {
       const bool has_i = !std::isinf(cfg_.gains.ti_s);
       cfg_.tracking_time_s =
-          has_i ? (cfg_.gains.td_s > T(0) ? std::sqrt(cfg_.gains.ti_s * cfg_.gains.td_s) : cfg_.gains.ti_s) : T(1);
+          has_i ? (cfg_.gains.td_s > T(0) ? std::sqrt(cfg_.gains.ti_s * cfg_.gains.td_s)
+                                          : cfg_.gains.ti_s)
+                : T(1);
     }
     ki_ = std::isinf(cfg_.gains.ti_s) ? T(0) : cfg_.gains.kp / cfg_.gains.ti_s;
     kd_ = cfg_.gains.kp * cfg_.gains.td_s;

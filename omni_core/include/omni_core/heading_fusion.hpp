@@ -155,7 +155,7 @@ struct GyroBias {
 class GyroBiasEstimator {
  public:
   explicit GyroBiasEstimator(const GyroBiasConfig& config) : cfg_(config) {
-    requirePositive("tau_s", cfg_.tau_s);  // (0, inf): also rejects inf and NaN
+    requirePositive("tau_s", cfg_.tau_s);                     // (0, inf): also rejects inf and NaN
     requireNonNegative("settle_time_s", cfg_.settle_time_s);  // [0, inf)
   }
 

@@ -202,9 +202,8 @@ class TiltCompensatedCompass {
   explicit TiltCompensatedCompass(const MagnetometerConfig& config) : cfg_(config) {
     requireInRange("declination_rad", cfg_.declination_rad, -kPi, Bound::kClosed, kPi,
                    Bound::kClosed);
-    static const char* const kOffsetNames[3] = {"hard_iron_offset_tesla.x",
-                                                "hard_iron_offset_tesla.y",
-                                                "hard_iron_offset_tesla.z"};
+    static const char* const kOffsetNames[3] = {
+        "hard_iron_offset_tesla.x", "hard_iron_offset_tesla.y", "hard_iron_offset_tesla.z"};
     for (int i = 0; i < 3; ++i) {
       requireInRange(kOffsetNames[i], cfg_.hard_iron_offset_tesla(i), -kMaxHardIronTesla,
                      Bound::kClosed, kMaxHardIronTesla, Bound::kClosed);
@@ -221,7 +220,8 @@ class TiltCompensatedCompass {
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cfg_.soft_iron_matrix);
     // A copy on purpose: with a reference GCC 12 warns -Wmaybe-uninitialized
     // inside Eigen's fixed-size SVD.
-    const Eigen::Vector3d sv = svd.singularValues();  // NOLINT(performance-unnecessary-copy-initialization)
+    const Eigen::Vector3d sv =
+        svd.singularValues();  // NOLINT(performance-unnecessary-copy-initialization)
     const double condition = sv(2) > 0.0 ? sv(0) / sv(2) : std::numeric_limits<double>::infinity();
     requireInRange("soft_iron_matrix condition number", condition, 1.0, Bound::kClosed,
                    kMaxSoftIronCondition, Bound::kClosed);

@@ -31,12 +31,12 @@ double saturateWheelSpeeds(WheelVector<N>& wheel_speeds_rad_s, double max_wheel_
 
 /// Per-axis limits, in body axes. Velocity limits are symmetric.
 struct TwistLimits {
-  double max_vx_m_s = 1.0;       ///< |vx| limit [m/s], > 0
-  double max_vy_m_s = 1.0;       ///< |vy| limit [m/s], > 0
-  double max_wz_rad_s = 3.0;     ///< |wz| limit [rad/s], > 0
-  double max_ax_m_s2 = 2.0;      ///< |dvx/dt| limit [m/s^2], > 0 (inf disables)
-  double max_ay_m_s2 = 2.0;      ///< |dvy/dt| limit [m/s^2], > 0 (inf disables)
-  double max_alpha_rad_s2 = 6.0; ///< |dwz/dt| limit [rad/s^2], > 0 (inf disables)
+  double max_vx_m_s = 1.0;        ///< |vx| limit [m/s], > 0
+  double max_vy_m_s = 1.0;        ///< |vy| limit [m/s], > 0
+  double max_wz_rad_s = 3.0;      ///< |wz| limit [rad/s], > 0
+  double max_ax_m_s2 = 2.0;       ///< |dvx/dt| limit [m/s^2], > 0 (inf disables)
+  double max_ay_m_s2 = 2.0;       ///< |dvy/dt| limit [m/s^2], > 0 (inf disables)
+  double max_alpha_rad_s2 = 6.0;  ///< |dwz/dt| limit [rad/s^2], > 0 (inf disables)
 };
 
 inline void validateTwistLimits(const TwistLimits& l) {
@@ -83,8 +83,7 @@ class TwistLimiter {
   const TwistLimits& limits() const { return limits_; }
 
  private:
-  static double step(double previous, double target, double max_abs, double max_rate,
-                     double dt_s) {
+  static double step(double previous, double target, double max_abs, double max_rate, double dt_s) {
     const double clamped = std::clamp(target, -max_abs, max_abs);
     const double max_change = max_rate * dt_s;  // inf * dt = inf: no accel limit
     return previous + std::clamp(clamped - previous, -max_change, max_change);

@@ -21,15 +21,15 @@ class MotorOdometry {
  public:
   /// counts_per_wheel_rev: encoder counts per revolution of the wheel (after
   /// the gearbox); counter_bits: width of the raw counters.
-  MotorOdometry(const OmniKinematics<N>& kinematics, double counts_per_wheel_rev,
-                int counter_bits)
+  MotorOdometry(const OmniKinematics<N>& kinematics, double counts_per_wheel_rev, int counter_bits)
       : kinematics_(kinematics), trackers_(makeTrackers(counts_per_wheel_rev, counter_bits)) {}
 
   /// Feeds one set of raw counter readings; returns the body increment since
   /// the previous call (zero on the first call, which only initialises).
   BodyDelta update(const std::array<std::uint32_t, N>& raw_counts) {
     WheelVector<N> angles;
-    for (int i = 0; i < N; ++i) angles[i] = trackers_[i].countsToRad(trackers_[i].update(raw_counts[i]));
+    for (int i = 0; i < N; ++i)
+      angles[i] = trackers_[i].countsToRad(trackers_[i].update(raw_counts[i]));
     last_wheel_deltas_rad_ = angles;
     return kinematics_.forwardDelta(angles);
   }

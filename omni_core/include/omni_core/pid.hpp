@@ -82,8 +82,9 @@ class Pid : public BasicPid<double> {
         requireNonNegative("derivative_filter_tau_s", c.derivative_filter_tau_s);
         break;
       case PidParam::kOutputLimits:
-        failParameter("output_min", "must be < output_max (got output_min = " + std::to_string(c.output_min) +
-                                        ", output_max = " + std::to_string(c.output_max) + ")");
+        failParameter("output_min",
+                      "must be < output_max (got output_min = " + std::to_string(c.output_min) +
+                          ", output_max = " + std::to_string(c.output_max) + ")");
       case PidParam::kTrackingTime:
         requireNonNegative("tracking_time_s", c.tracking_time_s);
         break;

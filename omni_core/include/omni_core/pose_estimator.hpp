@@ -32,7 +32,7 @@ namespace omni {
 
 struct PoseEstimatorConfig {
   FollowerLayout followers{};
-  int follower_counter_bits = 16;        ///< raw follower counter width [bits]
+  int follower_counter_bits = 16;  ///< raw follower counter width [bits]
   /// Weight of the gyro in the heading increment, [0, 1]: 0 = followers only,
   /// 1 = gyro only. Gyro increments need update() calls with a finite gyro.
   double gyro_weight = 0.0;

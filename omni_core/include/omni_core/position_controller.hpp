@@ -27,10 +27,13 @@ struct WorldVelocity {
 };
 
 struct PositionControllerConfig {
-  PidConfig x{{2.5, 4.0, 0.0}, 0.0, -1.0, 1.0, AntiWindup::kClamping, 0.0};    ///< world x, output m/s
-  PidConfig y{{2.5, 4.0, 0.0}, 0.0, -1.0, 1.0, AntiWindup::kClamping, 0.0};    ///< world y, output m/s
-  PidConfig yaw{{3.0, 4.0, 0.0}, 0.0, -2.0, 2.0, AntiWindup::kClamping, 0.0};  ///< yaw, output rad/s
-  TwistLimits limits{};  ///< body-axis limits applied to the sum
+  PidConfig x{{2.5, 4.0, 0.0},       0.0, -1.0, 1.0,
+              AntiWindup::kClamping, 0.0};  ///< world x, output m/s
+  PidConfig y{{2.5, 4.0, 0.0},       0.0, -1.0, 1.0,
+              AntiWindup::kClamping, 0.0};  ///< world y, output m/s
+  PidConfig yaw{{3.0, 4.0, 0.0},       0.0, -2.0, 2.0,
+                AntiWindup::kClamping, 0.0};  ///< yaw, output rad/s
+  TwistLimits limits{};                       ///< body-axis limits applied to the sum
 };
 
 class PositionController {
@@ -61,7 +64,8 @@ class PositionController {
     const double ux = feed_forward.vx_m_s + x_.update(reference.x_m, estimate.x_m, dt_s);
     const double uy = feed_forward.vy_m_s + y_.update(reference.y_m, estimate.y_m, dt_s);
     // Yaw PID on an unwrapped heading so the derivative never sees a 2 pi jump.
-    const double yaw_setpoint = unwrapped_yaw_ + angleDifference(reference.yaw_rad, estimate.yaw_rad);
+    const double yaw_setpoint =
+        unwrapped_yaw_ + angleDifference(reference.yaw_rad, estimate.yaw_rad);
     const double uw = feed_forward.wz_rad_s + yaw_.update(yaw_setpoint, unwrapped_yaw_, dt_s);
 
     const Twist2 body{cos_yaw * ux + sin_yaw * uy, -sin_yaw * ux + cos_yaw * uy, uw};

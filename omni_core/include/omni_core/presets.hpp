@@ -30,8 +30,8 @@ inline WheelGeometry tangentialWheel(double beta_rad, double distance_m, double 
 /// The paper's X base, eq. (5) with the lever corrected from R to d:
 ///   w_i = (sin(a_i) vx + cos(a_i) vy + d wz) / R,  a = 45, 135, 225, 315 deg.
 /// With vx, vy in REP-103 axes this is reproduced by wheel i at position angle
-/// beta_i = -a_i (docs/conventions.md, wheel order; docs/departures.md, eq. (5)): wheel 1 front-right, 2 rear-right,
-/// 3 rear-left, 4 front-left, each rolling along the CCW tangent.
+/// beta_i = -a_i (docs/conventions.md, wheel order; docs/departures.md, eq. (5)): wheel 1
+/// front-right, 2 rear-right, 3 rear-left, 4 front-left, each rolling along the CCW tangent.
 inline std::array<WheelGeometry, 4> paperXBase(double wheel_radius_m, double wheel_distance_m) {
   requirePositive("wheel_radius_m", wheel_radius_m);
   requirePositive("wheel_distance_m", wheel_distance_m);
@@ -65,10 +65,10 @@ inline std::array<WheelGeometry, 4> mecanumBase(double wheel_radius_m, double ha
   requirePositive("half_length_m", half_length_m);
   requirePositive("half_width_m", half_width_m);
   const double q = degToRad(45.0);
-  const std::array<Eigen::Vector2d, 4> pos{
-      Eigen::Vector2d(half_length_m, half_width_m), Eigen::Vector2d(half_length_m, -half_width_m),
-      Eigen::Vector2d(-half_length_m, half_width_m),
-      Eigen::Vector2d(-half_length_m, -half_width_m)};
+  const std::array<Eigen::Vector2d, 4> pos{Eigen::Vector2d(half_length_m, half_width_m),
+                                           Eigen::Vector2d(half_length_m, -half_width_m),
+                                           Eigen::Vector2d(-half_length_m, half_width_m),
+                                           Eigen::Vector2d(-half_length_m, -half_width_m)};
   const std::array<double, 4> roller{-q, q, q, -q};
   std::array<WheelGeometry, 4> wheels{};
   for (int i = 0; i < 4; ++i) {

@@ -69,10 +69,10 @@ struct RelayAutotuneConfig {
 
 /// Result of a relay experiment.
 struct RelayAutotuneResult {
-  double ku = 0.0;         ///< ultimate gain estimate 4 d / (pi a) [output/process unit]
-  double pu_s = 0.0;       ///< ultimate period estimate [s]
-  int cycles = 0;          ///< full cycles averaged into ku and pu_s
-  double amplitude = 0.0;  ///< a: half the peak-to-peak of the measurement [process units]
+  double ku = 0.0;                ///< ultimate gain estimate 4 d / (pi a) [output/process unit]
+  double pu_s = 0.0;              ///< ultimate period estimate [s]
+  int cycles = 0;                 ///< full cycles averaged into ku and pu_s
+  double amplitude = 0.0;         ///< a: half the peak-to-peak of the measurement [process units]
   double period_spread = 0.0;     ///< (max - min) / mean of the averaged periods
   double amplitude_spread = 0.0;  ///< (max - min) / mean of the averaged amplitudes
 };
@@ -186,9 +186,8 @@ class RelayAutotuner {
     r.amplitude = amplitude_sum / n;
     // Periods are > 0 by construction (strictly increasing crossing times).
     r.period_spread = (period_max_s - period_min_s) / r.pu_s;
-    r.amplitude_spread =
-        r.amplitude > 0.0 ? (amplitude_max - amplitude_min) / r.amplitude
-                          : std::numeric_limits<double>::infinity();
+    r.amplitude_spread = r.amplitude > 0.0 ? (amplitude_max - amplitude_min) / r.amplitude
+                                           : std::numeric_limits<double>::infinity();
     // a > 0 for any real oscillation; guard the division for a degenerate
     // (flat) measurement anyway.
     r.ku = r.amplitude > 0.0 ? 4.0 * cfg_.relay_amplitude / (kPi * r.amplitude) : 0.0;

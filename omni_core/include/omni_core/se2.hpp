@@ -21,9 +21,9 @@ struct Pose2 {
 
 /// Velocity of the body, in body axes (REP-103: x forward, y left, CCW +).
 struct Twist2 {
-  double vx_m_s = 0.0;     ///< forward velocity [m/s]
-  double vy_m_s = 0.0;     ///< leftward velocity [m/s]
-  double wz_rad_s = 0.0;   ///< yaw rate, CCW positive [rad/s]
+  double vx_m_s = 0.0;    ///< forward velocity [m/s]
+  double vy_m_s = 0.0;    ///< leftward velocity [m/s]
+  double wz_rad_s = 0.0;  ///< yaw rate, CCW positive [rad/s]
 };
 
 /// A body-frame motion increment over one step: the twist times dt, i.e. the
@@ -50,7 +50,8 @@ inline void arcCoefficients(double dyaw_rad, double& a, double& b) {
     // Horner form of 1 - t^2/3! + t^4/5! - t^6/7! + t^8/9! and
     // t (1/2! - t^2/4! + t^4/6! - t^6/8! + t^8/10!).
     a = 1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0))));
-    b = t * (0.5 + t2 * (-1.0 / 24.0 + t2 * (1.0 / 720.0 + t2 * (-1.0 / 40320.0 + t2 * (1.0 / 3628800.0)))));
+    b = t * (0.5 + t2 * (-1.0 / 24.0 +
+                         t2 * (1.0 / 720.0 + t2 * (-1.0 / 40320.0 + t2 * (1.0 / 3628800.0)))));
   } else {
     a = std::sin(t) / t;
     // 1 - cos t = 2 sin^2(t/2): no cancellation for small t.
@@ -64,8 +65,11 @@ inline void arcCoefficients(double dyaw_rad, double& a, double& b) {
 inline void sinCos(double t, double& sin_t, double& cos_t) {
   if (std::abs(t) < kSmallAngleRad) {
     const double t2 = t * t;
-    sin_t = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0)))));
-    cos_t = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 + t2 * (-1.0 / 3628800.0)))));
+    sin_t = t * (1.0 + t2 * (-1.0 / 6.0 +
+                             t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0)))));
+    cos_t = 1.0 +
+            t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 +
+                                                  t2 * (1.0 / 40320.0 + t2 * (-1.0 / 3628800.0)))));
   } else {
     sin_t = std::sin(t);
     cos_t = std::cos(t);

@@ -22,9 +22,15 @@ namespace detail {
 inline std::string formatRange(double lo, Bound lo_kind, double hi, Bound hi_kind) {
   std::ostringstream s;
   s << (lo_kind == Bound::kClosed ? '[' : '(');
-  if (std::isinf(lo)) s << "-inf"; else s << lo;
+  if (std::isinf(lo))
+    s << "-inf";
+  else
+    s << lo;
   s << ", ";
-  if (std::isinf(hi)) s << "inf"; else s << hi;
+  if (std::isinf(hi))
+    s << "inf";
+  else
+    s << hi;
   s << (hi_kind == Bound::kClosed ? ']' : ')');
   return s.str();
 }

@@ -42,13 +42,13 @@ struct Waypoint {
 
 struct WaypointFollowerConfig {
   MotionMode mode = MotionMode::kTrajectory;
-  double max_speed_m_s = 0.3;            ///< cruise speed along a line [m/s]
-  double max_accel_m_s2 = 0.5;           ///< profile acceleration [m/s^2]
-  double max_yaw_rate_rad_s = 1.0;       ///< cruise turn rate [rad/s]
-  double max_yaw_accel_rad_s2 = 2.0;     ///< turn acceleration [rad/s^2]
-  double position_tolerance_m = 0.01;    ///< arrival radius [m]
+  double max_speed_m_s = 0.3;                    ///< cruise speed along a line [m/s]
+  double max_accel_m_s2 = 0.5;                   ///< profile acceleration [m/s^2]
+  double max_yaw_rate_rad_s = 1.0;               ///< cruise turn rate [rad/s]
+  double max_yaw_accel_rad_s2 = 2.0;             ///< turn acceleration [rad/s^2]
+  double position_tolerance_m = 0.01;            ///< arrival radius [m]
   double heading_tolerance_rad = degToRad(1.0);  ///< arrival heading tolerance [rad]
-  double settle_timeout_s = 3.0;         ///< time allowed after a profile ends [s]
+  double settle_timeout_s = 3.0;                 ///< time allowed after a profile ends [s]
   PositionControllerConfig controller{};
 };
 
@@ -64,10 +64,10 @@ inline void validateFollowerConfig(const WaypointFollowerConfig& c) {
 
 /// What the follower wants this step.
 struct FollowerOutput {
-  Twist2 command{};          ///< body twist to send through IK
-  Pose2 reference{};         ///< where the robot should be now
-  int waypoint_index = -1;   ///< waypoint being approached (-1 when done)
-  bool done = false;         ///< all primitives finished
+  Twist2 command{};         ///< body twist to send through IK
+  Pose2 reference{};        ///< where the robot should be now
+  int waypoint_index = -1;  ///< waypoint being approached (-1 when done)
+  bool done = false;        ///< all primitives finished
 };
 
 template <int MaxWaypoints = 64>
@@ -134,7 +134,8 @@ class WaypointFollower {
     if (t_in_primitive_ >= p.duration_s) {
       const double pos_err = std::hypot(p.to.x_m - estimate.x_m, p.to.y_m - estimate.y_m);
       const double yaw_err = std::abs(angleDifference(p.to.yaw_rad, estimate.yaw_rad));
-      const bool within = pos_err <= cfg_.position_tolerance_m && yaw_err <= cfg_.heading_tolerance_rad;
+      const bool within =
+          pos_err <= cfg_.position_tolerance_m && yaw_err <= cfg_.heading_tolerance_rad;
       const bool timed_out = t_in_primitive_ >= p.duration_s + cfg_.settle_timeout_s;
       if (within || timed_out) {
         if (p.completes_waypoint) reached_[p.waypoint_index] = within;
@@ -153,7 +154,8 @@ class WaypointFollower {
   /// Whether waypoint i was reached within tolerance (valid once passed).
   bool reached(int i) const { return i >= 0 && i < num_waypoints_ && reached_[i]; }
   bool allReached() const {
-    for (int i = 0; i < num_waypoints_; ++i) if (!reached_[i]) return false;
+    for (int i = 0; i < num_waypoints_; ++i)
+      if (!reached_[i]) return false;
     return done();
   }
   /// Sum of the planned profile durations [s] (a lower bound on the run time).
@@ -205,7 +207,8 @@ class WaypointFollower {
     const double turn = angleDifference(to.yaw_rad, from.yaw_rad);
     p.yaw_sign = turn >= 0.0 ? 1.0 : -1.0;
     p.translation = TrapezoidalProfile(length, cfg_.max_speed_m_s, cfg_.max_accel_m_s2);
-    p.rotation = TrapezoidalProfile(std::abs(turn), cfg_.max_yaw_rate_rad_s, cfg_.max_yaw_accel_rad_s2);
+    p.rotation =
+        TrapezoidalProfile(std::abs(turn), cfg_.max_yaw_rate_rad_s, cfg_.max_yaw_accel_rad_s2);
     p.duration_s = std::max(p.translation.duration(), p.rotation.duration());
     p.waypoint_index = waypoint_index;
     p.completes_waypoint = completes;

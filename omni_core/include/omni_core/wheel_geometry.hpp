@@ -24,10 +24,10 @@ namespace omni {
 
 /// One driven wheel. Body frame REP-103 (x forward, y left).
 struct WheelGeometry {
-  Eigen::Vector2d position_m{0.0, 0.0};           ///< hub contact point in base_link [m]
-  Eigen::Vector2d rolling_direction{1.0, 0.0};    ///< unit: contact motion per +w
-  double radius_m = 0.05;                         ///< wheel radius [m], > 0
-  double roller_angle_rad = 0.0;                  ///< 0 omni, +-pi/4 mecanum; |.| < 80 deg
+  Eigen::Vector2d position_m{0.0, 0.0};         ///< hub contact point in base_link [m]
+  Eigen::Vector2d rolling_direction{1.0, 0.0};  ///< unit: contact motion per +w
+  double radius_m = 0.05;                       ///< wheel radius [m], > 0
+  double roller_angle_rad = 0.0;                ///< 0 omni, +-pi/4 mecanum; |.| < 80 deg
 };
 
 /// Largest accepted |roller_angle_rad|: at 90 deg the wheel cannot drive.

@@ -20,13 +20,13 @@ namespace omni {
 namespace host {
 
 struct BackendOptions {
-  std::string kind = "sim";          ///< "sim" or "serial"
-  std::string robot_yaml;            ///< robot.yaml (sim: the whole model)
-  std::string noise = "realistic";   ///< sim: profile name or file
-  std::uint64_t seed = 1;            ///< sim: seed of every random source
-  bool realtime = false;             ///< sim: pace to the wall clock
-  std::string port;                  ///< serial: device path
-  int baud = 115200;                 ///< serial: line rate [baud]
+  std::string kind = "sim";         ///< "sim" or "serial"
+  std::string robot_yaml;           ///< robot.yaml (sim: the whole model)
+  std::string noise = "realistic";  ///< sim: profile name or file
+  std::uint64_t seed = 1;           ///< sim: seed of every random source
+  bool realtime = false;            ///< sim: pace to the wall clock
+  std::string port;                 ///< serial: device path
+  int baud = 115200;                ///< serial: line rate [baud]
 };
 
 /// The simulator's truth (evaluation only: estimators and controllers use

@@ -43,17 +43,17 @@ void validateDeceleration(const std::string& name, const Deceleration& d);
 
 /// What the host knows after one sample.
 struct BaseState {
-  double stamp_s = 0.0;            ///< sample time [s]
-  double dt_s = 0.0;               ///< time since the previous sample [s]
-  PoseEstimate estimate{};         ///< the project's estimator (odom frame)
-  Pose2 paper_pose{};              ///< the paper's eq. (12)-(19) (odom frame)
-  double compass_yaw_rad = 0.0;    ///< tilt-compensated compass yaw relative to the start [rad]
+  double stamp_s = 0.0;          ///< sample time [s]
+  double dt_s = 0.0;             ///< time since the previous sample [s]
+  PoseEstimate estimate{};       ///< the project's estimator (odom frame)
+  Pose2 paper_pose{};            ///< the paper's eq. (12)-(19) (odom frame)
+  double compass_yaw_rad = 0.0;  ///< tilt-compensated compass yaw relative to the start [rad]
   std::array<double, kNumWheels> wheel_angle_rad{};        ///< accumulated wheel angles [rad]
   std::array<double, kNumWheels> wheel_speed_rad_s{};      ///< measured wheel speeds [rad/s]
   std::array<double, kNumFollowers> follower_angle_rad{};  ///< accumulated follower angles [rad]
-  ImuReading imu{};                ///< last IMU reading
+  ImuReading imu{};                                        ///< last IMU reading
   bool imu_valid = false;
-  std::uint64_t samples = 0;       ///< samples processed since reset
+  std::uint64_t samples = 0;  ///< samples processed since reset
 };
 
 class BaseController {

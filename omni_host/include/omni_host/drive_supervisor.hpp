@@ -44,10 +44,11 @@
 ///
 /// Usage (front ends):
 ///
-///     omni::host::Backend backend = omni::host::openBackend(options);  // {io, sim view or nullptr}
-///     if (backend.sim) backend.sim->setPacing(false);   // the driver paces the loop itself
-///     omni::host::SupervisorConfig sup_config;           // cmd_timeout_s, watchdog_deceleration, ...
-///     omni::host::DriveSupervisor sup(host_config, *backend.io, sup_config,
+///     omni::host::Backend backend = omni::host::openBackend(options);  // {io, sim view or
+///     nullptr} if (backend.sim) backend.sim->setPacing(false);   // the driver paces the loop
+///     itself omni::host::SupervisorConfig sup_config;           // cmd_timeout_s,
+///     watchdog_deceleration, ... omni::host::DriveSupervisor sup(host_config, *backend.io,
+///     sup_config,
 ///                                     [] { return seconds(steady_clock::now()); });  // wall clock
 ///     // sample loop (one thread):
 ///     while (running) sup.step(timeout_s);             // wait + process + send
@@ -131,9 +132,9 @@ struct DriveEvents {
 /// (the end estimate against the final reference, with the follower's
 /// tolerances), not from flags latched while passing the waypoints.
 struct RouteOutcome {
-  bool finished = false;               ///< the follower completed (or gave up on) every primitive
-  bool timed_out = false;              ///< abandoned after its time budget
-  bool cancelled = false;              ///< cancelled (twist, cancelRoute, e-stop, reset)
+  bool finished = false;   ///< the follower completed (or gave up on) every primitive
+  bool timed_out = false;  ///< abandoned after its time budget
+  bool cancelled = false;  ///< cancelled (twist, cancelRoute, e-stop, reset)
   int waypoints = 0;
   int waypoints_reached = 0;           ///< passed within tolerance
   Pose2 target{};                      ///< final reference pose (odom frame)
@@ -147,14 +148,14 @@ struct RouteOutcome {
 
 /// The result of one step.
 struct DriveStep {
-  bool have_sample = false;           ///< false: onSampleTimeout()
+  bool have_sample = false;                     ///< false: onSampleTimeout()
   DriveState state = DriveState::kCalibrating;  ///< after the step
-  double dt_s = 0.0;                  ///< control dt used (the rule above) [s]
-  const BaseState* base = nullptr;    ///< estimates etc. after the sample (valid until the next call)
-  Pose2 driving_estimate{};           ///< the pose the route is driven with
-  Pose2 other_estimate{};             ///< the other estimator's pose
-  bool route_active = false;          ///< `route` is valid
-  FollowerOutput route{};             ///< follower output of this step
+  double dt_s = 0.0;                            ///< control dt used (the rule above) [s]
+  const BaseState* base = nullptr;  ///< estimates etc. after the sample (valid until the next call)
+  Pose2 driving_estimate{};         ///< the pose the route is driven with
+  Pose2 other_estimate{};           ///< the other estimator's pose
+  bool route_active = false;        ///< `route` is valid
+  FollowerOutput route{};           ///< follower output of this step
   std::array<double, kNumWheels> setpoints_rad_s{};  ///< set points sent this step
   DriveEvents events{};
 };
@@ -196,9 +197,9 @@ class DriveSupervisor {
   CommandResult velocity(const Twist2& body_twist);
   /// Plans and starts a route from `from` (default: the driving estimate).
   /// `follower_config` overrides HostConfig::route (mode, tolerances, speed).
-  CommandResult startRoute(const std::vector<Waypoint>& waypoints,
-                           const std::optional<Pose2>& from = std::nullopt,
-                           const std::optional<WaypointFollowerConfig>& follower_config = std::nullopt);
+  CommandResult startRoute(
+      const std::vector<Waypoint>& waypoints, const std::optional<Pose2>& from = std::nullopt,
+      const std::optional<WaypointFollowerConfig>& follower_config = std::nullopt);
   /// Cancels a running route (ramped stop). Returns whether one was running.
   bool cancelRoute();
   /// true: immediate zero set points, route cancelled, commands refused.
@@ -219,7 +220,9 @@ class DriveSupervisor {
   void setWatchdogDeceleration(const Deceleration& decel);
 
   // --- observers (optional; called from the calling thread) ---------------
-  void setStepObserver(std::function<void(const DriveStep&)> observer) { step_observer_ = std::move(observer); }
+  void setStepObserver(std::function<void(const DriveStep&)> observer) {
+    step_observer_ = std::move(observer);
+  }
   void setSetpointObserver(std::function<void(const std::array<double, kNumWheels>&)> observer) {
     setpoint_observer_ = std::move(observer);
   }
@@ -281,7 +284,7 @@ class DriveSupervisor {
   WaypointFollowerConfig route_cfg_;
   Deceleration decel_;
   double period_s_ = 0.01;
-  int calibration_samples_ = 0;   // needed
+  int calibration_samples_ = 0;  // needed
   bool use_gyro_ = true;
 
   DriveState state_ = DriveState::kCalibrating;
@@ -303,8 +306,8 @@ class DriveSupervisor {
   double route_started_s_ = 0.0;
   double route_budget_s_ = 0.0;
   double hold_left_s_ = 0.0;
-  Twist2 route_command_{};   // last follower command
-  Pose2 last_reference_{};   // last follower reference
+  Twist2 route_command_{};  // last follower command
+  Pose2 last_reference_{};  // last follower reference
   RouteOutcome outcome_{};
 
   std::array<double, kNumWheels> last_setpoints_{};

@@ -17,7 +17,7 @@ namespace host {
 
 /// Arrival tolerances, shared by control.yaml (route.*) and waypoint files
 /// (tolerance.*): below these no run would settle in bounded time.
-inline constexpr config::Range kPositionToleranceM = config::closed(1e-4, 1.0);   // [m]
+inline constexpr config::Range kPositionToleranceM = config::closed(1e-4, 1.0);     // [m]
 inline constexpr config::Range kHeadingToleranceDeg = config::closed(0.01, 180.0);  // [deg]
 /// Cruise speed of a route [m/s] (control.yaml route.max_speed_m_s, a waypoint file's max_speed).
 inline constexpr config::Range kRouteSpeedMS = config::closed(1e-3, 10.0);
@@ -33,12 +33,12 @@ struct HostConfig {
   std::string control_file;  ///< control.yaml it came from
 
   // Geometry (robot.yaml)
-  double wheel_radius_m = 0.05;              ///< wheels.radius_m
-  double wheel_distance_m = 0.24;            ///< wheels.distance_m
-  double motor_counts_per_wheel_rev = 38400; ///< motor.encoder_counts_per_wheel_rev
-  int motor_counter_bits = 32;               ///< motor.counter_bits
-  FollowerLayout followers{};                ///< followers.list
-  int follower_counter_bits = 16;            ///< followers.counter_bits
+  double wheel_radius_m = 0.05;               ///< wheels.radius_m
+  double wheel_distance_m = 0.24;             ///< wheels.distance_m
+  double motor_counts_per_wheel_rev = 38400;  ///< motor.encoder_counts_per_wheel_rev
+  int motor_counter_bits = 32;                ///< motor.counter_bits
+  FollowerLayout followers{};                 ///< followers.list
+  int follower_counter_bits = 16;             ///< followers.counter_bits
 
   // Control (control.yaml)
   double max_wheel_speed_rad_s = 20.9;  ///< limits.max_wheel_speed_rad_s

@@ -22,14 +22,14 @@ inline constexpr int kNumFollowers = 3;
 /// (REP-103 x forward, y left, z up; REP-145: at rest the accelerometer
 /// reads about +9.81 m/s^2 on z).
 struct ImuReading {
-  std::array<double, 3> accel_m_s2{};   ///< specific force [m/s^2]
-  std::array<double, 3> gyro_rad_s{};   ///< angular rate, right-handed [rad/s]
-  std::array<double, 3> mag_tesla{};    ///< magnetic flux density [T]
+  std::array<double, 3> accel_m_s2{};  ///< specific force [m/s^2]
+  std::array<double, 3> gyro_rad_s{};  ///< angular rate, right-handed [rad/s]
+  std::array<double, 3> mag_tesla{};   ///< magnetic flux density [T]
 };
 
 /// One telemetry sample from the robot.
 struct SensorSample {
-  double stamp_s = 0.0;      ///< robot (microcontroller or simulation) clock [s]
+  double stamp_s = 0.0;        ///< robot (microcontroller or simulation) clock [s]
   std::uint32_t sequence = 0;  ///< increments by one per sample; a gap means loss
   /// Raw motor encoder counters, modulo 2^motor_counter_bits (see RobotInfo).
   std::array<std::uint32_t, kNumWheels> motor_counts{};
@@ -38,22 +38,22 @@ struct SensorSample {
   /// Wheel speeds measured by the motor loops [rad/s] (for reports and joint states).
   std::array<double, kNumWheels> wheel_speed_rad_s{};
   ImuReading imu{};
-  bool imu_valid = false;    ///< false if the IMU produced no new reading for this sample
+  bool imu_valid = false;  ///< false if the IMU produced no new reading for this sample
 };
 
 /// Static facts about the connected robot, fixed for the life of the link.
 struct RobotInfo {
-  std::string backend;                  ///< "sim" or "serial"
-  double sample_period_s = 0.01;        ///< nominal period of SensorSample delivery [s]
-  int motor_counter_bits = 32;          ///< width of motor_counts before wrap-around
-  int follower_counter_bits = 32;       ///< width of follower_counts before wrap-around
-  double motor_counts_per_rev = 0.0;    ///< counts per wheel (output shaft) revolution
-  double follower_counts_per_rev = 0.0; ///< counts per follower wheel revolution
+  std::string backend;                   ///< "sim" or "serial"
+  double sample_period_s = 0.01;         ///< nominal period of SensorSample delivery [s]
+  int motor_counter_bits = 32;           ///< width of motor_counts before wrap-around
+  int follower_counter_bits = 32;        ///< width of follower_counts before wrap-around
+  double motor_counts_per_rev = 0.0;     ///< counts per wheel (output shaft) revolution
+  double follower_counts_per_rev = 0.0;  ///< counts per follower wheel revolution
 };
 
 /// One backend-specific counter (e.g. the serial parser's CRC errors).
 struct LinkCounter {
-  const char* name = "";     ///< static string, snake_case
+  const char* name = "";  ///< static string, snake_case
   std::uint64_t value = 0;
 };
 
@@ -62,8 +62,8 @@ struct LinkStatus {
   static constexpr int kMaxCounters = 16;
 
   bool connected = true;
-  bool fault = false;          ///< stale telemetry, watchdog or microcontroller fault
-  std::string message;         ///< human-readable state, empty when all is well
+  bool fault = false;   ///< stale telemetry, watchdog or microcontroller fault
+  std::string message;  ///< human-readable state, empty when all is well
   std::uint64_t samples_received = 0;
   std::uint64_t samples_lost = 0;
   /// Backend-specific counters, the first num_counters entries are valid.

@@ -15,14 +15,16 @@ namespace protocol {
 
 /// Why frames were dropped (cumulative).
 struct ParserCounters {
-  std::uint64_t bytes = 0;            ///< bytes fed
-  std::uint64_t frames_ok = 0;        ///< frames passed on
-  std::uint64_t crc_errors = 0;       ///< COBS-valid, CRC mismatch
-  std::uint64_t cobs_errors = 0;      ///< malformed COBS or shorter than header + CRC
-  std::uint64_t oversize = 0;         ///< more than kMaxEncodedSize bytes before a delimiter
-  std::uint64_t unknown_type = 0;     ///< CRC-valid, type not in the protocol
-  std::uint64_t bad_size = 0;         ///< CRC-valid, payload size wrong for its type
-  std::uint64_t dropped() const { return crc_errors + cobs_errors + oversize + unknown_type + bad_size; }
+  std::uint64_t bytes = 0;         ///< bytes fed
+  std::uint64_t frames_ok = 0;     ///< frames passed on
+  std::uint64_t crc_errors = 0;    ///< COBS-valid, CRC mismatch
+  std::uint64_t cobs_errors = 0;   ///< malformed COBS or shorter than header + CRC
+  std::uint64_t oversize = 0;      ///< more than kMaxEncodedSize bytes before a delimiter
+  std::uint64_t unknown_type = 0;  ///< CRC-valid, type not in the protocol
+  std::uint64_t bad_size = 0;      ///< CRC-valid, payload size wrong for its type
+  std::uint64_t dropped() const {
+    return crc_errors + cobs_errors + oversize + unknown_type + bad_size;
+  }
 };
 
 class FrameParser {

@@ -51,11 +51,12 @@ std::size_t payloadSize(std::uint8_t type);
 // ---------------------------------------------------------------------------
 // Scale factors of the fixed-point fields.
 // ---------------------------------------------------------------------------
-inline constexpr double kSpeedLsbRadS = 0.002;              ///< wheel speeds, i16: +-65.534 rad/s
-inline constexpr double kAccelLsbMs2 = 9.80665 / 8192.0;    ///< +-4 g full scale, i16
+inline constexpr double kSpeedLsbRadS = 0.002;            ///< wheel speeds, i16: +-65.534 rad/s
+inline constexpr double kAccelLsbMs2 = 9.80665 / 8192.0;  ///< +-4 g full scale, i16
 // pi written out: omni_protocol depends on nothing, not even omni_core (omni::kPi).
-inline constexpr double kGyroLsbRadS = (3.14159265358979323846 / 180.0) / 131.0;  ///< +-250 deg/s, i16
-inline constexpr double kMagLsbTesla = 0.15e-6;             ///< 0.15 uT (AK8963 16-bit), i16
+inline constexpr double kGyroLsbRadS =
+    (3.14159265358979323846 / 180.0) / 131.0;    ///< +-250 deg/s, i16
+inline constexpr double kMagLsbTesla = 0.15e-6;  ///< 0.15 uT (AK8963 16-bit), i16
 
 /// Telemetry and status flag bits.
 enum Flags : std::uint16_t {
@@ -72,51 +73,51 @@ enum class AckResult : std::uint8_t { kOk = 0, kBadValue = 1, kBusy = 2, kBadVer
 // ---------------------------------------------------------------------------
 // Messages (decoded, host units where the field is fixed point on the wire).
 // ---------------------------------------------------------------------------
-struct HelloMsg {                  // 6 bytes
+struct HelloMsg {  // 6 bytes
   std::uint8_t version = kProtocolVersion;
   std::uint8_t reserved = 0;
-  std::uint32_t host_nonce = 0;    ///< echoed in kInfo to pair request and reply
+  std::uint32_t host_nonce = 0;  ///< echoed in kInfo to pair request and reply
 };
 
-struct SetSpeedsMsg {              // 8 bytes: i16[4], LSB kSpeedLsbRadS
+struct SetSpeedsMsg {  // 8 bytes: i16[4], LSB kSpeedLsbRadS
   std::array<std::int16_t, 4> speed_raw{};
 };
 
-struct SetGainsMsg {               // 12 bytes: f32 kp [V per rad/s], ti [s], td [s] (ideal form)
+struct SetGainsMsg {  // 12 bytes: f32 kp [V per rad/s], ti [s], td [s] (ideal form)
   float kp = 0.f, ti_s = 0.f, td_s = 0.f;
 };
 
-struct HeartbeatMsg {              // 4 bytes
+struct HeartbeatMsg {  // 4 bytes
   std::uint32_t host_time_us = 0;
 };
 
-struct InfoMsg {                   // 28 bytes
+struct InfoMsg {  // 28 bytes
   std::uint8_t version = kProtocolVersion;
   std::uint8_t firmware_major = 0, firmware_minor = 0;
   std::uint8_t motor_counter_bits = 32;
   std::uint8_t follower_counter_bits = 16;
   std::uint8_t reserved = 0;
-  std::uint16_t watchdog_ms = 0;               ///< motor watchdog time-out
-  std::uint32_t telemetry_period_us = 10000;   ///< period of kTelemetry
-  std::uint32_t motor_counts_per_rev = 0;      ///< counts per wheel revolution
-  std::uint32_t follower_counts_per_rev = 0;   ///< counts per follower wheel revolution
-  std::uint32_t boot_id = 0;                   ///< changes at every MCU boot/reset
-  std::uint32_t host_nonce = 0;                ///< copied from kHello
+  std::uint16_t watchdog_ms = 0;              ///< motor watchdog time-out
+  std::uint32_t telemetry_period_us = 10000;  ///< period of kTelemetry
+  std::uint32_t motor_counts_per_rev = 0;     ///< counts per wheel revolution
+  std::uint32_t follower_counts_per_rev = 0;  ///< counts per follower wheel revolution
+  std::uint32_t boot_id = 0;                  ///< changes at every MCU boot/reset
+  std::uint32_t host_nonce = 0;               ///< copied from kHello
 };
 
-struct TelemetryMsg {              // 56 bytes
-  std::uint32_t mcu_time_us = 0;                ///< MCU clock, wraps at 2^32 us (71.6 min)
-  std::array<std::uint32_t, 4> motor_counts{};  ///< raw, modulo 2^motor_counter_bits
+struct TelemetryMsg {                              // 56 bytes
+  std::uint32_t mcu_time_us = 0;                   ///< MCU clock, wraps at 2^32 us (71.6 min)
+  std::array<std::uint32_t, 4> motor_counts{};     ///< raw, modulo 2^motor_counter_bits
   std::array<std::uint16_t, 3> follower_counts{};  ///< raw, modulo 2^follower_counter_bits (<= 16)
   std::array<std::int16_t, 4> wheel_speed_raw{};   ///< LSB kSpeedLsbRadS
-  std::array<std::int16_t, 3> accel_raw{};      ///< LSB kAccelLsbMs2, body axes
-  std::array<std::int16_t, 3> gyro_raw{};       ///< LSB kGyroLsbRadS
-  std::array<std::int16_t, 3> mag_raw{};        ///< LSB kMagLsbTesla
-  std::uint16_t flags = 0;                      ///< Flags
-  std::uint16_t setpoint_seq = 0;               ///< header seq of the last kSetSpeeds applied
+  std::array<std::int16_t, 3> accel_raw{};         ///< LSB kAccelLsbMs2, body axes
+  std::array<std::int16_t, 3> gyro_raw{};          ///< LSB kGyroLsbRadS
+  std::array<std::int16_t, 3> mag_raw{};           ///< LSB kMagLsbTesla
+  std::uint16_t flags = 0;                         ///< Flags
+  std::uint16_t setpoint_seq = 0;                  ///< header seq of the last kSetSpeeds applied
 };
 
-struct StatusMsg {                 // 20 bytes
+struct StatusMsg {  // 20 bytes
   std::uint32_t boot_id = 0;
   std::uint32_t mcu_time_us = 0;
   std::uint16_t flags = 0;
@@ -132,10 +133,10 @@ struct HeartbeatEchoMsg {          // 8 bytes
   std::uint32_t mcu_time_us = 0;
 };
 
-struct AckMsg {                    // 4 bytes
+struct AckMsg {  // 4 bytes
   std::uint8_t acked_type = 0;
   std::uint16_t acked_seq = 0;
-  std::uint8_t result = 0;         ///< AckResult
+  std::uint8_t result = 0;  ///< AckResult
 };
 
 // ---------------------------------------------------------------------------
@@ -145,15 +146,18 @@ struct AckMsg {                    // 4 bytes
 std::uint16_t crc16Ccitt(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
 /// The same CRC computed bit by bit (the reference the table-driven
 /// crc16Ccitt is tested against; not used on the frame path).
-std::uint16_t crc16CcittBitwise(const std::uint8_t* data, std::size_t size, std::uint16_t crc = 0xFFFF);
+std::uint16_t crc16CcittBitwise(const std::uint8_t* data, std::size_t size,
+                                std::uint16_t crc = 0xFFFF);
 
 /// COBS-encodes `size` bytes into `out` (capacity >= size + size/254 + 1).
 /// Returns the encoded length (no delimiter), or 0 if out_capacity is too small.
-std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* out, std::size_t out_capacity);
+std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* out,
+                       std::size_t out_capacity);
 /// Decodes one COBS frame (no delimiter). Returns the decoded length, or 0 on
 /// a malformed frame (a zero byte inside, a code running past the end) or if
 /// out_capacity is too small.
-std::size_t cobsDecode(const std::uint8_t* in, std::size_t size, std::uint8_t* out, std::size_t out_capacity);
+std::size_t cobsDecode(const std::uint8_t* in, std::size_t size, std::uint8_t* out,
+                       std::size_t out_capacity);
 
 /// A decoded frame: type, sequence number and payload bytes.
 struct Frame {
@@ -171,8 +175,8 @@ struct WireFrame {
 
 /// Builds the wire bytes of one frame (payload of payloadSize(type) bytes).
 /// Returns false if the type is unknown or the size does not match.
-bool encodeFrame(std::uint8_t type, std::uint16_t seq, const std::uint8_t* payload, std::size_t payload_size,
-                 WireFrame& out);
+bool encodeFrame(std::uint8_t type, std::uint16_t seq, const std::uint8_t* payload,
+                 std::size_t payload_size, WireFrame& out);
 
 // Message <-> payload. pack*() write exactly payloadSize(type) bytes;
 // unpack*() return false if the frame is not of that type and size.

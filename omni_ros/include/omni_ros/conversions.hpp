@@ -52,7 +52,8 @@ boost::array<double, 36> diagonalCovariance(const std::array<double, 6>& diagona
 /// Fills an Odometry message (pose in frame_id, twist in child_frame_id =
 /// body axes) from a pose and body twist. header.stamp is left to the caller.
 void fillOdometry(const Pose2& pose, const Twist2& body_twist, const std::string& frame_id,
-                  const std::string& child_frame_id, const boost::array<double, 36>& pose_covariance,
+                  const std::string& child_frame_id,
+                  const boost::array<double, 36>& pose_covariance,
                   const boost::array<double, 36>& twist_covariance, nav_msgs::Odometry& msg);
 
 /// parent -> child transform of a planar pose (z = 0).
@@ -78,9 +79,10 @@ void fillImuRaw(const host::BaseState& state, const std::string& frame_id, const
 /// (it is not an independent measurement: an EKF fusing odom must not fuse
 /// this yaw as well, docs/ros.md).
 void fillImu(const host::BaseState& state, const std::string& frame_id, const ImuNoise& noise,
-             const std::array<double, 3>& gyro_bias_rad_s, double yaw_variance_rad2, sensor_msgs::Imu& msg);
-void fillMagneticField(const host::BaseState& state, const std::string& frame_id, const ImuNoise& noise,
-                       sensor_msgs::MagneticField& msg);
+             const std::array<double, 3>& gyro_bias_rad_s, double yaw_variance_rad2,
+             sensor_msgs::Imu& msg);
+void fillMagneticField(const host::BaseState& state, const std::string& frame_id,
+                       const ImuNoise& noise, sensor_msgs::MagneticField& msg);
 
 /// A JointState with jointNames() and sized arrays (position, velocity; no effort).
 sensor_msgs::JointState makeJointState();
@@ -114,12 +116,13 @@ bool checkReach(const std::vector<Waypoint>& waypoints, const Pose2& from, doubl
 bool toPose2(double x_m, double y_m, double yaw_rad, Pose2& out, std::string& error);
 /// rviz "2D Pose Estimate" (initialpose) -> a pose in `odom_frame` (the
 /// header's frame must be `odom_frame` or empty; the quaternion must be valid).
-bool initialPoseToPose2(const geometry_msgs::PoseWithCovarianceStamped& msg, const std::string& odom_frame,
-                        Pose2& out, std::string& error);
+bool initialPoseToPose2(const geometry_msgs::PoseWithCovarianceStamped& msg,
+                        const std::string& odom_frame, Pose2& out, std::string& error);
 
 /// Markers of the active route: a line through the waypoints (from `start`)
 /// and a sphere per waypoint; an empty list gives a DELETEALL.
-visualization_msgs::MarkerArray waypointMarkers(const Pose2& start, const std::vector<Waypoint>& wps,
+visualization_msgs::MarkerArray waypointMarkers(const Pose2& start,
+                                                const std::vector<Waypoint>& wps,
                                                 const std::string& frame_id);
 /// The arena's inner outline, a closed line in `frame_id` (world).
 visualization_msgs::Marker arenaMarker(double hx, double hy, const std::string& frame_id);

@@ -29,39 +29,45 @@ class ParameterError : public std::runtime_error {
 
 struct DriverParams {
   // Backend and configuration files
-  std::string backend = "sim";    ///< ~backend: "sim" or "serial"
-  std::string robot_config;       ///< ~robot_config: robot.yaml path ("" = package default)
-  std::string control_config;     ///< ~control_config: control.yaml path ("" = package default)
+  std::string backend = "sim";  ///< ~backend: "sim" or "serial"
+  std::string robot_config;     ///< ~robot_config: robot.yaml path ("" = package default)
+  std::string control_config;   ///< ~control_config: control.yaml path ("" = package default)
 
   // Frames
-  std::string odom_frame = "odom";      ///< ~odom_frame
-  std::string base_frame = "base_footprint"; ///< ~base_frame (the URDF root)
-  std::string imu_frame = "imu_link";   ///< ~imu_frame
-  std::string world_frame = "world";    ///< ~world_frame (simulation only: ground truth, arena)
-  bool publish_tf = true;               ///< ~publish_tf: odom -> base_link on /tf
+  std::string odom_frame = "odom";            ///< ~odom_frame
+  std::string base_frame = "base_footprint";  ///< ~base_frame (the URDF root)
+  std::string imu_frame = "imu_link";         ///< ~imu_frame
+  std::string world_frame = "world";  ///< ~world_frame (simulation only: ground truth, arena)
+  bool publish_tf = true;             ///< ~publish_tf: odom -> base_link on /tf
 
   // Goals and poses
-  bool accept_goals = true;             ///< ~accept_goals: subscribe to move_base_simple/goal (false with move_base)
-  double max_goal_distance_m = 100.0;   ///< ~max_goal_distance [m]: farthest goal/waypoint from the robot, [0.01, 1e4]
+  bool accept_goals =
+      true;  ///< ~accept_goals: subscribe to move_base_simple/goal (false with move_base)
+  double max_goal_distance_m =
+      100.0;  ///< ~max_goal_distance [m]: farthest goal/waypoint from the robot, [0.01, 1e4]
 
   // Safety and timing
-  double cmd_vel_timeout_s = 0.25;      ///< ~cmd_vel_timeout [s], 0 disables, [0, 10]
-  double sample_timeout_s = 0.5;        ///< ~sample_timeout [s], (0, 10]
-  double sample_wait_margin_s = 0.0002; ///< ~sample_wait_margin [s], [0, 0.005]
+  double cmd_vel_timeout_s = 0.25;       ///< ~cmd_vel_timeout [s], 0 disables, [0, 10]
+  double sample_timeout_s = 0.5;         ///< ~sample_timeout [s], (0, 10]
+  double sample_wait_margin_s = 0.0002;  ///< ~sample_wait_margin [s], [0, 0.005]
 
   // Covariances (diagonals; REP-103 order x, y, z, roll, pitch, yaw)
-  std::array<double, 6> pose_covariance_diagonal{1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3};    ///< ~pose_covariance_diagonal [m^2, rad^2]
-  std::array<double, 6> twist_covariance_diagonal{1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3};   ///< ~twist_covariance_diagonal [(m/s)^2, (rad/s)^2]
-  double imu_orientation_stddev_rad = 0.01;        ///< ~imu/orientation_stddev [rad]
+  std::array<double, 6> pose_covariance_diagonal{
+      1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3};  ///< ~pose_covariance_diagonal [m^2, rad^2]
+  std::array<double, 6> twist_covariance_diagonal{
+      1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3};      ///< ~twist_covariance_diagonal [(m/s)^2, (rad/s)^2]
+  double imu_orientation_stddev_rad = 0.01;  ///< ~imu/orientation_stddev [rad]
   double imu_angular_velocity_stddev_rad_s = 1.75e-3;  ///< ~imu/angular_velocity_stddev [rad/s]
-  double imu_linear_acceleration_stddev_m_s2 = 2.94e-2; ///< ~imu/linear_acceleration_stddev [m/s^2]
-  double imu_magnetic_field_stddev_t = 6.0e-7;     ///< ~imu/magnetic_field_stddev [T]
+  double imu_linear_acceleration_stddev_m_s2 =
+      2.94e-2;                                  ///< ~imu/linear_acceleration_stddev [m/s^2]
+  double imu_magnetic_field_stddev_t = 6.0e-7;  ///< ~imu/magnetic_field_stddev [T]
 
   // Simulation backend
-  std::string sim_noise = "realistic";     ///< ~sim/noise: profile name or YAML path
-  int sim_seed = 1;                        ///< ~sim/seed, [0, 2^31)
-  std::array<double, 3> sim_initial_pose{0.0, 0.0, 0.0};  ///< ~sim/initial_pose [x m, y m, yaw rad] in world
-  bool sim_publish_clock = false;          ///< /use_sim_time (global): publish /clock from the simulation
+  std::string sim_noise = "realistic";  ///< ~sim/noise: profile name or YAML path
+  int sim_seed = 1;                     ///< ~sim/seed, [0, 2^31)
+  std::array<double, 3> sim_initial_pose{0.0, 0.0,
+                                         0.0};  ///< ~sim/initial_pose [x m, y m, yaw rad] in world
+  bool sim_publish_clock = false;  ///< /use_sim_time (global): publish /clock from the simulation
 
   // Serial backend
   std::string serial_port = "/dev/ttyUSB0";  ///< ~serial/port
@@ -73,11 +79,13 @@ struct DriverParams {
 /// start-up. Starting values: config/control.yaml's limits and
 /// config/driver.yaml; ~NAME overrides them.
 struct RuntimeParams {
-  TwistLimits limits{};           ///< ~max_vx_m_s .. ~max_alpha_rad_s2
+  TwistLimits limits{};             ///< ~max_vx_m_s .. ~max_alpha_rad_s2
   double cmd_vel_timeout_s = 0.25;  ///< ~cmd_vel_timeout [s]
-  bool publish_tf = true;         ///< ~publish_tf
-  std::array<double, 6> pose_covariance_diagonal{};   ///< entries 0, 1, 5: ~pose_covariance_x, _y, _yaw
-  std::array<double, 6> twist_covariance_diagonal{};  ///< entries 0, 1, 5: ~twist_covariance_x, _y, _yaw
+  bool publish_tf = true;           ///< ~publish_tf
+  std::array<double, 6>
+      pose_covariance_diagonal{};  ///< entries 0, 1, 5: ~pose_covariance_x, _y, _yaw
+  std::array<double, 6>
+      twist_covariance_diagonal{};  ///< entries 0, 1, 5: ~twist_covariance_x, _y, _yaw
   /// Deceleration of the cmd_vel-timeout stop (~watchdog_ax_m_s2, ~watchdog_ay_m_s2,
   /// ~watchdog_alpha_rad_s2); 0 = the acceleration limit of that axis.
   double watchdog_ax_m_s2 = 0.0;

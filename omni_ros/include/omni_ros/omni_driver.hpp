@@ -29,12 +29,12 @@
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
+#include <omni_robot/SetPose.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/MagneticField.h>
 #include <std_srvs/Empty.h>
-#include <omni_robot/SetPose.h>
 #include <std_srvs/SetBool.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -77,7 +77,8 @@ class OmniDriver {
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
   bool onSetPose(omni_robot::SetPose::Request& req, omni_robot::SetPose::Response& res);
   /// dynamic_reconfigure's ~set_parameters (reconfigure.hpp: why not the stock server).
-  bool onReconfigure(dynamic_reconfigure::Reconfigure::Request& req, dynamic_reconfigure::Reconfigure::Response& res);
+  bool onReconfigure(dynamic_reconfigure::Reconfigure::Request& req,
+                     dynamic_reconfigure::Reconfigure::Response& res);
 
   // With mutex_ held:
   void startRouteLocked(const std::vector<Waypoint>& waypoints, const char* what);
@@ -101,17 +102,17 @@ class OmniDriver {
   ros::NodeHandle pnh_;
   DriverParams params_;
   host::HostConfig config_;
-  host::Backend backend_;          // io (and sim view: ground truth, placing, arena)
-  std::unique_ptr<RobotIO> io_;    // what the supervisor drives (the simulator behind a lock)
-  bool pace_on_wall_grid_ = false; // the backend does not pace itself (the unpaced simulator)
+  host::Backend backend_;           // io (and sim view: ground truth, placing, arena)
+  std::unique_ptr<RobotIO> io_;     // what the supervisor drives (the simulator behind a lock)
+  bool pace_on_wall_grid_ = false;  // the backend does not pace itself (the unpaced simulator)
   std::unique_ptr<host::DriveSupervisor> sup_;
   double period_s_ = 0.01;
-  Clock::time_point epoch_{};      // the supervisor's clock: seconds since epoch_
+  Clock::time_point epoch_{};  // the supervisor's clock: seconds since epoch_
 
   // Guarded by mutex_.
   std::mutex mutex_;
-  RuntimeParams runtime_{};      // dynamic_reconfigure's values
-  bool runtime_dirty_ = true;    // the loop copies runtime_ into published_
+  RuntimeParams runtime_{};    // dynamic_reconfigure's values
+  bool runtime_dirty_ = true;  // the loop copies runtime_ into published_
   std::uint64_t service_calls_ = 0;
   bool watchdog_tripped_ = false;  // since the last accepted cmd_vel (diagnostics)
   std::uint64_t rejected_commands_ = 0;
@@ -125,16 +126,17 @@ class OmniDriver {
   double max_loop_s_ = 0.0;
   double diag_max_loop_s_ = 0.0;
   double diag_rate_hz_ = 0.0;
-  RuntimeParams published_{};    // covariances and publish_tf the publishers use
+  RuntimeParams published_{};               // covariances and publish_tf the publishers use
   std::array<double, 3> gyro_sum_rad_s_{};  // gyro sum over the standstill calibration
   std::uint64_t gyro_samples_ = 0;
-  std::array<double, 3> gyro_bias_rad_s_{}; // per-axis bias subtracted in imu/data
+  std::array<double, 3> gyro_bias_rad_s_{};  // per-axis bias subtracted in imu/data
   bool gyro_bias_known_ = false;
-  host::BaseState last_state_{};            // for the IMU and motor diagnostics
+  host::BaseState last_state_{};  // for the IMU and motor diagnostics
 
   // ROS interfaces
   ros::Subscriber cmd_vel_sub_, goal_sub_, path_sub_, initialpose_sub_;
-  ros::Publisher odom_pub_, imu_pub_, imu_raw_pub_, mag_pub_, joint_pub_, ground_truth_pub_, clock_pub_;
+  ros::Publisher odom_pub_, imu_pub_, imu_raw_pub_, mag_pub_, joint_pub_, ground_truth_pub_,
+      clock_pub_;
   ros::Publisher markers_pub_, arena_pub_, setpoints_pub_;
   ros::Publisher reconfigure_descriptions_pub_, reconfigure_updates_pub_;
   ros::ServiceServer reset_srv_, estop_srv_, set_pose_srv_, reconfigure_srv_;

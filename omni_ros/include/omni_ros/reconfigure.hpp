@@ -28,7 +28,8 @@ dynamic_reconfigure::Config toConfigMessage(const RuntimeParams& p);
 /// `current` with the request's values applied. Throws ParameterError for an
 /// unknown name, a wrong type, a value outside its range (the message names
 /// the range) or a non-finite value; nothing is applied then.
-RuntimeParams applyReconfigure(const RuntimeParams& current, const dynamic_reconfigure::Config& request);
+RuntimeParams applyReconfigure(const RuntimeParams& current,
+                               const dynamic_reconfigure::Config& request);
 
 }  // namespace ros_driver
 }  // namespace omni

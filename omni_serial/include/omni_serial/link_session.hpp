@@ -38,57 +38,58 @@ namespace serial {
 
 /// Everything the backend counts, for reports and /diagnostics.
 struct SerialStats {
-  bool connected = false;        ///< device open
-  bool session = false;          ///< handshake done (kInfo received)
+  bool connected = false;  ///< device open
+  bool session = false;    ///< handshake done (kInfo received)
   bool fault = false;
   bool stopped_by_host = false;  ///< the backend is holding the wheels at zero
   std::string message;           ///< current fault, or the last recovery note
   std::string port;
-  std::string low_latency;       ///< what the driver did about the adapter's latency timer
+  std::string low_latency;  ///< what the driver did about the adapter's latency timer
   std::uint32_t boot_id = 0;
-  std::uint16_t mcu_flags = 0;   ///< flags of the last telemetry
+  std::uint16_t mcu_flags = 0;  ///< flags of the last telemetry
   std::uint64_t samples_received = 0;
-  std::uint64_t samples_lost = 0;      ///< telemetry periods with no sample (MCU clock gaps)
-  std::uint64_t frames_lost = 0;       ///< MCU frame sequence gaps (any type)
-  std::uint64_t queue_overruns = 0;    ///< samples dropped because the caller did not read them
+  std::uint64_t samples_lost = 0;    ///< telemetry periods with no sample (MCU clock gaps)
+  std::uint64_t frames_lost = 0;     ///< MCU frame sequence gaps (any type)
+  std::uint64_t queue_overruns = 0;  ///< samples dropped because the caller did not read them
   std::uint64_t frames_tx = 0;
-  std::uint64_t tx_dropped = 0;        ///< frames not written (device buffer full or closed)
+  std::uint64_t tx_dropped = 0;  ///< frames not written (device buffer full or closed)
   std::uint64_t setpoints_sent = 0;
   std::uint64_t setpoints_overridden = 0;  ///< caller set points replaced by zeros during a fault
-  std::uint64_t reconnects = 0;        ///< successful reopens after a loss
+  std::uint64_t reconnects = 0;            ///< successful reopens after a loss
   std::uint64_t handshakes = 0;
-  std::uint64_t mcu_resets = 0;        ///< boot_id changes seen
-  std::uint64_t stale_events = 0;      ///< stale-telemetry faults raised
+  std::uint64_t mcu_resets = 0;    ///< boot_id changes seen
+  std::uint64_t stale_events = 0;  ///< stale-telemetry faults raised
   std::uint64_t device_losses = 0;
   ParserCounters parser{};
-  double rtt_last_s = 0.0, rtt_min_s = 0.0, rtt_max_s = 0.0, rtt_mean_s = 0.0;  ///< heartbeat round trip
+  double rtt_last_s = 0.0, rtt_min_s = 0.0, rtt_max_s = 0.0,
+         rtt_mean_s = 0.0;  ///< heartbeat round trip
   std::uint64_t rtt_count = 0;
   bool have_mcu_status = false;
-  StatusMsg mcu_status{};              ///< last kStatus (the MCU's own counters)
+  StatusMsg mcu_status{};  ///< last kStatus (the MCU's own counters)
 };
 
 /// What `omni probe` reports about the robot on the other side.
 struct LinkProbe {
-  bool session = false;                    ///< handshake done
+  bool session = false;  ///< handshake done
   int host_protocol_version = kProtocolVersion;
-  int mcu_protocol_version = 0;            ///< from kInfo (0: no kInfo yet)
+  int mcu_protocol_version = 0;  ///< from kInfo (0: no kInfo yet)
   int firmware_major = 0, firmware_minor = 0;
   std::uint32_t boot_id = 0;
-  int watchdog_ms = 0;                     ///< MCU motor watchdog (0: not reported)
-  RobotInfo robot{};                       ///< period, counter widths, counts per rev
-  double rtt_p50_s = 0.0, rtt_p99_s = 0.0; ///< over the last kRttWindow heartbeats
-  std::uint64_t rtt_window = 0;            ///< heartbeats in that window
+  int watchdog_ms = 0;                      ///< MCU motor watchdog (0: not reported)
+  RobotInfo robot{};                        ///< period, counter widths, counts per rev
+  double rtt_p50_s = 0.0, rtt_p99_s = 0.0;  ///< over the last kRttWindow heartbeats
+  std::uint64_t rtt_window = 0;             ///< heartbeats in that window
   SerialStats stats{};
 };
 
 struct LinkSessionOptions {
   double stale_timeout_s = 0.2;     ///< no valid telemetry this long -> fault + stop
   double heartbeat_period_s = 0.1;  ///< heartbeat (RTT measurement, link keep-alive)
-  double hello_retry_s = 0.1;       ///< first handshake retry interval (doubles up to hello_retry_max_s)
-  double hello_retry_max_s = 1.0;   ///< handshake retry ceiling
-  double stop_repeat_s = 0.1;       ///< while faulted, zero set points are re-sent this often
-  std::size_t queue_capacity = 512; ///< samples buffered for a slow caller (oldest dropped beyond)
-  std::size_t tx_capacity = 4096;   ///< bytes buffered for the device (frames dropped beyond)
+  double hello_retry_s = 0.1;  ///< first handshake retry interval (doubles up to hello_retry_max_s)
+  double hello_retry_max_s = 1.0;    ///< handshake retry ceiling
+  double stop_repeat_s = 0.1;        ///< while faulted, zero set points are re-sent this often
+  std::size_t queue_capacity = 512;  ///< samples buffered for a slow caller (oldest dropped beyond)
+  std::size_t tx_capacity = 4096;    ///< bytes buffered for the device (frames dropped beyond)
 };
 
 class LinkSession {

@@ -36,17 +36,19 @@ namespace omni {
 namespace serial {
 
 struct SerialOptions {
-  std::string port;                  ///< device path (a symlink is re-resolved at every reopen)
-  int baud = 115200;                 ///< a standard termios rate
-  double connect_timeout_s = 3.0;    ///< constructor: open + handshake within this time, else throw
-  double stale_timeout_s = 0.2;      ///< no valid telemetry this long -> fault + stop (keep < the MCU watchdog)
-  double heartbeat_period_s = 0.1;   ///< heartbeat (RTT measurement, link keep-alive)
-  double hello_retry_s = 0.1;        ///< first handshake retry interval (doubles up to reconnect_max_s)
+  std::string port;                ///< device path (a symlink is re-resolved at every reopen)
+  int baud = 115200;               ///< a standard termios rate
+  double connect_timeout_s = 3.0;  ///< constructor: open + handshake within this time, else throw
+  double stale_timeout_s =
+      0.2;  ///< no valid telemetry this long -> fault + stop (keep < the MCU watchdog)
+  double heartbeat_period_s = 0.1;  ///< heartbeat (RTT measurement, link keep-alive)
+  double hello_retry_s = 0.1;  ///< first handshake retry interval (doubles up to reconnect_max_s)
   double reconnect_min_s = 0.05;     ///< first reopen delay after the device disappears
   double reconnect_max_s = 1.0;      ///< back-off ceiling for reopen and handshake retries
   double stop_repeat_s = 0.1;        ///< while faulted, zero set points are re-sent this often
   std::size_t queue_capacity = 512;  ///< samples buffered for a slow caller (oldest dropped beyond)
-  bool low_latency = true;           ///< set ASYNC_LOW_LATENCY (FTDI latency timer 1 ms) if the driver allows
+  bool low_latency =
+      true;  ///< set ASYNC_LOW_LATENCY (FTDI latency timer 1 ms) if the driver allows
 };
 
 class SerialRobot : public RobotIO {
@@ -73,7 +75,8 @@ class SerialRobot : public RobotIO {
   /// Sends the wheel PID gains (ideal form: Kp [V per rad/s], Ti, Td [s]) and
   /// waits for the MCU's kAck. Returns false (and `error`) on rejection or
   /// time-out. The MCU accepts new gains only with the wheels at rest.
-  bool setWheelPidGains(double kp, double ti_s, double td_s, double timeout_s, std::string* error = nullptr);
+  bool setWheelPidGains(double kp, double ti_s, double td_s, double timeout_s,
+                        std::string* error = nullptr);
   /// Header seq of the last kSetSpeeds written (telemetry echoes the applied one).
   std::uint16_t lastSetpointSeq() const;
   /// The set point seq the MCU reported as applied in the newest sample.

@@ -29,7 +29,8 @@ class DcMotor {
   double step(double voltage_v, double wheel_speed_rad_s, double dt_s) {
     voltage_ = std::clamp(voltage_v, -p_.voltage_limit_v, p_.voltage_limit_v);
     const double motor_speed = p_.gear_ratio * wheel_speed_rad_s;
-    const double i_ss = (voltage_ - p_.back_emf_v_s_per_rad * motor_speed) / p_.winding_resistance_ohm;
+    const double i_ss =
+        (voltage_ - p_.back_emf_v_s_per_rad * motor_speed) / p_.winding_resistance_ohm;
     if (p_.winding_inductance_h > 0.0) {
       const double decay = std::exp(-p_.winding_resistance_ohm * dt_s / p_.winding_inductance_h);
       current_ = i_ss + (current_ - i_ss) * decay;
@@ -37,14 +38,18 @@ class DcMotor {
       current_ = i_ss;
     }
     current_ = std::clamp(current_, -p_.current_limit_a, p_.current_limit_a);
-    const double friction = p_.coulomb_friction_nm * std::tanh(motor_speed / kFrictionSmoothingRadS) +
-                            p_.viscous_friction_nm_s_per_rad * motor_speed;
+    const double friction =
+        p_.coulomb_friction_nm * std::tanh(motor_speed / kFrictionSmoothingRadS) +
+        p_.viscous_friction_nm_s_per_rad * motor_speed;
     return p_.gear_ratio * p_.gear_efficiency * (p_.torque_constant_nm_per_a * current_ - friction);
   }
 
-  void reset() { current_ = 0.0; voltage_ = 0.0; }
-  double current() const { return current_; }   ///< winding current [A]
-  double voltage() const { return voltage_; }   ///< applied (clamped) voltage [V]
+  void reset() {
+    current_ = 0.0;
+    voltage_ = 0.0;
+  }
+  double current() const { return current_; }  ///< winding current [A]
+  double voltage() const { return voltage_; }  ///< applied (clamped) voltage [V]
   /// Rotor inertia seen at the wheel, N^2 J [kg m^2].
   double reflectedInertia() const { return p_.gear_ratio * p_.gear_ratio * p_.rotor_inertia_kg_m2; }
 

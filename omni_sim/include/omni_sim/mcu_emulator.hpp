@@ -20,16 +20,18 @@ namespace omni {
 namespace sim {
 
 struct EmulatorOptions {
-  std::string robot_yaml;          ///< robot.yaml (default: the package's config/robot.yaml)
-  std::string noise = "realistic"; ///< noise profile or file
+  std::string robot_yaml;           ///< robot.yaml (default: the package's config/robot.yaml)
+  std::string noise = "realistic";  ///< noise profile or file
   std::uint64_t seed = 1;
-  double start_x_m = 0.0, start_y_m = 0.0, start_yaw_rad = 0.0;  ///< world pose at boot; the robot must fit the arena
-  int baud = 115200;               ///< emulated line rate, both directions' budget; 0 = unlimited
-  double speed = 1.0;              ///< time scale: MCU/plant seconds per wall second
-  int period_ms = 0;               ///< telemetry period; 0 = robot.yaml simulation.sample_period_s
-  int watchdog_ms = 500;           ///< stop the motors when no set point for this long (MCU time); > the host's stale timeout
-  double drop_rate = 0.0;          ///< fraction of bytes dropped
-  double corrupt_rate = 0.0;       ///< fraction of bytes with one bit flipped
+  double start_x_m = 0.0, start_y_m = 0.0,
+         start_yaw_rad = 0.0;  ///< world pose at boot; the robot must fit the arena
+  int baud = 115200;           ///< emulated line rate, both directions' budget; 0 = unlimited
+  double speed = 1.0;          ///< time scale: MCU/plant seconds per wall second
+  int period_ms = 0;           ///< telemetry period; 0 = robot.yaml simulation.sample_period_s
+  int watchdog_ms = 500;      ///< stop the motors when no set point for this long (MCU time); > the
+                              ///< host's stale timeout
+  double drop_rate = 0.0;     ///< fraction of bytes dropped
+  double corrupt_rate = 0.0;  ///< fraction of bytes with one bit flipped
   std::string fault_dir = "both";  ///< where drop/corrupt apply: tx (MCU->host), rx, both
   double silence_at_s = -1.0;      ///< plant time at which the MCU stops transmitting
   int silence_ms = 0;              ///< for this long

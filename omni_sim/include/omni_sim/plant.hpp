@@ -20,16 +20,18 @@ namespace sim {
 /// The simulator's truth. ONLY evaluation code (tests, benchmarks, accuracy
 /// reports) may read it; estimators and controllers must use SensorSample.
 struct GroundTruth {
-  double sim_time_s = 0.0;                  ///< simulation clock [s]
-  Pose2 pose{};                             ///< base_link in the world frame (arena centre, z up)
-  Twist2 twist_world{};                     ///< vx, vy in world axes [m/s], wz [rad/s]
-  Twist2 twist_body{};                      ///< vx, vy in base_link axes [m/s], wz [rad/s]
-  std::array<double, kNumWheels> wheel_speed_rad_s{};  ///< true wheel speeds relative to the chassis [rad/s]
-  std::array<double, kNumWheels> wheel_angle_rad{};    ///< true accumulated wheel angles [rad]
-  std::array<double, kNumFollowers> follower_travel_m{};  ///< true contact travel along each follower's rolling direction [m]
-  std::array<double, kNumWheels> motor_current_a{};    ///< winding currents [A]
-  std::array<double, kNumWheels> motor_voltage_v{};    ///< applied driver voltages [V]
-  double chassis_z_m = 0.0;                 ///< chassis origin height above the floor [m]
+  double sim_time_s = 0.0;  ///< simulation clock [s]
+  Pose2 pose{};             ///< base_link in the world frame (arena centre, z up)
+  Twist2 twist_world{};     ///< vx, vy in world axes [m/s], wz [rad/s]
+  Twist2 twist_body{};      ///< vx, vy in base_link axes [m/s], wz [rad/s]
+  std::array<double, kNumWheels>
+      wheel_speed_rad_s{};  ///< true wheel speeds relative to the chassis [rad/s]
+  std::array<double, kNumWheels> wheel_angle_rad{};  ///< true accumulated wheel angles [rad]
+  std::array<double, kNumFollowers>
+      follower_travel_m{};  ///< true contact travel along each follower's rolling direction [m]
+  std::array<double, kNumWheels> motor_current_a{};  ///< winding currents [A]
+  std::array<double, kNumWheels> motor_voltage_v{};  ///< applied driver voltages [V]
+  double chassis_z_m = 0.0;                          ///< chassis origin height above the floor [m]
 };
 
 /// Arena extent, world frame: x in [-half_x, half_x], y in [-half_y, half_y]

@@ -15,11 +15,12 @@ namespace sim {
 
 /// Loop rates and solver settings.
 struct SimulationParams {
-  double physics_rate_hz = 1000.0;   ///< Bullet step rate [Hz], >= 1000
-  double control_rate_hz = 1000.0;   ///< wheel PID rate [Hz]; physics_rate_hz / control_rate_hz integer
-  double sample_period_s = 0.01;     ///< SensorSample period [s]; a whole number of physics steps
-  int solver_iterations = 10;        ///< sequential-impulse iterations per step
-  double gravity_m_s2 = 9.80665;     ///< magnitude of gravity [m/s^2]
+  double physics_rate_hz = 1000.0;  ///< Bullet step rate [Hz], >= 1000
+  double control_rate_hz =
+      1000.0;  ///< wheel PID rate [Hz]; physics_rate_hz / control_rate_hz integer
+  double sample_period_s = 0.01;  ///< SensorSample period [s]; a whole number of physics steps
+  int solver_iterations = 10;     ///< sequential-impulse iterations per step
+  double gravity_m_s2 = 9.80665;  ///< magnitude of gravity [m/s^2]
 };
 
 /// Square-ish arena with four walls; world origin at its centre.
@@ -34,68 +35,69 @@ struct ArenaParams {
 
 /// Octagonal chassis (a rectangle with 45-degree corner cuts).
 struct ChassisParams {
-  double mass_kg = 8.0;                                  ///< [kg] > 0
-  std::array<double, 3> inertia_kg_m2{0.208, 0.208, 0.403};  ///< principal moments about the COM [kg m^2]
-  double length_m = 0.55;               ///< extent along body x [m]
-  double width_m = 0.55;                ///< extent along body y [m]
-  double corner_cut_m = 0.161;          ///< leg of each 45-degree corner cut [m]
-  double height_m = 0.10;               ///< [m]
-  double ground_clearance_m = 0.03;     ///< floor to chassis underside [m]
-  double friction = 0.3;                ///< Coulomb coefficient of the chassis shell
+  double mass_kg = 8.0;  ///< [kg] > 0
+  std::array<double, 3> inertia_kg_m2{0.208, 0.208,
+                                      0.403};  ///< principal moments about the COM [kg m^2]
+  double length_m = 0.55;                      ///< extent along body x [m]
+  double width_m = 0.55;                       ///< extent along body y [m]
+  double corner_cut_m = 0.161;                 ///< leg of each 45-degree corner cut [m]
+  double height_m = 0.10;                      ///< [m]
+  double ground_clearance_m = 0.03;            ///< floor to chassis underside [m]
+  double friction = 0.3;                       ///< Coulomb coefficient of the chassis shell
 };
 
 /// The four driven omni wheels (paper's X layout, omni_core presets::paperXBase).
 struct WheelParams {
-  double radius_m = 0.05;      ///< [m] > 0
-  double distance_m = 0.24;    ///< wheel contact to chassis centre [m] > 0
-  double mass_kg = 0.3;        ///< wheel mass [kg] > 0
-  double friction = 1.0;       ///< rolling-direction Coulomb coefficient
+  double radius_m = 0.05;    ///< [m] > 0
+  double distance_m = 0.24;  ///< wheel contact to chassis centre [m] > 0
+  double mass_kg = 0.3;      ///< wheel mass [kg] > 0
+  double friction = 1.0;     ///< rolling-direction Coulomb coefficient
 };
 
 /// DC gear motor (PG45 class) and its driver. Quasi-static brushed DC model
 /// with winding inductance, referred to the wheel through the gearbox.
 struct MotorParams {
-  double supply_voltage_v = 24.0;             ///< battery [V]
-  double voltage_limit_v = 24.0;              ///< max |driver output| [V] (<= supply)
-  double torque_constant_nm_per_a = 0.038;    ///< Kt at the motor shaft [N m/A]
-  double back_emf_v_s_per_rad = 0.038;        ///< Ke at the motor shaft [V s/rad]
-  double winding_resistance_ohm = 2.0;        ///< [Ohm]
-  double winding_inductance_h = 0.001;        ///< [H]
-  double gear_ratio = 19.2;                   ///< motor turns per wheel turn
-  double gear_efficiency = 0.8;               ///< (0, 1]
-  double rotor_inertia_kg_m2 = 5e-6;          ///< at the motor shaft [kg m^2]
-  double coulomb_friction_nm = 0.005;         ///< at the motor shaft [N m]
-  double viscous_friction_nm_s_per_rad = 1e-5;///< at the motor shaft [N m s/rad]
-  double current_limit_a = 10.0;              ///< driver current limit [A]
-  double encoder_counts_per_wheel_rev = 38400;///< quadrature counts per wheel revolution
-  int counter_bits = 32;                      ///< width of the raw counters, 8..32
+  double supply_voltage_v = 24.0;               ///< battery [V]
+  double voltage_limit_v = 24.0;                ///< max |driver output| [V] (<= supply)
+  double torque_constant_nm_per_a = 0.038;      ///< Kt at the motor shaft [N m/A]
+  double back_emf_v_s_per_rad = 0.038;          ///< Ke at the motor shaft [V s/rad]
+  double winding_resistance_ohm = 2.0;          ///< [Ohm]
+  double winding_inductance_h = 0.001;          ///< [H]
+  double gear_ratio = 19.2;                     ///< motor turns per wheel turn
+  double gear_efficiency = 0.8;                 ///< (0, 1]
+  double rotor_inertia_kg_m2 = 5e-6;            ///< at the motor shaft [kg m^2]
+  double coulomb_friction_nm = 0.005;           ///< at the motor shaft [N m]
+  double viscous_friction_nm_s_per_rad = 1e-5;  ///< at the motor shaft [N m s/rad]
+  double current_limit_a = 10.0;                ///< driver current limit [A]
+  double encoder_counts_per_wheel_rev = 38400;  ///< quadrature counts per wheel revolution
+  int counter_bits = 32;                        ///< width of the raw counters, 8..32
 };
 
 /// Wheel speed loops (omni::Pid, ideal form). Output: volts.
 struct WheelPidParams {
-  double kp_v_per_rad_s = 3.0;            ///< [V/(rad/s)]
-  double ti_s = 0.02;                     ///< integral time [s]
-  double td_s = 0.003;                    ///< derivative time [s]
-  double derivative_filter_tau_s = 0.002; ///< D-term measurement filter [s]
-  double speed_window_s = 0.01;           ///< encoder differencing window for the speed estimate [s]
+  double kp_v_per_rad_s = 3.0;             ///< [V/(rad/s)]
+  double ti_s = 0.02;                      ///< integral time [s]
+  double td_s = 0.003;                     ///< derivative time [s]
+  double derivative_filter_tau_s = 0.002;  ///< D-term measurement filter [s]
+  double speed_window_s = 0.01;  ///< encoder differencing window for the speed estimate [s]
 };
 
 /// One spring-loaded follower (dead-wheel) encoder.
 struct FollowerParams {
-  std::array<double, 2> position_m{0.0, 0.0};   ///< contact point in base_link [m]
+  std::array<double, 2> position_m{0.0, 0.0};         ///< contact point in base_link [m]
   std::array<double, 2> rolling_direction{1.0, 0.0};  ///< unit vector in base_link
-  double wheel_diameter_m = 0.058;              ///< nominal diameter [m]
-  double counts_per_rev = 2000;                 ///< quadrature counts per follower revolution
+  double wheel_diameter_m = 0.058;                    ///< nominal diameter [m]
+  double counts_per_rev = 2000;                       ///< quadrature counts per follower revolution
 };
 
 struct FollowerSetParams {
-  int counter_bits = 16;                        ///< width of the raw counters, 8..32
+  int counter_bits = 16;  ///< width of the raw counters, 8..32
   std::array<FollowerParams, kNumFollowers> followers{};
 };
 
 /// 9-DoF IMU at the chassis centre, axes = body axes.
 struct ImuParams {
-  double rate_hz = 100.0;   ///< output data rate [Hz]; physics_rate_hz / rate_hz integer
+  double rate_hz = 100.0;  ///< output data rate [Hz]; physics_rate_hz / rate_hz integer
   /// Earth field in world axes [T] (world x, y, z up).
   std::array<double, 3> magnetic_field_world_t{3.8e-5, 0.0, 2.3e-5};
 };
@@ -104,20 +106,25 @@ struct ImuParams {
 struct NoiseParams {
   std::string name;  ///< profile name or path it came from
   // Gyro
-  double gyro_noise_density_rad_s_sqrt_hz = 0.0;  ///< white noise [rad/s/sqrt(Hz)]; sample sigma = density*sqrt(rate)
-  double gyro_bias_initial_max_rad_s = 0.0;       ///< initial bias, uniform in +-max per axis [rad/s]
-  double gyro_bias_random_walk_rad_s_sqrt_s = 0.0;///< bias random walk [rad/s/sqrt(s)]
+  double gyro_noise_density_rad_s_sqrt_hz =
+      0.0;  ///< white noise [rad/s/sqrt(Hz)]; sample sigma = density*sqrt(rate)
+  double gyro_bias_initial_max_rad_s = 0.0;  ///< initial bias, uniform in +-max per axis [rad/s]
+  double gyro_bias_random_walk_rad_s_sqrt_s = 0.0;  ///< bias random walk [rad/s/sqrt(s)]
   // Accelerometer
   double accel_noise_density_m_s2_sqrt_hz = 0.0;  ///< [m/s^2/sqrt(Hz)]
-  std::array<double, 3> accel_bias_initial_max_m_s2{0.0, 0.0, 0.0};  ///< uniform +-max per axis [m/s^2]
+  std::array<double, 3> accel_bias_initial_max_m_s2{0.0, 0.0,
+                                                    0.0};  ///< uniform +-max per axis [m/s^2]
   // Magnetometer
-  double mag_noise_t = 0.0;                       ///< white noise per sample, per axis, 1 sigma [T]
+  double mag_noise_t = 0.0;  ///< white noise per sample, per axis, 1 sigma [T]
   std::array<double, 3> mag_hard_iron_t{0.0, 0.0, 0.0};  ///< constant offset [T]
-  std::array<double, 9> mag_soft_iron{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< row-major 3x3, applied before the offset
+  std::array<double, 9> mag_soft_iron{1, 0, 0, 0, 1,
+                                      0, 0, 0, 1};  ///< row-major 3x3, applied before the offset
   // Follower encoders
-  double follower_diameter_error_rel = 0.0;  ///< 1 sigma relative error of the true diameter vs nominal
-  double follower_slip_mean_rel = 0.0;       ///< mean fraction of travel lost to slip (under-reading)
-  double follower_slip_noise_m_sqrt_m = 0.0; ///< random slip: sigma grows as this * sqrt(distance) [m/sqrt(m)]
+  double follower_diameter_error_rel =
+      0.0;                              ///< 1 sigma relative error of the true diameter vs nominal
+  double follower_slip_mean_rel = 0.0;  ///< mean fraction of travel lost to slip (under-reading)
+  double follower_slip_noise_m_sqrt_m =
+      0.0;  ///< random slip: sigma grows as this * sqrt(distance) [m/sqrt(m)]
 };
 
 /// Everything the simulator needs.

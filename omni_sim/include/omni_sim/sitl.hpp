@@ -23,7 +23,8 @@ namespace sim {
 /// `boot_id` are the board's. Throws std::runtime_error naming the key when
 /// robot.yaml asks for something the firmware cannot do (e.g. follower
 /// counters wider than the protocol's 16 bits).
-omni_fw::Config firmwareConfig(const SimConfig& config, std::uint16_t watchdog_ms, std::uint32_t boot_id);
+omni_fw::Config firmwareConfig(const SimConfig& config, std::uint16_t watchdog_ms,
+                               std::uint32_t boot_id);
 
 class Sitl {
  public:

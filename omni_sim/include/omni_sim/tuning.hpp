@@ -34,9 +34,9 @@ std::vector<double> pOnlyResponse(const SimConfig& config, double kp_v_per_rad_s
 /// window, and the period (mean spacing of upward crossings of the window
 /// mean, with hysteresis) in the early window.
 struct Oscillation {
-  double p2p_early = 0.0;   ///< peak-to-peak in [t_early, t_mid) [trace units]
-  double p2p_late = 0.0;    ///< peak-to-peak in [t_mid, t_end) [trace units]
-  double period_s = 0.0;    ///< 0 if fewer than two full periods were seen
+  double p2p_early = 0.0;  ///< peak-to-peak in [t_early, t_mid) [trace units]
+  double p2p_late = 0.0;   ///< peak-to-peak in [t_mid, t_end) [trace units]
+  double period_s = 0.0;   ///< 0 if fewer than two full periods were seen
   /// Sustained: the late swing is at least `ratio` of the early one and
   /// larger than `noise_floor`.
   bool sustained(double ratio, double noise_floor) const {
@@ -47,9 +47,9 @@ Oscillation analyseOscillation(const std::vector<double>& trace, double dt_s, do
                                double t_mid_s, double t_end_s);
 
 struct UltimateGain {
-  double ku_v_per_rad_s = 0.0;   ///< ultimate proportional gain [V/(rad/s)]
-  double pu_s = 0.0;             ///< ultimate period [s]
-  int runs = 0;                  ///< simulations performed
+  double ku_v_per_rad_s = 0.0;  ///< ultimate proportional gain [V/(rad/s)]
+  double pu_s = 0.0;            ///< ultimate period [s]
+  int runs = 0;                 ///< simulations performed
 };
 
 /// Bisection for the gain at which the oscillation neither grows nor decays.

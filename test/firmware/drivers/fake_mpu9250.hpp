@@ -68,9 +68,12 @@ class FakeMpu9250 : public omni_fw::drivers::RegisterBus {
     if (mode == Mode::kBusTimeout) return false;
     if (first == reg::kAccelXoutH) ++burst_reads;
     // The I2C master copies slave 0's block at every sample; model it at read time.
-    if (continuous_ && first <= reg::kExtSensData00 && first + n > reg::kExtSensData00) copySlaveBlock();
+    if (continuous_ && first <= reg::kExtSensData00 && first + n > reg::kExtSensData00)
+      copySlaveBlock();
     for (std::size_t i = 0; i < n; ++i) {
-      out[i] = mode == Mode::kMisoHigh ? 0xFF : (mode == Mode::kMisoLow ? 0x00 : regs_[(first + i) & 0x7F]);
+      out[i] = mode == Mode::kMisoHigh
+                   ? 0xFF
+                   : (mode == Mode::kMisoLow ? 0x00 : regs_[(first + i) & 0x7F]);
     }
     return true;
   }
@@ -99,8 +102,10 @@ class FakeMpu9250 : public omni_fw::drivers::RegisterBus {
     }
     if ((addr & 0x80) == 0) {
       ak_writes.emplace_back(r, regs_[reg::kI2cSlv0Do]);
-      if (r == reg::kAkCntl2 && (regs_[reg::kI2cSlv0Do] & 1) != 0) ak_[reg::kAkCntl1] = 0;
-      else ak_[r] = regs_[reg::kI2cSlv0Do];
+      if (r == reg::kAkCntl2 && (regs_[reg::kI2cSlv0Do] & 1) != 0)
+        ak_[reg::kAkCntl1] = 0;
+      else
+        ak_[r] = regs_[reg::kI2cSlv0Do];
       continuous_ = false;
       return;
     }

@@ -37,8 +37,8 @@ TEST(CounterExtender16, BackwardBelowZeroWrapsThe32BitCountAsTheProtocolSays) {
 
 TEST(CounterExtender16, LargestStepEachWayIsExact) {
   CounterExtender16 e(0);
-  EXPECT_EQ(e.update(32767), 32767u);   // +32767: the largest forward step
-  EXPECT_EQ(e.update(0), 0u);           // -32767 back
+  EXPECT_EQ(e.update(32767), 32767u);  // +32767: the largest forward step
+  EXPECT_EQ(e.update(0), 0u);          // -32767 back
   EXPECT_EQ(static_cast<std::int32_t>(e.update(32768)), -32768);  // 2^15 is read as backwards
 }
 
@@ -52,7 +52,8 @@ TEST(CounterExtender16, SeededRandomWalkMatchesA64BitReference) {
   for (int i = 0; i < 200000; ++i) {
     truth += step(rng) * 1000LL % 32768;  // mix of large and small steps, both signs
     const auto raw = static_cast<std::uint16_t>(static_cast<std::uint64_t>(truth) & 0xFFFFu);
-    ASSERT_EQ(e.update(raw), static_cast<std::uint32_t>(static_cast<std::uint64_t>(truth) & 0xFFFFFFFFu))
+    ASSERT_EQ(e.update(raw),
+              static_cast<std::uint32_t>(static_cast<std::uint64_t>(truth) & 0xFFFFFFFFu))
         << "step " << i;
   }
 }

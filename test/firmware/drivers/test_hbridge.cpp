@@ -71,9 +71,9 @@ TEST(HBridge, CompareIsMonotonicAndSymmetricOverTheWholeRange) {
 }
 
 TEST(HBridge, ConfigurationsThatCannotWorkAreInvalid) {
-  EXPECT_FALSE((HBridgeConfig{1, 0.0f, 1.0f}.valid()));       // no PWM resolution
-  EXPECT_FALSE((HBridgeConfig{70000, 0.0f, 1.0f}.valid()));   // beyond a 16-bit timer
-  EXPECT_FALSE((HBridgeConfig{4200, 0.5f, 0.5f}.valid()));    // dead band swallows everything
+  EXPECT_FALSE((HBridgeConfig{1, 0.0f, 1.0f}.valid()));      // no PWM resolution
+  EXPECT_FALSE((HBridgeConfig{70000, 0.0f, 1.0f}.valid()));  // beyond a 16-bit timer
+  EXPECT_FALSE((HBridgeConfig{4200, 0.5f, 0.5f}.valid()));   // dead band swallows everything
   EXPECT_FALSE((HBridgeConfig{4200, -0.1f, 0.9f}.valid()));
   EXPECT_FALSE((HBridgeConfig{4200, 0.0f, 1.1f}.valid()));
   EXPECT_TRUE((HBridgeConfig{4200, 0.0f, 1.0f}.valid()));

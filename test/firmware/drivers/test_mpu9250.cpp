@@ -37,11 +37,15 @@ TEST(Mpu9250, InitResetsThenConfiguresTheProtocolsFullScalesAndRate) {
   EXPECT_EQ(f.reg(reg::kAccelConfig), 0x08);
   EXPECT_EQ(f.reg(reg::kSmplrtDiv), 9);
   EXPECT_EQ(f.reg(reg::kConfig), 0x03);
-  EXPECT_EQ(f.reg(reg::kUserCtrl) & 0x30, 0x30);  // I2C master on, I2C slave interface off (SPI only)
+  EXPECT_EQ(f.reg(reg::kUserCtrl) & 0x30,
+            0x30);  // I2C master on, I2C slave interface off (SPI only)
   EXPECT_LT(indexOf(f, reg::kPwrMgmt1, 0x01), indexOf(f, reg::kGyroConfig, 0x00));
   // AK8963: reset, power-down, fuse ROM, power-down, 16-bit continuous 100 Hz.
-  const std::vector<std::pair<std::uint8_t, std::uint8_t>> ak = {
-      {reg::kAkCntl2, 0x01}, {reg::kAkCntl1, 0x00}, {reg::kAkCntl1, 0x0F}, {reg::kAkCntl1, 0x00}, {reg::kAkCntl1, 0x16}};
+  const std::vector<std::pair<std::uint8_t, std::uint8_t>> ak = {{reg::kAkCntl2, 0x01},
+                                                                 {reg::kAkCntl1, 0x00},
+                                                                 {reg::kAkCntl1, 0x0F},
+                                                                 {reg::kAkCntl1, 0x00},
+                                                                 {reg::kAkCntl1, 0x16}};
   EXPECT_EQ(f.ak_writes, ak);
   // Slave 0 left reading ST1..ST2 (8 bytes) continuously.
   EXPECT_EQ(f.reg(reg::kI2cSlv0Addr), 0x8C);
@@ -64,7 +68,8 @@ TEST(Mpu9250, ReadingIsInTheProtocolsLsbsAndConvertsToSi) {
   EXPECT_EQ(r.accel, (std::array<std::int16_t, 3>{0, 0, 8192}));
   EXPECT_EQ(r.gyro, (std::array<std::int16_t, 3>{-131, 0, 1310}));
   ASSERT_TRUE(r.mag_new);
-  // hx 100 * (192 + 128) / 256 = 125 -> body y; hy 200 * 256/256 = 200 -> body x; hz 400 * 192/256 = 300 -> -z.
+  // hx 100 * (192 + 128) / 256 = 125 -> body y; hy 200 * 256/256 = 200 -> body x; hz 400 * 192/256
+  // = 300 -> -z.
   EXPECT_EQ(r.mag, (std::array<std::int16_t, 3>{200, 125, -300}));
   const auto si = omni_fw::drivers::toSi(r);
   EXPECT_NEAR(si.accel_ms2[2], 9.80665, 1e-5);

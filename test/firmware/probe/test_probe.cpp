@@ -86,14 +86,16 @@ TEST(OmniProbe, AHealthyLinkReportsEveryFieldAndExitsZero) {
   int rc = -1;
   const std::string json = run("--json --seconds 2 --port " + emu.pty(), rc);
   ASSERT_EQ(rc, 0) << json;
-  for (const char* key : {"protocol_version", "boot_id", "telemetry_hz", "heartbeat_rtt_ms_p50",
-                          "heartbeat_rtt_ms_p99", "watchdog_ms", "frames_ok", "crc_errors", "frames_lost"}) {
+  for (const char* key :
+       {"protocol_version", "boot_id", "telemetry_hz", "heartbeat_rtt_ms_p50",
+        "heartbeat_rtt_ms_p99", "watchdog_ms", "frames_ok", "crc_errors", "frames_lost"}) {
     EXPECT_FALSE(std::isnan(jsonNumber(json, key))) << key << " missing in " << json;
   }
   EXPECT_NE(json.find("\"firmware_version\": \""), std::string::npos) << json;
   EXPECT_EQ(jsonNumber(json, "protocol_version"), 1);
   EXPECT_EQ(jsonNumber(json, "watchdog_ms"), 500);
-  EXPECT_NEAR(jsonNumber(json, "telemetry_hz"), 100.0, 2.0) << json;  // on the MCU's (emulated) clock
+  EXPECT_NEAR(jsonNumber(json, "telemetry_hz"), 100.0, 2.0)
+      << json;  // on the MCU's (emulated) clock
   EXPECT_EQ(jsonNumber(json, "crc_errors"), 0);
   // The text report names the MCU's counters too.
   const std::string text = run("--seconds 1 --port " + emu.pty(), rc);

@@ -33,7 +33,8 @@ class QemuFirmware {
  public:
   QemuFirmware() {
     if (access(OMNI_FIRMWARE_ELF, R_OK) != 0) {
-      throw std::runtime_error(std::string("no firmware image ") + OMNI_FIRMWARE_ELF + " (make firmware builds it)");
+      throw std::runtime_error(std::string("no firmware image ") + OMNI_FIRMWARE_ELF +
+                               " (make firmware builds it)");
     }
     int out[2];
     if (pipe(out) != 0) throw std::runtime_error("pipe failed");
@@ -53,11 +54,15 @@ class QemuFirmware {
     const auto deadline = Clock::now() + std::chrono::seconds(30);
     while (line.find('\n') == std::string::npos) {
       pollfd p{out_fd_, POLLIN, 0};
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0) throw std::runtime_error("run_qemu.sh: no pty path");
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0)
+        throw std::runtime_error("run_qemu.sh: no pty path");
       char c[256];
       const ssize_t n = read(out_fd_, c, sizeof c);
-      if (n <= 0) throw std::runtime_error("run_qemu.sh exited before printing the pty path (is qemu-system-arm installed?)");
+      if (n <= 0)
+        throw std::runtime_error(
+            "run_qemu.sh exited before printing the pty path (is qemu-system-arm installed?)");
       line.append(c, static_cast<std::size_t>(n));
     }
     pty_ = line.substr(0, line.find('\n'));
@@ -101,7 +106,8 @@ class McuClient {
   McuClient& operator=(const McuClient&) = delete;
 
   void sendBytes(const std::uint8_t* data, std::size_t n) {
-    if (write(fd_, data, n) != static_cast<ssize_t>(n)) throw std::runtime_error("short write to the pty");
+    if (write(fd_, data, n) != static_cast<ssize_t>(n))
+      throw std::runtime_error("short write to the pty");
   }
   /// Sends one message (leading 0x00 delimiter + frame); returns its seq.
   template <class Msg>
@@ -116,7 +122,8 @@ class McuClient {
   /// Collects frames until `done(frame)` returns true or `timeout_s` of host
   /// time passes (a generous bound, not a measurement). Returns whether done.
   bool waitFor(double timeout_s, const std::function<bool(const ps::Frame&)>& done) {
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(timeout_s));
     while (Clock::now() < deadline) {
       pollfd p{fd_, POLLIN, 0};
       if (poll(&p, 1, 20) <= 0) continue;
@@ -137,10 +144,13 @@ class McuClient {
   bool handshake(ps::InfoMsg& info, double timeout_s = 20.0) {
     ps::HelloMsg hello;
     hello.host_nonce = 0x5EED0000u + seq_;
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(timeout_s));
     while (Clock::now() < deadline) {
       send(hello);
-      if (waitFor(0.2, [&](const ps::Frame& f) { return ps::unpack(f, info) && info.host_nonce == hello.host_nonce; })) {
+      if (waitFor(0.2, [&](const ps::Frame& f) {
+            return ps::unpack(f, info) && info.host_nonce == hello.host_nonce;
+          })) {
         return true;
       }
     }

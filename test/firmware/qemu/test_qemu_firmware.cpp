@@ -55,7 +55,8 @@ bool nextStatus(McuClient& c, ps::StatusMsg& s, double timeout_s = 10.0) {
 TEST(QemuFirmware, HandshakeReportsVersionsAndTheProbeCallsTheLinkHealthy) {
   QemuFirmware qemu;
   int rc = -1;
-  const std::string json = runCommand(std::string(OMNI_CLI_PATH) + " probe --json --seconds 2 --port " + qemu.pty(), rc);
+  const std::string json =
+      runCommand(std::string(OMNI_CLI_PATH) + " probe --json --seconds 2 --port " + qemu.pty(), rc);
   ASSERT_EQ(rc, 0) << json;
   EXPECT_EQ(jsonNumber(json, "protocol_version"), 1) << json;
   EXPECT_NE(json.find("\"firmware_version\": \"1.0\""), std::string::npos) << json;
@@ -64,8 +65,10 @@ TEST(QemuFirmware, HandshakeReportsVersionsAndTheProbeCallsTheLinkHealthy) {
   EXPECT_EQ(jsonNumber(json, "watchdog_ms"), 500) << json;
   EXPECT_EQ(jsonNumber(json, "crc_errors"), 0) << json;
   EXPECT_EQ(jsonNumber(json, "frames_lost"), 0) << json;
-  EXPECT_GT(jsonNumber(json, "frames_ok"), 10) << json;  // ~200 in 2 s at full speed; QEMU may run slower
-  EXPECT_GE(jsonNumber(json, "heartbeat_rtt_ms_p99"), jsonNumber(json, "heartbeat_rtt_ms_p50")) << json;
+  EXPECT_GT(jsonNumber(json, "frames_ok"), 10)
+      << json;  // ~200 in 2 s at full speed; QEMU may run slower
+  EXPECT_GE(jsonNumber(json, "heartbeat_rtt_ms_p99"), jsonNumber(json, "heartbeat_rtt_ms_p50"))
+      << json;
 
   // Our own handshake: INFO describes this board.
   McuClient c(qemu.pty());
@@ -104,13 +107,16 @@ TEST(QemuFirmware, TelemetryRateIsWithinTwoPercentOnTheMcuClock) {
   }));
   const auto t = telemetry(c);
   ASSERT_GE(t.size(), 300u);
-  const double span_s = static_cast<std::uint32_t>(t.back().mcu_time_us - t.front().mcu_time_us) * 1e-6;
+  const double span_s =
+      static_cast<std::uint32_t>(t.back().mcu_time_us - t.front().mcu_time_us) * 1e-6;
   const double rate_hz = static_cast<double>(t.size() - 1) / span_s;
-  std::printf("telemetry: %zu samples over %.3f s of MCU time: %.3f Hz\n", t.size(), span_s, rate_hz);
+  std::printf("telemetry: %zu samples over %.3f s of MCU time: %.3f Hz\n", t.size(), span_s,
+              rate_hz);
   EXPECT_NEAR(rate_hz, 1e6 / info.telemetry_period_us, 0.02 * 1e6 / info.telemetry_period_us);
   // And no sample is missing: consecutive stamps one period apart.
   int gaps = 0;
-  for (std::size_t i = 1; i < t.size(); ++i) gaps += (t[i].mcu_time_us - t[i - 1].mcu_time_us) != info.telemetry_period_us;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    gaps += (t[i].mcu_time_us - t[i - 1].mcu_time_us) != info.telemetry_period_us;
   EXPECT_EQ(gaps, 0);
   EXPECT_EQ(c.counters().crc_errors, 0u);
 }
@@ -123,7 +129,8 @@ TEST(QemuFirmware, SetGainsIsAcknowledgedAndABadValueIsRefused) {
   auto ackFor = [&](const ps::SetGainsMsg& g, ps::AckMsg& ack) {
     const std::uint16_t seq = c.send(g);
     return c.waitFor(10.0, [&](const ps::Frame& f) {
-      return ps::unpack(f, ack) && ack.acked_type == static_cast<std::uint8_t>(ps::MsgType::kSetGains) &&
+      return ps::unpack(f, ack) &&
+             ack.acked_type == static_cast<std::uint8_t>(ps::MsgType::kSetGains) &&
              ack.acked_seq == seq;
     });
   };
@@ -173,8 +180,10 @@ TEST(QemuFirmware, WatchdogStopsTheMotors500msAfterTheLastSetSpeeds) {
   ASSERT_TRUE(applied);
   // The set point was applied at most one telemetry period before applied_us.
   const double delay_ms = static_cast<std::uint32_t>(stop_us - applied_us) / 1000.0;
-  std::printf("watchdog: WATCHDOG_STOP %.1f ms (MCU clock) after the first telemetry with the last set point\n",
-              delay_ms);
+  std::printf(
+      "watchdog: WATCHDOG_STOP %.1f ms (MCU clock) after the first telemetry with the last set "
+      "point\n",
+      delay_ms);
   EXPECT_GE(delay_ms, info.watchdog_ms - 1.0 * info.telemetry_period_us / 1000.0 - 1.0);
   EXPECT_LE(delay_ms, info.watchdog_ms + 1.0 * info.telemetry_period_us / 1000.0 + 1.0);
   // The trip is counted in STATUS.
@@ -204,7 +213,8 @@ TEST(QemuFirmware, CorruptedFramesAreCountedAndTheLinkSurvives) {
     c.sendBytes(w.bytes.data(), w.size);
   }
   std::uint8_t garbage[200];
-  for (std::size_t i = 0; i < sizeof garbage; ++i) garbage[i] = static_cast<std::uint8_t>(0x80 | (i & 0x7F));
+  for (std::size_t i = 0; i < sizeof garbage; ++i)
+    garbage[i] = static_cast<std::uint8_t>(0x80 | (i & 0x7F));
   c.sendBytes(garbage, sizeof garbage);
   const std::uint8_t zero = 0;
   c.sendBytes(&zero, 1);
@@ -212,12 +222,15 @@ TEST(QemuFirmware, CorruptedFramesAreCountedAndTheLinkSurvives) {
   ps::HeartbeatMsg hb{0xC0FFEEu};
   c.send(hb);
   ps::HeartbeatEchoMsg echo;
-  ASSERT_TRUE(c.waitFor(10.0, [&](const ps::Frame& f) { return ps::unpack(f, echo) && echo.host_time_us == 0xC0FFEEu; }));
+  ASSERT_TRUE(c.waitFor(10.0, [&](const ps::Frame& f) {
+    return ps::unpack(f, echo) && echo.host_time_us == 0xC0FFEEu;
+  }));
   // The MCU counted exactly the corrupted frames as CRC errors, and at least
   // one framing error for the oversize run; telemetry still flows.
   ps::StatusMsg after;
   ASSERT_TRUE(nextStatus(c, after));
-  ASSERT_TRUE(nextStatus(c, after));  // the first may have been packed before the last bytes were read
+  ASSERT_TRUE(
+      nextStatus(c, after));  // the first may have been packed before the last bytes were read
   EXPECT_EQ(static_cast<std::uint16_t>(after.rx_crc_errors - before.rx_crc_errors), kCorrupt);
   EXPECT_GE(static_cast<std::uint16_t>(after.rx_framing_errors - before.rx_framing_errors), 1);
   EXPECT_EQ(after.boot_id, before.boot_id);  // no reset
@@ -245,7 +258,8 @@ TEST(QemuFirmware, AWrongProtocolVersionIsRefused) {
     got_ack = c.waitFor(0.5, [&](const ps::Frame& f) {
       ps::InfoMsg info;
       if (ps::unpack(f, info) && info.host_nonce == hello.host_nonce) got_info = true;
-      return ps::unpack(f, ack) && ack.acked_type == static_cast<std::uint8_t>(ps::MsgType::kHello) &&
+      return ps::unpack(f, ack) &&
+             ack.acked_type == static_cast<std::uint8_t>(ps::MsgType::kHello) &&
              ack.acked_seq == seq;
     });
   }
@@ -259,6 +273,8 @@ TEST(QemuFirmware, AWrongProtocolVersionIsRefused) {
   EXPECT_TRUE(telemetry(c).empty());
   // The probe says so, with its exit code for a version mismatch.
   int rc = -1;
-  runCommand(std::string(OMNI_CLI_PATH) + " probe --hello-version 2 --seconds 0.5 --port " + qemu.pty() + " 2>&1", rc);
+  runCommand(std::string(OMNI_CLI_PATH) + " probe --hello-version 2 --seconds 0.5 --port " +
+                 qemu.pty() + " 2>&1",
+             rc);
   EXPECT_EQ(rc, 6);
 }

@@ -24,28 +24,34 @@ inline constexpr std::uint8_t kFirmwareVersionMinor = 0;
 /// Everything the core needs to run; the board's main() (or the simulated
 /// board) fills it from its build constants or robot.yaml.
 struct Config {
-  std::uint32_t boot_id = 1;              ///< differs at every boot/reset (board: from a noise source); != 0
-  std::uint32_t tick_period_us = 1000;    ///< period of Firmware::tick() [us]: the wheel loop rate, [100, 10000]
+  std::uint32_t boot_id = 1;  ///< differs at every boot/reset (board: from a noise source); != 0
+  std::uint32_t tick_period_us =
+      1000;  ///< period of Firmware::tick() [us]: the wheel loop rate, [100, 10000]
   std::uint32_t telemetry_period_ticks = 10;  ///< TELEMETRY every N ticks, [1, 1000]
   std::uint32_t status_period_ticks = 500;    ///< STATUS every N ticks (0.5 s at 1 kHz), [1, 60000]
-  std::uint16_t watchdog_ms = 500;        ///< stop the motors after this long without SET_SPEEDS, [1, 60000]
+  std::uint16_t watchdog_ms =
+      500;  ///< stop the motors after this long without SET_SPEEDS, [1, 60000]
 
   // Wheel speed loops (all four alike), ideal form, output volts.
-  Real kp_v_per_rad_s = Real(3);          ///< [V/(rad/s)] finite, > 0
-  Real ti_s = Real(0.02);                 ///< integral time [s], (0, inf]
-  Real td_s = Real(0.003);                ///< derivative time [s], [0, inf)
+  Real kp_v_per_rad_s = Real(3);               ///< [V/(rad/s)] finite, > 0
+  Real ti_s = Real(0.02);                      ///< integral time [s], (0, inf]
+  Real td_s = Real(0.003);                     ///< derivative time [s], [0, inf)
   Real derivative_filter_tau_s = Real(0.002);  ///< D-term measurement filter [s], [0, inf)
-  std::uint32_t speed_window_ticks = 10;  ///< encoder differencing window of the speed estimate, [1, 64]
-  Real supply_voltage_v = Real(24);       ///< H-bridge supply [V]: duty = |u| / supply, > 0
-  Real voltage_limit_v = Real(24);        ///< loop output limit [V], (0, supply]
-  Real max_wheel_speed_rad_s = Real(32.9);  ///< set points beyond +-this are clamped (flag SETPOINT_CLAMPED), (0, 65.5]
-  Real at_rest_rad_s = Real(0.05);        ///< SET_GAINS accepted only with every |measured speed| <= this, > 0
+  std::uint32_t speed_window_ticks =
+      10;                            ///< encoder differencing window of the speed estimate, [1, 64]
+  Real supply_voltage_v = Real(24);  ///< H-bridge supply [V]: duty = |u| / supply, > 0
+  Real voltage_limit_v = Real(24);   ///< loop output limit [V], (0, supply]
+  Real max_wheel_speed_rad_s =
+      Real(32.9);  ///< set points beyond +-this are clamped (flag SETPOINT_CLAMPED), (0, 65.5]
+  Real at_rest_rad_s =
+      Real(0.05);  ///< SET_GAINS accepted only with every |measured speed| <= this, > 0
 
   // Encoders.
   std::uint32_t motor_counts_per_rev = 38400;    ///< counts per wheel revolution, > 0
   std::uint32_t follower_counts_per_rev = 2000;  ///< counts per follower revolution, > 0
-  std::uint8_t motor_counter_bits = 32;     ///< width of the motor counters, [8, 32]
-  std::uint8_t follower_counter_bits = 16;  ///< width of the follower counters, [8, 16] (protocol limit)
+  std::uint8_t motor_counter_bits = 32;          ///< width of the motor counters, [8, 32]
+  std::uint8_t follower_counter_bits =
+      16;  ///< width of the follower counters, [8, 16] (protocol limit)
 };
 
 /// The setting validate() found out of range (kNone: valid).

@@ -90,7 +90,9 @@ class Firmware {
   /// Current flags (protocol Flags bits; IMU_NEW refers to the next telemetry).
   std::uint16_t flags() const;
   std::uint64_t ticks() const { return ticks_; }
-  std::uint32_t mcuTimeUs() const { return static_cast<std::uint32_t>(ticks_ * config_.tick_period_us); }
+  std::uint32_t mcuTimeUs() const {
+    return static_cast<std::uint32_t>(ticks_ * config_.tick_period_us);
+  }
   bool inSession() const { return session_; }
   std::uint32_t bootId() const { return config_.boot_id; }
   const Counters& counters() const { return counters_; }
@@ -129,8 +131,12 @@ class Firmware {
   bool atRest() const;
   /// Schedule periods; a configuration fault keeps STATUS (and a telemetry
   /// for a direct reader) going at the defaults.
-  std::uint32_t telemetryPeriod() const { return config_error_ == ConfigError::kNone ? config_.telemetry_period_ticks : 10u; }
-  std::uint32_t statusPeriod() const { return config_error_ == ConfigError::kNone ? config_.status_period_ticks : 500u; }
+  std::uint32_t telemetryPeriod() const {
+    return config_error_ == ConfigError::kNone ? config_.telemetry_period_ticks : 10u;
+  }
+  std::uint32_t statusPeriod() const {
+    return config_error_ == ConfigError::kNone ? config_.status_period_ticks : 500u;
+  }
   static Pid::Config pidConfig(const Config& c);
 
   Hal& hal_;

@@ -36,7 +36,9 @@ class SimHal final : public Hal {
  public:
   // --- the simulator's side ------------------------------------------------------
   /// Counter registers (low 32 bits of the plant's counts).
-  void setMotorCounter(int wheel, std::uint32_t value) { motor_[static_cast<std::size_t>(wheel)] = value; }
+  void setMotorCounter(int wheel, std::uint32_t value) {
+    motor_[static_cast<std::size_t>(wheel)] = value;
+  }
   void setFollowerCounter(int follower, std::uint32_t value) {
     follower_[static_cast<std::size_t>(follower)] = value;
   }
@@ -50,9 +52,13 @@ class SimHal final : public Hal {
   void setMicroseconds(std::uint32_t us) { now_us_ = us; }
   /// H-bridge output of wheel i as a voltage [V] for a supply of `supply_v`.
   double motorVoltage(int wheel, double supply_v) const;
-  const MotorCommand& motorCommand(int wheel) const { return cmd_[static_cast<std::size_t>(wheel)]; }
+  const MotorCommand& motorCommand(int wheel) const {
+    return cmd_[static_cast<std::size_t>(wheel)];
+  }
   /// Bytes arriving on the UART's RX pin.
-  void receive(const std::uint8_t* data, std::size_t size) { rx_.insert(rx_.end(), data, data + size); }
+  void receive(const std::uint8_t* data, std::size_t size) {
+    rx_.insert(rx_.end(), data, data + size);
+  }
   /// The UART's RX FIFO is lost at an MCU reset.
   void clearReceive() { rx_.clear(); }
   /// Transmitted bytes go here; without a sink they are taken and dropped.
@@ -63,9 +69,13 @@ class SimHal final : public Hal {
   // --- Hal -------------------------------------------------------------------------
   std::uint32_t microseconds() override { return now_us_; }
   std::uint32_t motorCounter(int wheel) override { return motor_[static_cast<std::size_t>(wheel)]; }
-  std::uint32_t followerCounter(int follower) override { return follower_[static_cast<std::size_t>(follower)]; }
+  std::uint32_t followerCounter(int follower) override {
+    return follower_[static_cast<std::size_t>(follower)];
+  }
   ImuStatus readImu(ImuRaw& out) override;
-  void setMotor(int wheel, const MotorCommand& command) override { cmd_[static_cast<std::size_t>(wheel)] = command; }
+  void setMotor(int wheel, const MotorCommand& command) override {
+    cmd_[static_cast<std::size_t>(wheel)] = command;
+  }
   std::size_t uartRead(std::uint8_t* out, std::size_t capacity) override;
   std::size_t uartWrite(const std::uint8_t* data, std::size_t size) override {
     return sink_ ? sink_->write(data, size) : size;

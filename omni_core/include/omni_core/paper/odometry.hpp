@@ -33,9 +33,9 @@ namespace omni {
 namespace paper {
 
 struct PaperOdometryConfig {
-  std::array<double, 3> wheel_diameter_m{0.058, 0.058, 0.058};  ///< D_enc per encoder [m]
-  std::array<double, 3> counts_per_rev{2000.0, 2000.0, 2000.0}; ///< resolution_enc
-  double encoder_distance_m = 0.2;  ///< d_enc of eq. (15) [m]
+  std::array<double, 3> wheel_diameter_m{0.058, 0.058, 0.058};   ///< D_enc per encoder [m]
+  std::array<double, 3> counts_per_rev{2000.0, 2000.0, 2000.0};  ///< resolution_enc
+  double encoder_distance_m = 0.2;                               ///< d_enc of eq. (15) [m]
   /// false: eq. (17) exactly as printed (0.5 a + 0.5 b, wrong across +-180 deg);
   /// true: the same 0.5/0.5 blend taken on the circle.
   bool wrap_safe_blend = false;
@@ -57,11 +57,11 @@ class PaperOdometry {
   /// imu_yaw_rad: the IMU's yaw relative to the start heading, CCW positive.
   Pose2 update(const std::array<std::int64_t, 3>& count_deltas, double imu_yaw_rad) {
     for (int k = 0; k < 3; ++k) total_counts_[k] += count_deltas[k];
-    const double x_distance = total_counts_[0] * circumference_per_count_[0];   // (13)
-    const double y_distance = total_counts_[1] * circumference_per_count_[1];   // (14)
+    const double x_distance = total_counts_[0] * circumference_per_count_[0];  // (13)
+    const double y_distance = total_counts_[1] * circumference_per_count_[1];  // (14)
     const double enc2 = total_counts_[1] * circumference_per_count_[1];
     const double enc3 = total_counts_[2] * circumference_per_count_[2];
-    const double theta = (enc2 + enc3) / (2.0 * cfg_.encoder_distance_m);       // (15)
+    const double theta = (enc2 + enc3) / (2.0 * cfg_.encoder_distance_m);  // (15)
     const double psi = cfg_.wrap_safe_blend ? blendWrapSafe(theta, imu_yaw_rad)
                                             : blendLiteral(theta, imu_yaw_rad);  // (17)
     const double c = std::cos(start_.yaw_rad + psi);

@@ -15,13 +15,13 @@ struct HBridgeConfig {
   /// |duty| below this is output as 0: pulses shorter than the driver's
   /// minimum on-time only heat it, and the sign would chatter around zero.
   float dead_band = 0.0f;
-  float max_duty = 1.0f;            ///< |duty| is clamped to this (bootstrap drivers need < 1)
+  float max_duty = 1.0f;  ///< |duty| is clamped to this (bootstrap drivers need < 1)
 
   /// Checked once (static_assert on the board's constexpr configuration;
   /// the host tests check the rejected cases).
   constexpr bool valid() const {
-    return period_counts >= 2 && period_counts <= 65536 && dead_band >= 0.0f && max_duty > dead_band &&
-           max_duty <= 1.0f;
+    return period_counts >= 2 && period_counts <= 65536 && dead_band >= 0.0f &&
+           max_duty > dead_band && max_duty <= 1.0f;
   }
 };
 
@@ -48,7 +48,8 @@ inline HBridgeOutput mapDuty(float duty, const HBridgeConfig& cfg) {
     out.reverse = false;
     return out;
   }
-  out.compare = static_cast<std::uint32_t>(magnitude * static_cast<float>(cfg.period_counts) + 0.5f);
+  out.compare =
+      static_cast<std::uint32_t>(magnitude * static_cast<float>(cfg.period_counts) + 0.5f);
   return out;
 }
 

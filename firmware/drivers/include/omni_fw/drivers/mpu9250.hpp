@@ -32,26 +32,28 @@ namespace drivers {
 
 namespace mpu9250_reg {
 constexpr std::uint8_t kSmplrtDiv = 0x19, kConfig = 0x1A, kGyroConfig = 0x1B, kAccelConfig = 0x1C,
-                       kAccelConfig2 = 0x1D, kI2cMstCtrl = 0x24, kI2cSlv0Addr = 0x25, kI2cSlv0Reg = 0x26,
-                       kI2cSlv0Ctrl = 0x27, kAccelXoutH = 0x3B, kExtSensData00 = 0x49, kI2cSlv0Do = 0x63,
-                       kUserCtrl = 0x6A, kPwrMgmt1 = 0x6B, kPwrMgmt2 = 0x6C, kWhoAmI = 0x75;
+                       kAccelConfig2 = 0x1D, kI2cMstCtrl = 0x24, kI2cSlv0Addr = 0x25,
+                       kI2cSlv0Reg = 0x26, kI2cSlv0Ctrl = 0x27, kAccelXoutH = 0x3B,
+                       kExtSensData00 = 0x49, kI2cSlv0Do = 0x63, kUserCtrl = 0x6A, kPwrMgmt1 = 0x6B,
+                       kPwrMgmt2 = 0x6C, kWhoAmI = 0x75;
 constexpr std::uint8_t kWhoAmIMpu9250 = 0x71, kWhoAmIMpu9255 = 0x73;
 constexpr std::uint8_t kReadFlag = 0x80;  ///< SPI: MSB of the address byte set = read
 // AK8963 (I2C address 0x0C)
-constexpr std::uint8_t kAkAddress = 0x0C, kAkWia = 0x00, kAkSt1 = 0x02, kAkCntl1 = 0x0A, kAkCntl2 = 0x0B,
-                       kAkAsax = 0x10;
+constexpr std::uint8_t kAkAddress = 0x0C, kAkWia = 0x00, kAkSt1 = 0x02, kAkCntl1 = 0x0A,
+                       kAkCntl2 = 0x0B, kAkAsax = 0x10;
 constexpr std::uint8_t kAkWiaValue = 0x48;
-constexpr std::uint8_t kAkCntl1PowerDown = 0x00, kAkCntl1FuseRom = 0x0F, kAkCntl1Continuous100Hz16Bit = 0x16;
+constexpr std::uint8_t kAkCntl1PowerDown = 0x00, kAkCntl1FuseRom = 0x0F,
+                       kAkCntl1Continuous100Hz16Bit = 0x16;
 }  // namespace mpu9250_reg
 
 enum class ImuStatus : std::uint8_t {
   kOk = 0,
   kNotInitialized,
-  kBusError,     ///< an SPI transfer timed out
-  kNoAnswer,     ///< WHO_AM_I read 0x00 or 0xFF: nothing drives MISO
-  kWrongDevice,  ///< WHO_AM_I is another chip's
+  kBusError,          ///< an SPI transfer timed out
+  kNoAnswer,          ///< WHO_AM_I read 0x00 or 0xFF: nothing drives MISO
+  kWrongDevice,       ///< WHO_AM_I is another chip's
   kConfigNotApplied,  ///< a configuration register did not read back as written
-  kMagNoAnswer,  ///< accel/gyro fine, the AK8963 did not answer (mag reads 0)
+  kMagNoAnswer,       ///< accel/gyro fine, the AK8963 did not answer (mag reads 0)
 };
 
 /// One reading in the protocol's LSBs, body axes.
