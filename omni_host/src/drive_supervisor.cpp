@@ -308,7 +308,7 @@ CommandResult DriveSupervisor::startRoute(
     return {CommandStatus::kInvalidRoute, e.what()};
   }
   if (state_ == DriveState::kRoute) endRoute(false, false, true);
-  follower_ = std::move(candidate);
+  follower_ = candidate;  // trivially copyable: a move would copy too
   route_ = waypoints;
   route_start_ = start;
   route_started_s_ = now();

@@ -135,7 +135,8 @@ std::uint16_t crc16CcittBitwise(const std::uint8_t* data, std::size_t size, std:
 }
 
 std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* out,
-                       std::size_t cap) {
+                       std::size_t out_capacity) {
+  const std::size_t cap = out_capacity;
   if (cap < size + size / 254 + 1) return 0;
   std::size_t code_at = 0;  // where the current block's code byte goes
   std::size_t o = 1;
@@ -159,7 +160,8 @@ std::size_t cobsEncode(const std::uint8_t* in, std::size_t size, std::uint8_t* o
 }
 
 std::size_t cobsDecode(const std::uint8_t* in, std::size_t size, std::uint8_t* out,
-                       std::size_t cap) {
+                       std::size_t out_capacity) {
+  const std::size_t cap = out_capacity;
   std::size_t i = 0, o = 0;
   while (i < size) {
     const std::uint8_t code = in[i++];

@@ -204,8 +204,9 @@ bool goalToWaypoint(const geometry_msgs::PoseStamped& goal, const std::string& o
   return true;
 }
 
-bool checkReach(const std::vector<Waypoint>& wps, const Pose2& from, double max_distance_m,
+bool checkReach(const std::vector<Waypoint>& waypoints, const Pose2& from, double max_distance_m,
                 std::string& error) {
+  const std::vector<Waypoint>& wps = waypoints;
   for (std::size_t i = 0; i < wps.size(); ++i) {
     const double d = std::hypot(wps[i].x_m - from.x_m, wps[i].y_m - from.y_m);
     if (!(d <= max_distance_m)) {
@@ -271,7 +272,7 @@ bool pathToWaypoints(const nav_msgs::Path& path, const std::string& odom_frame, 
     const auto& q = ps.pose.orientation;
     Pose2 checked;
     if (!toPose2(p.x, p.y, 0.0, checked, error)) {
-      error = "poses[" + std::to_string(i) + "]: " + error;
+      error.insert(0, "poses[" + std::to_string(i) + "]: ");
       return false;
     }
     Waypoint w{p.x, p.y, false, 0.0};

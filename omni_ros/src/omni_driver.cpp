@@ -80,7 +80,7 @@ class ForwardRobotIO final : public RobotIO {
 
 }  // namespace
 
-OmniDriver::OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
+OmniDriver::OmniDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
     : nh_(nh), pnh_(pnh), params_(readDriverParams(pnh)), updater_(nh, pnh) {
   warnUnknownParameters(pnh_);
   const std::string robot_yaml = orDefault(params_.robot_config, "robot.yaml");
@@ -300,7 +300,8 @@ void OmniDriver::onPath(const nav_msgs::Path::ConstPtr& msg) {
   startRouteLocked(wps, "waypoint route");
 }
 
-void OmniDriver::startRouteLocked(const std::vector<Waypoint>& wps, const char* what) {
+void OmniDriver::startRouteLocked(const std::vector<Waypoint>& waypoints, const char* what) {
+  const std::vector<Waypoint>& wps = waypoints;
   std::string error;
   if (!checkReach(wps, sup_->drivingEstimate(), params_.max_goal_distance_m, error)) {
     ROS_WARN("omni_driver: %s rejected: %s", what, error.c_str());

@@ -126,7 +126,8 @@ void LinkSession::sendHello(double now_s) {
   send(h);
 }
 
-void LinkSession::setWheelSpeeds(const std::array<double, kNumWheels>& sp) {
+void LinkSession::setWheelSpeeds(const std::array<double, kNumWheels>& setpoints_rad_s) {
+  const std::array<double, kNumWheels>& sp = setpoints_rad_s;
   if (st_.fault) {
     ++st_.setpoints_overridden;  // zeros are being sent by the fault handling
     return;

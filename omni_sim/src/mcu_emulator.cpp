@@ -479,8 +479,8 @@ int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
         const std::string s = value();
         double x = 0, y = 0, yaw = 0;
         char extra = 0;
-        // NOLINTNEXTLINE(cert-err34-c): n counts the fields read; overflow gives inf, refused
-        // below.
+        // n counts the fields read; an overflowing value reads as inf, refused below.
+        // NOLINTNEXTLINE(cert-err34-c)
         const int n = std::sscanf(s.c_str(), "%lf,%lf,%lf%c", &x, &y, &yaw, &extra);
         if (n < 2 || n > 3 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw))
           throw UsageError("--start: expected X,Y[,YAW_DEG], got '" + s + "'");

@@ -394,7 +394,8 @@ struct Plant::Impl {
                           (gyro_sigma > 0.0 ? gyro_sigma * rng_gyro.gaussian() : 0.0);
       imu.accel_m_s2[k] = static_cast<double>(fb[k] + accel_bias[k]) +
                           (accel_sigma > 0.0 ? accel_sigma * rng_accel.gaussian() : 0.0);
-      const double soft = S[3 * k] * mb[0] + S[3 * k + 1] * mb[1] + S[3 * k + 2] * mb[2];
+      const std::size_t row = 3 * static_cast<std::size_t>(k);
+      const double soft = S[row] * mb[0] + S[row + 1] * mb[1] + S[row + 2] * mb[2];
       imu.mag_tesla[k] = soft + n.mag_hard_iron_t[k] +
                          (n.mag_noise_t > 0.0 ? n.mag_noise_t * rng_mag.gaussian() : 0.0);
     }

@@ -42,6 +42,7 @@ class Child {
       close(out[0]);
       close(out[1]);
       std::vector<char*> argv;
+      argv.reserve(args.size() + 1);
       for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
       execv(argv[0], argv.data());
@@ -115,7 +116,7 @@ struct TempDir {
 /// A zig-zag of 30 legs of 60 cm at 1 cm/s: 30 minutes of robot time (more
 /// than 6 s of wall time even for an unpaced simulator at 300x real time).
 std::string writeLongRoute(const TempDir& dir) {
-  const std::string file = (dir.path / "long.yaml").string();
+  std::string file = (dir.path / "long.yaml").string();
   std::ofstream f(file);
   f << "name: long-zigzag\nunits: cm\nmode: trajectory\nmax_speed: 1\nstart: {x: 0, y: 0, heading: "
        "0}\n"

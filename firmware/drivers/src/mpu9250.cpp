@@ -138,7 +138,7 @@ bool Mpu9250::read(ImuRaw& out) {
     fail(ImuStatus::kBusError);
     return false;
   }
-  for (int i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < 3; ++i) {
     out.accel[i] = be16(b + 2 * i);
     out.gyro[i] = be16(b + 8 + 2 * i);
   }

@@ -220,8 +220,8 @@ class TiltCompensatedCompass {
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cfg_.soft_iron_matrix);
     // A copy on purpose: with a reference GCC 12 warns -Wmaybe-uninitialized
     // inside Eigen's fixed-size SVD.
-    const Eigen::Vector3d sv =
-        svd.singularValues();  // NOLINT(performance-unnecessary-copy-initialization)
+    // NOLINTNEXTLINE(performance-unnecessary-copy-initialization)
+    const Eigen::Vector3d sv = svd.singularValues();
     const double condition = sv(2) > 0.0 ? sv(0) / sv(2) : std::numeric_limits<double>::infinity();
     requireInRange("soft_iron_matrix condition number", condition, 1.0, Bound::kClosed,
                    kMaxSoftIronCondition, Bound::kClosed);

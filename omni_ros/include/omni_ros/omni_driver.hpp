@@ -58,7 +58,7 @@ class OmniDriver {
   /// Reads and validates the parameters, opens the backend, advertises.
   /// Throws ParameterError (bad parameter) or std::runtime_error (config
   /// files, backend).
-  OmniDriver(ros::NodeHandle nh, ros::NodeHandle pnh);
+  OmniDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   ~OmniDriver();
   OmniDriver(const OmniDriver&) = delete;
   OmniDriver& operator=(const OmniDriver&) = delete;

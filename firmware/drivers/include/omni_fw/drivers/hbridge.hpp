@@ -48,8 +48,10 @@ inline HBridgeOutput mapDuty(float duty, const HBridgeConfig& cfg) {
     out.reverse = false;
     return out;
   }
-  out.compare =
-      static_cast<std::uint32_t>(magnitude * static_cast<float>(cfg.period_counts) + 0.5f);
+  const float counts = magnitude * static_cast<float>(cfg.period_counts);
+  // counts >= 0, so +0.5 then truncation rounds to nearest without a libm call.
+  // NOLINTNEXTLINE(bugprone-incorrect-roundings)
+  out.compare = static_cast<std::uint32_t>(counts + 0.5f);
   return out;
 }
 
