@@ -32,6 +32,9 @@ class SimRobotView final : public SimulationView {
     return SimArena{a.half_x_m, a.half_y_m};
   }
   double footprintRadiusM() const override { return sim::footprintRadiusM(robot_.config()); }
+  SimSensorTruth sensorTruth() const override {
+    return {};  // TODO(sim helper): filled from the plant's drawn terms
+  }
 
  private:
   sim::SimRobot& robot_;

@@ -40,6 +40,11 @@ struct PoseEstimatorConfig {
   /// only used when absolute headings are passed to update().
   double heading_time_constant_s = 30.0;
   GyroBiasConfig gyro_bias{};
+  /// z-gyro sensitivity scale factor, measured rate / true rate, in [0.5, 2]
+  /// (1 = as the datasheet's nominal LSB). The MPU-9250's is 1 +- 0.03 at
+  /// 25 C (PS-MPU-9250A-01, Table 1); `omni calibrate` estimates it
+  /// (docs/calibration.md). The rate used is (gz - bias) / gyro_z_scale.
+  double gyro_z_scale = 1.0;
   /// A step is "stationary" (for the gyro bias) when every follower moved at
   /// most this many counts.
   int stationary_max_counts = 0;
@@ -68,6 +73,8 @@ class PoseEstimator {
         heading_(ComplementaryHeadingConfig{config.heading_time_constant_s, 0.0}),
         gyro_bias_(config.gyro_bias) {
     requireInRange("gyro_weight", cfg_.gyro_weight, 0.0, Bound::kClosed, 1.0, Bound::kClosed);
+    requireInRange("gyro_z_scale", cfg_.gyro_z_scale, 0.5, Bound::kClosed, 2.0, Bound::kClosed);
+    inv_gyro_z_scale_ = 1.0 / cfg_.gyro_z_scale;
     requireInRange("stationary_max_counts", cfg_.stationary_max_counts, 0, Bound::kClosed, 1000,
                    Bound::kClosed);
   }
@@ -97,7 +104,7 @@ class PoseEstimator {
       // At standstill (followers see no motion) the gyro only feeds the bias
       // estimate: a zero-rate update, so its bias cannot drift the heading.
       if (cfg_.gyro_weight > 0.0 && !stationary) {
-        const double gyro_dyaw = gyro_bias_.corrected(gyro_z_rad_s) * dt_s;
+        const double gyro_dyaw = gyro_bias_.corrected(gyro_z_rad_s) * inv_gyro_z_scale_ * dt_s;
         dyaw = (1.0 - cfg_.gyro_weight) * xi.dyaw_rad + cfg_.gyro_weight * gyro_dyaw;
       }
     }
@@ -165,6 +172,7 @@ class PoseEstimator {
   }
 
   PoseEstimatorConfig cfg_;
+  double inv_gyro_z_scale_ = 1.0;
   FollowerOdometry odometry_;
   std::array<EncoderTracker, 3> trackers_;
   ComplementaryHeadingFilter heading_;

@@ -9,6 +9,7 @@
 /// for publishing truth; the drive loop never does.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,6 +23,9 @@ namespace host {
 struct BackendOptions {
   std::string kind = "sim";         ///< "sim" or "serial"
   std::string robot_yaml;           ///< robot.yaml (sim: the whole model)
+  /// sim: robot.yaml of the robot the simulator builds (`--plant`), while
+  /// the host keeps believing robot_yaml; empty = robot_yaml.
+  std::string plant_yaml;
   std::string noise = "realistic";  ///< sim: profile name or file
   std::uint64_t seed = 1;           ///< sim: seed of every random source
   bool realtime = false;            ///< sim: pace to the wall clock
@@ -36,6 +40,35 @@ struct SimTruth {
   Pose2 pose{};             ///< base_link in the world frame (arena centre, z up)
   Twist2 twist_world{};     ///< vx, vy in world axes [m/s], wz [rad/s]
   Twist2 twist_body{};      ///< vx, vy in base_link axes [m/s], wz [rad/s]
+};
+
+/// One follower as the simulated plant really is (evaluation only).
+struct SimFollowerTruth {
+  std::array<double, 2> position_m{};         ///< true contact point in base_link [m]
+  std::array<double, 2> rolling_direction{};  ///< true unit rolling direction
+  double diameter_m = 0.0;                    ///< true wheel diameter [m]
+  double slip_mean_rel = 0.0;                 ///< mean fraction of travel lost to slip
+  /// The diameter the counts imply, diameter_m / (1 - slip_mean_rel) [m]:
+  /// what a calibration can find.
+  double effective_diameter_m = 0.0;
+};
+
+/// The simulated sensors' systematic terms as drawn for this seed
+/// (evaluation only: to judge a calibration against the truth).
+struct SimSensorTruth {
+  std::array<SimFollowerTruth, kNumFollowers> followers{};
+  /// gyro reading = M (true body rate) + nonlinearity + bias + noise; M row-major
+  std::array<double, 9> gyro_matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::array<double, 3> gyro_nonlinearity_rel{};  ///< per axis, fraction of full scale
+  double gyro_full_scale_rad_s = 0.0;             ///< range the nonlinearity refers to [rad/s]
+  std::array<double, 3> gyro_bias_initial_rad_s{};  ///< at t = 0 [rad/s]
+  /// accel reading = M (true specific force) + bias + noise; M row-major
+  std::array<double, 9> accel_matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::array<double, 3> accel_bias_m_s2{};
+  std::array<double, 3> mag_hard_iron_t{};                       ///< [T]
+  std::array<double, 9> mag_soft_iron{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< row-major
+  std::array<double, 3> magnetic_field_world_t{};                ///< [T]
+  double gravity_m_s2 = 9.80665;
 };
 
 /// Arena extent, world frame: x in [-half_x, half_x], y in [-half_y, half_y].
@@ -57,6 +90,8 @@ class SimulationView {
   virtual SimArena arena() const = 0;
   /// Radius of the circle about base_link that holds the chassis [m].
   virtual double footprintRadiusM() const = 0;
+  /// The plant's true sensor geometry and systematic errors.
+  virtual SimSensorTruth sensorTruth() const = 0;
 };
 
 /// An opened backend. `sim` is declared after `io`, so it is destroyed first.

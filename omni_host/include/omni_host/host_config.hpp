@@ -8,6 +8,7 @@
 
 #include "omni_config/range.hpp"
 #include "omni_core/follower_odometry.hpp"
+#include "omni_core/imu_attitude.hpp"
 #include "omni_core/limits.hpp"
 #include "omni_core/pose_estimator.hpp"
 #include "omni_core/waypoint_follower.hpp"
@@ -47,6 +48,11 @@ struct HostConfig {
   bool use_magnetometer = false;        ///< estimator.use_magnetometer
   double calibration_time_s = 2.0;      ///< estimator.calibration_time_s
   WaypointFollowerConfig route{};       ///< route.* + position_controller.*
+
+  // Calibration (omni_host/calibration.hpp; identity unless a calibration file is applied)
+  MagnetometerConfig magnetometer{};  ///< hard/soft-iron terms of the compass
+  TiltAngles accel_level{};           ///< accelerometer reading at rest on a level floor [rad]
+  std::string calibration_file;       ///< the calibration applied, empty if none
 };
 
 /// Reads only wheels.radius_m and wheels.distance_m of robot.yaml (for omni ik/fk).
