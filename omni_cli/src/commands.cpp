@@ -14,6 +14,7 @@
 #include "omni_core/presets.hpp"
 #include "omni_core/units.hpp"
 #include "omni_core/ziegler_nichols.hpp"
+#include "omni_host/backend.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_sim/dc_motor.hpp"
 #include "omni_sim/sim_config.hpp"
@@ -335,7 +336,8 @@ void checkRoutesRunTime(const std::vector<Route>& routes, const host::HostConfig
 void checkRoutesFit(const std::vector<Route>& routes, const host::BackendOptions& backend) {
   sim::SimConfig c;
   try {
-    c = sim::loadSimConfig(backend.robot_yaml, backend.noise);
+    // The arena and the footprint are the plant's (--plant), not the host's belief.
+    c = sim::loadPlantConfig(host::plantYaml(backend), backend.robot_yaml, backend.noise);
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }

@@ -57,6 +57,9 @@ constexpr const char* kRunUsage =
     "  --config FILE          robot parameters (default <config>/robot.yaml)\n"
     "  --control FILE         control parameters (default <config>/control.yaml)\n"
     "  --noise PROFILE        ideal | realistic | paper-like | FILE (default realistic)\n"
+    "  --plant FILE           robot.yaml of the robot the simulator builds (same schema and\n"
+    "                         checks as --config), while the host believes --config's\n"
+    "                         (default: --config's file)\n"
     "  --seed N               seed of every random source (default 1)\n"
     "  --trials N             Monte Carlo over seeds N, N+1, ... (default 1)\n"
     "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
@@ -93,7 +96,8 @@ void progress(bool show, int done, int total) {
 
 int cmdRun(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
-               {"backend", "port", "baud", "config", "control", "noise", "seed", "trials", "out"});
+               {"backend", "port", "baud", "config", "control", "noise", "seed", "trials", "out",
+                "plant"});
   if (a.flag("help")) {
     std::cout << kRunUsage;
     return 0;
@@ -109,6 +113,10 @@ int cmdRun(int argc, char** argv) {
   }
   opt.backend.robot_yaml = opt.host.robot_file;
   opt.backend.noise = a.value("noise", "realistic");
+  opt.backend.plant_yaml = a.value("plant", "");
+  if (!opt.backend.plant_yaml.empty() && opt.backend.kind != "sim") {
+    throw UsageError("--plant: only with --backend sim (the serial backend's plant is the robot)");
+  }
   opt.backend.port = a.value("port", "");
   if (opt.backend.kind == "serial" && opt.backend.port.empty()) {
     throw UsageError("--backend serial needs --port DEV");

@@ -33,7 +33,24 @@ class SimRobotView final : public SimulationView {
   }
   double footprintRadiusM() const override { return sim::footprintRadiusM(robot_.config()); }
   SimSensorTruth sensorTruth() const override {
-    return {};  // TODO(sim helper): filled from the plant's drawn terms
+    const sim::SensorTruth& t = robot_.sensorTruth();
+    SimSensorTruth out;
+    for (std::size_t k = 0; k < out.followers.size(); ++k) {
+      const sim::FollowerTruth& f = t.followers[k];
+      out.followers[k] = SimFollowerTruth{f.position_m, f.rolling_direction, f.diameter_m,
+                                          f.slip_mean_rel, f.effectiveDiameterM()};
+    }
+    out.gyro_matrix = t.gyro_matrix;
+    out.gyro_nonlinearity_rel = t.gyro_nonlinearity_rel_fs;
+    out.gyro_full_scale_rad_s = t.gyro_full_scale_rad_s;
+    out.gyro_bias_initial_rad_s = t.gyro_bias_initial_rad_s;
+    out.accel_matrix = t.accel_matrix;
+    out.accel_bias_m_s2 = t.accel_bias_m_s2;
+    out.mag_hard_iron_t = t.mag_hard_iron_t;
+    out.mag_soft_iron = t.mag_soft_iron;
+    out.magnetic_field_world_t = t.magnetic_field_world_t;
+    out.gravity_m_s2 = t.gravity_m_s2;
+    return out;
   }
 
  private:
@@ -48,11 +65,16 @@ class SimRobotView final : public SimulationView {
 
 }  // namespace
 
+std::string plantYaml(const BackendOptions& options) {
+  return options.plant_yaml.empty() ? options.robot_yaml : options.plant_yaml;
+}
+
 Backend openBackend(const BackendOptions& o) {
   Backend b;
   if (o.kind == "sim") {
 #ifdef OMNI_HOST_HAVE_SIM
-    const sim::SimConfig cfg = sim::loadSimConfig(o.robot_yaml, o.noise);
+    // The robot the simulator builds: --plant's robot.yaml, else the configured one.
+    const sim::SimConfig cfg = sim::loadPlantConfig(plantYaml(o), o.robot_yaml, o.noise);
     auto robot = std::make_unique<sim::SimRobot>(cfg, o.seed);
     robot->setPacing(o.realtime);
     b.sim = std::make_unique<SimRobotView>(*robot);

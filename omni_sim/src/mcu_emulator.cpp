@@ -39,6 +39,8 @@ constexpr const char* kUsage =
     "Emulates the robot's master microcontroller on a pseudo-terminal (path printed\n"
     "on the first stdout line), with the Bullet simulator as its plant.\n"
     "  --robot FILE        robot.yaml (default: the package's config/robot.yaml)\n"
+    "  --plant FILE        robot.yaml of the robot simulated (plant and board) when it differs\n"
+    "                      from --robot's, which the host believes (default: --robot's file)\n"
     "  --noise NAME|FILE   noise profile (default realistic)\n"
     "  --seed N            seed of every random source (default 1)\n"
     "  --start X,Y,YAW     world start pose [m, m, deg] (default 0,0,0)\n"
@@ -313,8 +315,9 @@ class Emulator {
 
  private:
   static sim::SimConfig loadConfig(const EmulatorOptions& o) {
+    const std::string robot = o.robot_yaml.empty() ? defaultRobotYaml() : o.robot_yaml;
     sim::SimConfig c =
-        sim::loadSimConfig(o.robot_yaml.empty() ? defaultRobotYaml() : o.robot_yaml, o.noise);
+        sim::loadPlantConfig(o.plant_yaml.empty() ? robot : o.plant_yaml, robot, o.noise);
     if (o.period_ms > 0) c.simulation.sample_period_s = o.period_ms * 1e-3;
     return c;
   }
@@ -471,6 +474,8 @@ int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
         return 1;
       } else if (a == "--robot") {
         o.robot_yaml = value();
+      } else if (a == "--plant") {
+        o.plant_yaml = value();
       } else if (a == "--noise") {
         o.noise = value();
       } else if (a == "--seed") {

@@ -19,6 +19,7 @@
 
 #include "omni_core/angles.hpp"
 #include "omni_core/presets.hpp"
+#include "omni_protocol/protocol.hpp"
 #include "omni_sim/dc_motor.hpp"
 #include "omni_sim/rng.hpp"
 
@@ -79,6 +80,36 @@ btVector3 toBt(double x, double y, double z) {
   return btVector3(static_cast<btScalar>(x), static_cast<btScalar>(y), static_cast<btScalar>(z));
 }
 
+using Mat3 = std::array<double, 9>;  // row-major
+
+/// 1 + e on the diagonal (e uniform in +-scale_max), uniform in +-cross_max
+/// off it: a sensitivity matrix as the datasheet bounds it. Draw order:
+/// three diagonal terms, then the six off-diagonals row by row.
+Mat3 drawSensitivity(Rng& rng, double scale_max, double cross_max) {
+  Mat3 m{};
+  for (int k = 0; k < 3; ++k) m[static_cast<std::size_t>(4 * k)] = 1.0 + rng.symmetric(scale_max);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      if (r != c) m[static_cast<std::size_t>(3 * r + c)] = rng.symmetric(cross_max);
+    }
+  }
+  return m;
+}
+
+double rowTimes(const Mat3& m, int row, const double (&v)[3]) {
+  const std::size_t r = 3 * static_cast<std::size_t>(row);
+  return m[r] * v[0] + m[r + 1] * v[1] + m[r + 2] * v[2];
+}
+
+/// Nonlinearity of one gyro axis: n * FS * 1.5 * ((w / FS)^2 - 1/3), the
+/// quadratic whose best-fit straight line over [-FS, FS] is zero and whose
+/// largest deviation from it is n * FS (at w = 0 and w = +-FS), as the
+/// datasheet's "nonlinearity, best-fit straight line" bounds it.
+double gyroNonlinearity(double n_rel_fs, double full_scale_rad_s, double w_rad_s) {
+  const double u = w_rad_s / full_scale_rad_s;
+  return n_rel_fs * full_scale_rad_s * 1.5 * (u * u - 1.0 / 3.0);
+}
+
 }  // namespace
 
 struct Plant::Impl {
@@ -118,7 +149,8 @@ struct Plant::Impl {
   std::array<std::int64_t, kNumWheels> motor_count{};
   std::array<std::int64_t, kNumFollowers> follower_count{};
 
-  // IMU.
+  // IMU. The drawn systematic terms live in `truth_terms` (matrices, nonlinearity).
+  SensorTruth truth_terms;
   Rng rng_gyro, rng_accel, rng_mag, rng_follower, rng_init;
   btVector3 gyro_bias{0, 0, 0};
   btVector3 accel_bias{0, 0, 0};
@@ -275,11 +307,7 @@ struct Plant::Impl {
       world->addConstraint(hinges[i].get(), true);
     }
 
-    for (int k = 0; k < kNumFollowers; ++k) {
-      const auto& f = cfg.followers.followers[k];
-      follower_pos[k] = toBt(f.position_m[0], f.position_m[1], -R);  // on the floor
-      follower_dir[k] = toBt(f.rolling_direction[0], f.rolling_direction[1], 0);
-    }
+    // Follower contact points and rolling directions: drawSystematicTerms.
   }
 
   void initNoise() {
@@ -296,6 +324,44 @@ struct Plant::Impl {
       follower_true_diameter[k] = cfg.followers.followers[k].wheel_diameter_m *
                                   (1.0 + n.follower_diameter_error_rel * rng_init.gaussian());
     }
+    drawSystematicTerms();
+  }
+
+  /// The datasheet sensitivity terms and the follower mount errors. Drawn
+  /// after every older start-up draw, so that a seed's biases and follower
+  /// diameters are those it gave before these terms existed.
+  void drawSystematicTerms() {
+    const auto& n = cfg.noise;
+    SensorTruth& t = truth_terms;
+    t.gyro_matrix = drawSensitivity(rng_init, n.gyro_scale_error_max_rel, n.gyro_cross_axis_max_rel);
+    for (double& nl : t.gyro_nonlinearity_rel_fs)
+      nl = rng_init.symmetric(n.gyro_nonlinearity_max_rel_fs);
+    t.gyro_full_scale_rad_s = gyroFullScaleRadS();
+    t.accel_matrix =
+        drawSensitivity(rng_init, n.accel_scale_error_max_rel, n.accel_cross_axis_max_rel);
+    const double R = cfg.wheels.radius_m;
+    for (int k = 0; k < kNumFollowers; ++k) {
+      const auto& f = cfg.followers.followers[k];
+      FollowerTruth& ft = t.followers[static_cast<std::size_t>(k)];
+      ft.position_m = {f.position_m[0] + rng_init.symmetric(n.follower_position_error_max_m),
+                       f.position_m[1] + rng_init.symmetric(n.follower_position_error_max_m)};
+      const double a = rng_init.symmetric(n.follower_direction_error_max_rad);
+      const double c = std::cos(a), s = std::sin(a);
+      ft.rolling_direction = {c * f.rolling_direction[0] - s * f.rolling_direction[1],
+                              s * f.rolling_direction[0] + c * f.rolling_direction[1]};
+      ft.diameter_m = follower_true_diameter[k];
+      ft.slip_mean_rel = n.follower_slip_mean_rel;
+      follower_pos[k] = toBt(ft.position_m[0], ft.position_m[1], -R);  // on the floor
+      follower_dir[k] = toBt(ft.rolling_direction[0], ft.rolling_direction[1], 0);
+    }
+    for (int k = 0; k < 3; ++k) {
+      t.gyro_bias_initial_rad_s[k] = static_cast<double>(gyro_bias[k]);
+      t.accel_bias_m_s2[k] = static_cast<double>(accel_bias[k]);
+    }
+    t.mag_hard_iron_t = n.mag_hard_iron_t;
+    t.mag_soft_iron = n.mag_soft_iron;
+    t.magnetic_field_world_t = cfg.imu.magnetic_field_world_t;
+    t.gravity_m_s2 = cfg.simulation.gravity_m_s2;
   }
 
   void resetPose(const Pose2& p) {
@@ -383,20 +449,24 @@ struct Plant::Impl {
     btVector3 f = (v - prev_velocity_imu) / static_cast<btScalar>(period);
     prev_velocity_imu = v;
     f += toBt(0, 0, cfg.simulation.gravity_m_s2);
-    const btVector3 fb = rt * f;
-    const btVector3 wb = rt * chassis->getAngularVelocity();
+    const btVector3 fb_bt = rt * f;
+    const btVector3 wb_bt = rt * chassis->getAngularVelocity();
     const auto& n = cfg.noise;
     const auto& B = cfg.imu.magnetic_field_world_t;
-    const btVector3 mb = rt * toBt(B[0], B[1], B[2]);
-    const auto& S = n.mag_soft_iron;
+    const btVector3 mb_bt = rt * toBt(B[0], B[1], B[2]);
+    const double fb[3] = {fb_bt.x(), fb_bt.y(), fb_bt.z()};
+    const double wb[3] = {wb_bt.x(), wb_bt.y(), wb_bt.z()};
+    const double mb[3] = {mb_bt.x(), mb_bt.y(), mb_bt.z()};
+    const SensorTruth& t = truth_terms;
     for (int k = 0; k < 3; ++k) {
-      imu.gyro_rad_s[k] = static_cast<double>(wb[k] + gyro_bias[k]) +
-                          (gyro_sigma > 0.0 ? gyro_sigma * rng_gyro.gaussian() : 0.0);
-      imu.accel_m_s2[k] = static_cast<double>(fb[k] + accel_bias[k]) +
+      imu.gyro_rad_s[k] =
+          rowTimes(t.gyro_matrix, k, wb) +
+          gyroNonlinearity(t.gyro_nonlinearity_rel_fs[k], t.gyro_full_scale_rad_s, wb[k]) +
+          static_cast<double>(gyro_bias[k]) +
+          (gyro_sigma > 0.0 ? gyro_sigma * rng_gyro.gaussian() : 0.0);
+      imu.accel_m_s2[k] = rowTimes(t.accel_matrix, k, fb) + static_cast<double>(accel_bias[k]) +
                           (accel_sigma > 0.0 ? accel_sigma * rng_accel.gaussian() : 0.0);
-      const std::size_t row = 3 * static_cast<std::size_t>(k);
-      const double soft = S[row] * mb[0] + S[row + 1] * mb[1] + S[row + 2] * mb[2];
-      imu.mag_tesla[k] = soft + n.mag_hard_iron_t[k] +
+      imu.mag_tesla[k] = rowTimes(n.mag_soft_iron, k, mb) + n.mag_hard_iron_t[k] +
                          (n.mag_noise_t > 0.0 ? n.mag_noise_t * rng_mag.gaussian() : 0.0);
     }
     if (gyro_rw_sigma > 0.0) {
@@ -460,6 +530,10 @@ bool Plant::takeImu(ImuReading& out) {
 void Plant::resetPose(const Pose2& world_pose) { impl_->resetPose(world_pose); }
 
 GroundTruth Plant::truth() const { return impl_->truth(); }
+
+const SensorTruth& Plant::sensorTruth() const { return impl_->truth_terms; }
+
+double gyroFullScaleRadS() { return 250.0 * 131.0 * protocol::kGyroLsbRadS; }
 
 ArenaBounds Plant::arena() const { return impl_->bounds; }
 

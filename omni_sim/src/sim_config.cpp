@@ -160,15 +160,25 @@ void validate(const SimConfig& c, const Locator& w) {
   requireNonNegative("gyro.bias_initial_max_rad_s", nz.gyro_bias_initial_max_rad_s, w);
   requireNonNegative("gyro.bias_random_walk_rad_s_sqrt_s", nz.gyro_bias_random_walk_rad_s_sqrt_s,
                      w);
+  // Datasheet-scale terms; the bounds keep M well away from singular.
+  requireRange("gyro.scale_error_max_rel", nz.gyro_scale_error_max_rel, 0.0, 0.2, w);
+  requireRange("gyro.cross_axis_max_rel", nz.gyro_cross_axis_max_rel, 0.0, 0.1, w);
+  requireRange("gyro.nonlinearity_max_rel_fs", nz.gyro_nonlinearity_max_rel_fs, 0.0, 0.05, w);
   requireNonNegative("accel.noise_density_m_s2_sqrt_hz", nz.accel_noise_density_m_s2_sqrt_hz, w);
   for (double b : nz.accel_bias_initial_max_m_s2)
     requireNonNegative("accel.bias_initial_max_m_s2", b, w);
+  requireRange("accel.scale_error_max_rel", nz.accel_scale_error_max_rel, 0.0, 0.2, w);
+  requireRange("accel.cross_axis_max_rel", nz.accel_cross_axis_max_rel, 0.0, 0.1, w);
   requireNonNegative("mag.noise_t", nz.mag_noise_t, w);
   for (double b : nz.mag_hard_iron_t) requireFinite("mag.hard_iron_t", b, w);
   for (double b : nz.mag_soft_iron) requireFinite("mag.soft_iron", b, w);
   requireRange("follower.diameter_error_rel", nz.follower_diameter_error_rel, 0.0, 0.1, w);
   requireRange("follower.slip_mean_rel", nz.follower_slip_mean_rel, 0.0, 0.5, w);
   requireNonNegative("follower.slip_noise_m_sqrt_m", nz.follower_slip_noise_m_sqrt_m, w);
+  // A centimetre or 10 degrees is a broken mount, not a tolerance.
+  requireRange("follower.position_error_max_m", nz.follower_position_error_max_m, 0.0, 0.01, w);
+  requireRange("follower.direction_error_max_rad", nz.follower_direction_error_max_rad, 0.0,
+               0.175, w);
 }
 
 std::string directoryOf(const std::string& path) {
@@ -275,12 +285,17 @@ void readNoise(config::Section& root, NoiseParams& n) {
     n.gyro_noise_density_rad_s_sqrt_hz = r.number("noise_density_rad_s_sqrt_hz");
     n.gyro_bias_initial_max_rad_s = r.number("bias_initial_max_rad_s");
     n.gyro_bias_random_walk_rad_s_sqrt_s = r.number("bias_random_walk_rad_s_sqrt_s");
+    n.gyro_scale_error_max_rel = r.number("scale_error_max_rel");
+    n.gyro_cross_axis_max_rel = r.number("cross_axis_max_rel");
+    n.gyro_nonlinearity_max_rel_fs = r.number("nonlinearity_max_rel_fs");
     r.finish();
   }
   {
     config::Section r = root.section("accel");
     n.accel_noise_density_m_s2_sqrt_hz = r.number("noise_density_m_s2_sqrt_hz");
     n.accel_bias_initial_max_m_s2 = r.numbers<3>("bias_initial_max_m_s2");
+    n.accel_scale_error_max_rel = r.number("scale_error_max_rel");
+    n.accel_cross_axis_max_rel = r.number("cross_axis_max_rel");
     r.finish();
   }
   {
@@ -295,6 +310,8 @@ void readNoise(config::Section& root, NoiseParams& n) {
     n.follower_diameter_error_rel = r.number("diameter_error_rel");
     n.follower_slip_mean_rel = r.number("slip_mean_rel");
     n.follower_slip_noise_m_sqrt_m = r.number("slip_noise_m_sqrt_m");
+    n.follower_position_error_max_m = r.number("position_error_max_m");
+    n.follower_direction_error_max_rad = r.number("direction_error_max_rad");
     r.finish();
   }
   root.finish();
@@ -332,10 +349,15 @@ void validateSimConfig(const SimConfig& config) {
 }
 
 SimConfig loadSimConfig(const std::string& robot_yaml, const std::string& noise_profile_or_path) {
-  SimConfig c;
-  c.robot_file = robot_yaml;
+  return loadPlantConfig(robot_yaml, robot_yaml, noise_profile_or_path);
+}
 
-  config::Section robot = config::Section::load(robot_yaml);
+SimConfig loadPlantConfig(const std::string& plant_yaml, const std::string& configured_robot_yaml,
+                          const std::string& noise_profile_or_path) {
+  SimConfig c;
+  c.robot_file = plant_yaml;
+
+  config::Section robot = config::Section::load(plant_yaml);
   readRobot(robot, c);
 
   // Resolve the noise profile: a bare name maps to config/noise/<name>.yaml.
@@ -345,7 +367,7 @@ SimConfig loadSimConfig(const std::string& robot_yaml, const std::string& noise_
        noise_profile_or_path.compare(noise_profile_or_path.size() - 5, 5, ".yaml") == 0);
   std::string noise_file = noise_profile_or_path;
   if (!is_path) {
-    noise_file = directoryOf(robot_yaml) + "/noise/" + noise_profile_or_path + ".yaml";
+    noise_file = directoryOf(configured_robot_yaml) + "/noise/" + noise_profile_or_path + ".yaml";
     if (!std::ifstream(noise_file)) {
       throw ConfigError("unknown noise profile '" + noise_profile_or_path + "' (no file " +
                         noise_file +

@@ -146,6 +146,8 @@ void SimRobot::resetPose(const Pose2& world_pose) {
 
 GroundTruth SimRobot::groundTruth() const { return impl_->sitl.plant().truth(); }
 
+const SensorTruth& SimRobot::sensorTruth() const { return impl_->sitl.plant().sensorTruth(); }
+
 ArenaBounds SimRobot::arena() const { return impl_->sitl.plant().arena(); }
 
 void SimRobot::stepPhysics() { impl_->sitl.stepPhysics(); }

@@ -20,11 +20,25 @@ gyro:
   # [ASM] bias random walk 5e-5 rad/s/sqrt(s) (0.17 deg/s after 1 h); the
   # datasheet specifies ZRO variation over temperature only (+-30 deg/s, -40..85 C).
   bias_random_walk_rad_s_sqrt_s: 5.0e-5
+  # [PS] Table 1, sensitivity scale factor tolerance +-3 % at 25 C: the
+  # diagonal of the gyro matrix M is 1 + e, e uniform in +-max per axis.
+  scale_error_max_rel: 0.03
+  # [PS] Table 1, cross-axis sensitivity +-2 %: each off-diagonal of M uniform
+  # in +-max (package alignment and axis orthogonality together).
+  cross_axis_max_rel: 0.02
+  # [PS] Table 1, nonlinearity +-0.1 % (best-fit straight line), as a fraction
+  # of the configured full scale (+-250 deg/s, the firmware's FS_SEL = 0).
+  nonlinearity_max_rel_fs: 0.001
 accel:
   # [PS] noise power spectral density 300 ug/sqrt(Hz) = 2.942e-3 m/s^2/sqrt(Hz)
   noise_density_m_s2_sqrt_hz: 2.942e-3
   # [PS] initial zero-g tolerance +-60 mg (x, y), +-80 mg (z) [m/s^2], uniform per axis
   bias_initial_max_m_s2: [0.588, 0.588, 0.785]
+  # [PS] Table 2, initial calibration tolerance +-3 % (sensitivity scale):
+  # diagonal of the accel matrix 1 + e, e uniform in +-max per axis.
+  scale_error_max_rel: 0.03
+  # [PS] Table 2, cross-axis sensitivity +-2 %: each off-diagonal uniform in +-max.
+  cross_axis_max_rel: 0.02
 mag:
   # [PS] AK8963 resolution 0.15 uT/LSB (16-bit output). [ASM] white noise of
   # 4 LSB = 0.6 uT rms per axis (no noise figure in [PS]).
@@ -44,3 +58,10 @@ follower:
   slip_mean_rel: 0.001
   # [ASM] random slip: sigma = 1 mm per sqrt(m) travelled (white, per physics step).
   slip_noise_m_sqrt_m: 0.001
+  # [ASM] mount errors, drawn per follower at start-up: the contact point is
+  # off its drawing by up to +-1 mm per axis (a machined bracket with a
+  # spring-loaded arm, positioned to a drilling tolerance; the tyre's contact
+  # patch itself is ~1 mm wide), and the rolling direction by up to +-0.3 deg
+  # (5.2 mrad: 0.1 mm over the 20 mm axle bore of a careful build).
+  position_error_max_m: 0.001
+  direction_error_max_rad: 0.00524

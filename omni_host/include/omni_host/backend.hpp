@@ -100,6 +100,9 @@ struct Backend {
   std::unique_ptr<SimulationView> sim;  ///< nullptr unless kind == "sim"
 };
 
+/// The robot.yaml the simulator builds: plant_yaml if set, else robot_yaml.
+std::string plantYaml(const BackendOptions& options);
+
 /// Opens the backend. Throws std::runtime_error with a message naming the
 /// bad option (also for a backend left out of this build).
 Backend openBackend(const BackendOptions& options);

@@ -21,6 +21,9 @@ namespace sim {
 
 struct EmulatorOptions {
   std::string robot_yaml;           ///< robot.yaml (default: the package's config/robot.yaml)
+  /// robot.yaml of the robot the emulator simulates (plant and board), when it
+  /// differs from the one the host believes; empty = robot_yaml.
+  std::string plant_yaml;
   std::string noise = "realistic";  ///< noise profile or file
   std::uint64_t seed = 1;
   double start_x_m = 0.0, start_y_m = 0.0,

@@ -34,6 +34,38 @@ struct GroundTruth {
   double chassis_z_m = 0.0;                          ///< chassis origin height above the floor [m]
 };
 
+/// One follower as built (evaluation only): the drawn mount and diameter errors applied.
+struct FollowerTruth {
+  std::array<double, 2> position_m{};         ///< true contact point in base_link [m]
+  std::array<double, 2> rolling_direction{};  ///< true unit rolling direction
+  double diameter_m = 0.0;                    ///< true wheel diameter [m]
+  double slip_mean_rel = 0.0;                 ///< mean fraction of travel lost to slip
+  /// The diameter the counts imply: diameter_m / (1 - slip_mean_rel) [m].
+  double effectiveDiameterM() const { return diameter_m / (1.0 - slip_mean_rel); }
+};
+
+/// The sensors' systematic terms as drawn for this seed (evaluation only:
+/// to judge a calibration against the truth). Matrices row-major.
+struct SensorTruth {
+  std::array<FollowerTruth, kNumFollowers> followers{};
+  /// gyro = M w + nonlinearity(w) + bias + noise (docs/simulator.md)
+  std::array<double, 9> gyro_matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::array<double, 3> gyro_nonlinearity_rel_fs{};  ///< per axis, fraction of full scale
+  double gyro_full_scale_rad_s = 0.0;                ///< range the nonlinearity refers to [rad/s]
+  std::array<double, 3> gyro_bias_initial_rad_s{};   ///< at t = 0 (then a random walk) [rad/s]
+  /// accel = M f + bias + noise
+  std::array<double, 9> accel_matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::array<double, 3> accel_bias_m_s2{};
+  std::array<double, 3> mag_hard_iron_t{};                         ///< [T]
+  std::array<double, 9> mag_soft_iron{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< applied before the offset
+  std::array<double, 3> magnetic_field_world_t{};                  ///< [T]
+  double gravity_m_s2 = 0.0;                                       ///< [m/s^2]
+};
+
+/// The gyro's full scale as the firmware configures it (MPU-9250 FS_SEL = 0,
+/// firmware/drivers/src/mpu9250.cpp; omni_protocol kGyroLsbRadS = 1/131 deg/s).
+double gyroFullScaleRadS();
+
 /// Arena extent, world frame: x in [-half_x, half_x], y in [-half_y, half_y]
 /// (inner faces of the walls).
 struct ArenaBounds {
@@ -68,6 +100,8 @@ class Plant {
   /// Encoder counters keep counting (as hardware does).
   void resetPose(const Pose2& world_pose);
   GroundTruth truth() const;
+  /// The sensors' drawn systematic terms. Evaluation code only.
+  const SensorTruth& sensorTruth() const;
   ArenaBounds arena() const;
   std::uint64_t steps() const;  ///< physics steps since construction
   double stepS() const;         ///< physics step [s]

@@ -110,10 +110,19 @@ struct NoiseParams {
       0.0;  ///< white noise [rad/s/sqrt(Hz)]; sample sigma = density*sqrt(rate)
   double gyro_bias_initial_max_rad_s = 0.0;  ///< initial bias, uniform in +-max per axis [rad/s]
   double gyro_bias_random_walk_rad_s_sqrt_s = 0.0;  ///< bias random walk [rad/s/sqrt(s)]
+  /// Sensitivity scale factor error, uniform in +-max per axis (diagonal of M - 1).
+  double gyro_scale_error_max_rel = 0.0;
+  /// Cross-axis sensitivity, each off-diagonal of M uniform in +-max.
+  double gyro_cross_axis_max_rel = 0.0;
+  /// Nonlinearity (best-fit straight line), per axis uniform in +-max, as a
+  /// fraction of the full scale (plant.cpp: gyroNonlinearity).
+  double gyro_nonlinearity_max_rel_fs = 0.0;
   // Accelerometer
   double accel_noise_density_m_s2_sqrt_hz = 0.0;  ///< [m/s^2/sqrt(Hz)]
   std::array<double, 3> accel_bias_initial_max_m_s2{0.0, 0.0,
                                                     0.0};  ///< uniform +-max per axis [m/s^2]
+  double accel_scale_error_max_rel = 0.0;  ///< initial scale tolerance, uniform +-max per axis
+  double accel_cross_axis_max_rel = 0.0;   ///< cross-axis sensitivity, each off-diagonal +-max
   // Magnetometer
   double mag_noise_t = 0.0;  ///< white noise per sample, per axis, 1 sigma [T]
   std::array<double, 3> mag_hard_iron_t{0.0, 0.0, 0.0};  ///< constant offset [T]
@@ -125,6 +134,10 @@ struct NoiseParams {
   double follower_slip_mean_rel = 0.0;  ///< mean fraction of travel lost to slip (under-reading)
   double follower_slip_noise_m_sqrt_m =
       0.0;  ///< random slip: sigma grows as this * sqrt(distance) [m/sqrt(m)]
+  /// Mount error of the contact point, uniform in +-max per axis (body x, y), per follower [m].
+  double follower_position_error_max_m = 0.0;
+  /// Mount error of the rolling direction, a rotation uniform in +-max, per follower [rad].
+  double follower_direction_error_max_rad = 0.0;
 };
 
 /// Everything the simulator needs.
@@ -148,6 +161,12 @@ struct SimConfig {
 /// line for: unreadable files, YAML syntax errors, missing keys, unknown keys,
 /// wrong types and out-of-range values.
 SimConfig loadSimConfig(const std::string& robot_yaml, const std::string& noise_profile_or_path);
+
+/// The same for a plant that differs from the configured robot (`--plant`):
+/// the robot is read from `plant_yaml` (same schema, same checks), a profile
+/// name is resolved next to `configured_robot_yaml`, as the host's is.
+SimConfig loadPlantConfig(const std::string& plant_yaml, const std::string& configured_robot_yaml,
+                          const std::string& noise_profile_or_path);
 
 /// The same for the text of both files (the names stand for the files in messages).
 SimConfig parseSimConfig(const std::string& robot_text, const std::string& robot_name,

@@ -56,6 +56,8 @@ class SimRobot : public RobotIO {
   void resetPose(const Pose2& world_pose);
   /// Ground truth. Evaluation code only (see GroundTruth).
   GroundTruth groundTruth() const;
+  /// The sensors' drawn systematic terms (Plant::sensorTruth). Evaluation code only.
+  const SensorTruth& sensorTruth() const;
   /// Inner extent of the arena (for placing a route).
   ArenaBounds arena() const;
   /// Advances exactly one physics step, and the firmware's tick when one is

@@ -1,0 +1,107 @@
+// `--plant FILE`: the simulator builds another robot than the host believes
+// (omni run and omni mcu-emulator), with the same checks as --config.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+const std::string kConfig = OMNI_TEST_CONFIG_DIR;
+const std::string kOmni =
+    std::string("OMNI_ROBOT_CONFIG_DIR=") + OMNI_TEST_CONFIG_DIR + " " + OMNI_CLI_EXE;
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int shell(const std::string& cmd, std::string& output) {
+  const std::string file = testing::TempDir() + "/omni_plant_out.txt";
+  const int rc = std::system((cmd + " > " + file + " 2>&1").c_str());
+  output = readAll(file);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/// robot.yaml with one text replaced, written to a temporary file (outside
+/// the config directory: noise profile names still resolve next to --config).
+std::string plantFile(const std::string& from, const std::string& to, const std::string& tag) {
+  std::string text = readAll(kConfig + "/robot.yaml");
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  const std::string path = testing::TempDir() + "/omni_plant_" + tag + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+double jsonValue(const std::string& json, const std::string& key) {
+  const auto k = json.find("\"" + key + "\":");
+  EXPECT_NE(k, std::string::npos) << key << " in " << json;
+  if (k == std::string::npos) return 0.0;
+  return std::strtod(json.c_str() + k + key.size() + 3, nullptr);
+}
+
+// drive_forward ends at (1.25, 1.0) m with yaw 0; the x displacement is
+// what follower 1 alone measures. On a plant whose follower 1 is 1 % larger
+// than the host believes (58.58 against 58 mm) the host books 0.058 / 0.05858
+// of each metre, so it stops when the truth is at 1.25 * 0.05858 / 0.058 =
+// 1.2625 m: an odometry drift of 12.5 mm, against ~0 on the configured robot
+// (ideal noise, the same seed).
+TEST(PlantOption, LargerFollowerOnThePlantShowsAsOdometryDrift) {
+  const std::string plant = plantFile(
+      "      wheel_diameter_m: 0.058     # nominal diameter [m]",
+      "      wheel_diameter_m: 0.05858   # 1 % larger than the host believes", "d1");
+  std::string same, moved;
+  const std::string cmd =
+      kOmni + " run " + kConfig + "/waypoints/drive_forward.yaml --noise ideal --json";
+  ASSERT_EQ(shell(cmd, same), 0) << same;
+  ASSERT_EQ(shell(cmd + " --plant " + plant, moved), 0) << moved;
+  const double drift_same = jsonValue(same, "odometry_drift_m");
+  const double drift_moved = jsonValue(moved, "odometry_drift_m");
+  std::printf("odometry drift: %.4f m on the configured robot, %.4f m on the plant\n", drift_same,
+              drift_moved);
+  EXPECT_LT(drift_same, 0.001);
+  EXPECT_NEAR(drift_moved, 1.25 * (0.05858 / 0.058 - 1.0), 0.0015);
+  EXPECT_NEAR(jsonValue(moved, "final_x_m"), 1.25 * 0.05858 / 0.058, 0.002);
+}
+
+TEST(PlantOption, BadPlantFileIsExit2NamingTheKey) {
+  const std::string plant = plantFile("      wheel_diameter_m: 0.058     # nominal diameter [m]",
+                                      "      wheel_diameter_m: -0.058", "bad");
+  std::string out;
+  EXPECT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/square.yaml --plant " + plant, out), 2)
+      << out;
+  EXPECT_NE(out.find("followers.list[0].wheel_diameter_m"), std::string::npos) << out;
+  EXPECT_NE(out.find(plant + ":"), std::string::npos) << out;  // FILE:LINE:COL
+  EXPECT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/square.yaml --plant /nonexistent.yaml",
+                  out),
+            2)
+      << out;
+  EXPECT_NE(out.find("/nonexistent.yaml"), std::string::npos) << out;
+  EXPECT_EQ(shell(kOmni + " run " + kConfig +
+                      "/waypoints/square.yaml --backend serial --port /dev/null --plant " + plant,
+                  out),
+            2)
+      << out;
+  EXPECT_NE(out.find("--plant"), std::string::npos) << out;
+}
+
+TEST(PlantOption, McuEmulatorAcceptsAPlant) {
+  const std::string plant = plantFile("      wheel_diameter_m: 0.058     # nominal diameter [m]",
+                                      "      wheel_diameter_m: 0.05858", "emu");
+  std::string out;
+  EXPECT_EQ(shell(kOmni + " mcu-emulator --plant " + plant + " --duration 0.2 --speed 20", out), 0)
+      << out;
+  EXPECT_NE(out.find("/dev/pts/"), std::string::npos) << out;
+  const std::string bad = plantFile("  counter_bits: 16", "  counter_bits: 99", "emubad");
+  EXPECT_EQ(shell(kOmni + " mcu-emulator --plant " + bad + " --duration 0.2", out), 2) << out;
+  EXPECT_NE(out.find("followers.counter_bits"), std::string::npos) << out;
+}
+
+}  // namespace
