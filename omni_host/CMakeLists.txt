@@ -8,6 +8,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(omni_host STATIC
   src/host_config.cpp
   src/base_controller.cpp
+  src/calibration.cpp
   src/backend.cpp
   src/drive_supervisor.cpp
   src/stop_signals.cpp)

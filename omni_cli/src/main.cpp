@@ -19,6 +19,7 @@
 #include "omni_cli/report.hpp"
 #include "omni_cli/route.hpp"
 #include "omni_cli/runner.hpp"
+#include "omni_host/calibration.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_host/stop_signals.hpp"
 
@@ -56,6 +57,9 @@ constexpr const char* kRunUsage =
     "  --baud N               serial line rate (default 115200)\n"
     "  --config FILE          robot parameters (default <config>/robot.yaml)\n"
     "  --control FILE         control parameters (default <config>/control.yaml)\n"
+    "  --calibration FILE     this robot's calibration (omni calibrate --out): follower\n"
+    "                         diameters, directions, lever arms, gyro scale, accelerometer\n"
+    "                         level, magnetometer; refused if made for another robot.yaml\n"
     "  --noise PROFILE        ideal | realistic | paper-like | FILE (default realistic)\n"
     "  --seed N               seed of every random source (default 1)\n"
     "  --trials N             Monte Carlo over seeds N, N+1, ... (default 1)\n"
@@ -93,7 +97,8 @@ void progress(bool show, int done, int total) {
 
 int cmdRun(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
-               {"backend", "port", "baud", "config", "control", "noise", "seed", "trials", "out"});
+               {"backend", "port", "baud", "config", "control", "calibration", "noise", "seed", "trials",
+     "out"});
   if (a.flag("help")) {
     std::cout << kRunUsage;
     return 0;
@@ -102,6 +107,11 @@ int cmdRun(int argc, char** argv) {
 
   RunOptions opt;
   opt.host = hostConfig(a);
+  try {
+    host::applyCalibrationFile(a.value("calibration", ""), opt.host);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
   opt.paper_estimator = a.flag("paper-estimator");
   opt.backend.kind = a.value("backend", "sim");
   if (opt.backend.kind != "sim" && opt.backend.kind != "serial") {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "omni_core/presets.hpp"
 
 namespace omni {
@@ -35,6 +37,18 @@ std::array<EncoderTracker, 3> followerTrackers(double counts_per_rev, int bits) 
 
 }  // namespace
 
+Eigen::Matrix3d accelLevelCorrection(const TiltAngles& level) {
+  requireInRange("accel_level.roll_rad", level.roll_rad, -kMaxAccelLevelRad, Bound::kClosed,
+                 kMaxAccelLevelRad, Bound::kClosed);
+  requireInRange("accel_level.pitch_rad", level.pitch_rad, -kMaxAccelLevelRad, Bound::kClosed,
+                 kMaxAccelLevelRad, Bound::kClosed);
+  const Eigen::Matrix3d ry =
+      Eigen::AngleAxisd(level.pitch_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d rx =
+      Eigen::AngleAxisd(level.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return ry * rx;
+}
+
 BaseController::BaseController(const HostConfig& config, const RobotInfo& info)
     : cfg_(config),
       info_(info),
@@ -42,7 +56,8 @@ BaseController::BaseController(const HostConfig& config, const RobotInfo& info)
       limiter_(config.limits),
       estimator_(config.estimator),
       paper_(paperConfig(config)),
-      compass_(MagnetometerConfig{}),
+      compass_(config.magnetometer),
+      accel_level_(accelLevelCorrection(config.accel_level)),
       motor_trackers_(motorTrackers(config.motor_counts_per_wheel_rev, info.motor_counter_bits)),
       follower_trackers_(
           followerTrackers(config.followers[0].counts_per_rev, info.follower_counter_bits)) {
@@ -86,8 +101,9 @@ const BaseState& BaseController::update(const SensorSample& sample, bool held_st
     gyro_z = sample.imu.gyro_rad_s[2];
     const Eigen::Vector3d mag(sample.imu.mag_tesla[0], sample.imu.mag_tesla[1],
                               sample.imu.mag_tesla[2]);
-    const Eigen::Vector3d acc(sample.imu.accel_m_s2[0], sample.imu.accel_m_s2[1],
-                              sample.imu.accel_m_s2[2]);
+    const Eigen::Vector3d acc =
+        accel_level_ * Eigen::Vector3d(sample.imu.accel_m_s2[0], sample.imu.accel_m_s2[1],
+                                       sample.imu.accel_m_s2[2]);
     const CompassHeading h = compass_.heading(mag, acc);
     if (h.valid) {
       if (!have_compass_offset_) {

@@ -135,6 +135,7 @@ DriverParams readDriverParams(const ros::NodeHandle& pnh) {
   readString(pnh, "backend", p.backend);
   readString(pnh, "robot_config", p.robot_config);
   readString(pnh, "control_config", p.control_config);
+  readString(pnh, "calibration_file", p.calibration_file);
   readString(pnh, "odom_frame", p.odom_frame);
   readString(pnh, "base_frame", p.base_frame);
   readString(pnh, "imu_frame", p.imu_frame);
@@ -170,6 +171,7 @@ std::vector<std::string> knownParameterNames() {
   return {"backend",
           "robot_config",
           "control_config",
+          "calibration_file",
           "odom_frame",
           "base_frame",
           "imu_frame",

@@ -11,6 +11,7 @@
 
 #include "omni_core/angles.hpp"
 #include "omni_host/backend.hpp"
+#include "omni_host/calibration.hpp"
 #include "omni_ros/reconfigure.hpp"
 
 namespace omni {
@@ -86,6 +87,14 @@ OmniDriver::OmniDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   const std::string robot_yaml = orDefault(params_.robot_config, "robot.yaml");
   const std::string control_yaml = orDefault(params_.control_config, "control.yaml");
   config_ = host::loadHostConfig(robot_yaml, control_yaml);
+  try {
+    host::applyCalibrationFile(params_.calibration_file, config_);
+  } catch (const std::runtime_error& e) {
+    throw ParameterError("parameter '~calibration_file' = '" + params_.calibration_file +
+                         "': " + e.what());
+  }
+  if (!params_.calibration_file.empty())
+    ROS_INFO("omni_driver: calibration %s applied", params_.calibration_file.c_str());
 
   host::BackendOptions options;
   options.kind = params_.backend;

@@ -41,6 +41,20 @@ inline Deceleration decelerationOf(const TwistLimits& limits) {
 /// Throws std::invalid_argument naming `name`.field unless every value is > 0.
 void validateDeceleration(const std::string& name, const Deceleration& d);
 
+/// Rotation that levels the accelerometer: `level` is its reading at rest on
+/// a level floor (HostConfig::accel_level, from a calibration file), and
+/// L * f_raw is the specific force in the body frame, so that the compass's
+/// tilt compensation sees roll = pitch = 0 on a level floor.
+/// Why L = Ry(pitch0) Rx(roll0): at rest the sensor reads
+/// f_raw = (Ry(pitch0) Rx(roll0))^T (0, 0, g) (imu_attitude.hpp, rollFromAccel);
+/// undoing that rotation is exact for a mounting tilt and, to first order, for
+/// the bias and cross-axis terms that look like one on a level floor.
+/// Throws std::invalid_argument unless |roll|, |pitch| <= kMaxAccelLevelRad.
+Eigen::Matrix3d accelLevelCorrection(const TiltAngles& level);
+/// Largest accelerometer level accepted [rad] (29 deg: far beyond a mounting
+/// error, so a larger one is a wrong file, not a tilted sensor).
+inline constexpr double kMaxAccelLevelRad = 0.5;
+
 /// What the host knows after one sample.
 struct BaseState {
   double stamp_s = 0.0;          ///< sample time [s]
@@ -103,7 +117,8 @@ class BaseController {
   TwistLimiter limiter_;
   PoseEstimator estimator_;
   paper::PaperOdometry paper_;
-  TiltCompensatedCompass compass_;
+  TiltCompensatedCompass compass_;  ///< HostConfig::magnetometer's hard/soft iron
+  Eigen::Matrix3d accel_level_;     ///< accelLevelCorrection(HostConfig::accel_level)
   std::array<EncoderTracker, kNumWheels> motor_trackers_;
   std::array<EncoderTracker, kNumFollowers> follower_trackers_;
   BaseState state_{};

@@ -100,5 +100,11 @@ FollowerEncoderGeometry calibratedFollower(const FollowerEncoderGeometry& nomina
 /// The observable parameters of a follower geometry (sigmas zero).
 FollowerCalibration observableFollower(const FollowerEncoderGeometry& geometry);
 
+/// The front ends' one way in (`omni run --calibration`, omni_driver's
+/// ~calibration_file, `omni mcu-emulator --calibration`): loadCalibration()
+/// then applyCalibration(); an empty path changes nothing. Every error is a
+/// config::ConfigError (a std::runtime_error) naming the file and the key.
+void applyCalibrationFile(const std::string& path, HostConfig& host);
+
 }  // namespace host
 }  // namespace omni

@@ -32,6 +32,8 @@ struct DriverParams {
   std::string backend = "sim";  ///< ~backend: "sim" or "serial"
   std::string robot_config;     ///< ~robot_config: robot.yaml path ("" = package default)
   std::string control_config;   ///< ~control_config: control.yaml path ("" = package default)
+  /// ~calibration_file: an `omni calibrate` file applied to robot.yaml ("" = none)
+  std::string calibration_file;
 
   // Frames
   std::string odom_frame = "odom";            ///< ~odom_frame

@@ -1,0 +1,86 @@
+// `omni run --calibration FILE`: a bad file is exit 2 naming the file, line
+// and key and runs nothing; a nominal file runs exactly as no file; a
+// calibration that differs from the plant changes the run.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "omni_host/calibration.hpp"
+#include "omni_host/host_config.hpp"
+
+using namespace omni;
+
+namespace {
+const std::string kConfig = OMNI_TEST_CONFIG_DIR;
+const std::string kOmni = "OMNI_ROBOT_CONFIG_DIR=" + kConfig + " " + OMNI_CLI_EXE;
+const std::string kRoute = kConfig + "/waypoints/drive_forward.yaml";
+
+int shell(const std::string& cmd, std::string& output) {
+  const std::string file = testing::TempDir() + "/omni_calibration_out.txt";
+  const int rc = std::system((cmd + " > " + file + " 2>&1").c_str());
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  output = s.str();
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir() + "/" + name;
+  std::ofstream out(path);
+  out << text;
+  EXPECT_TRUE(out.good()) << path;
+  return path;
+}
+
+/// The run's JSON without its wall-clock time (the only field that varies run to run).
+std::string withoutWallTime(const std::string& json) {
+  std::istringstream in(json);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (line.find("wall_time_s") == std::string::npos) out += line + "\n";
+  }
+  return out;
+}
+
+host::HostConfig hostConfig() {
+  return host::loadHostConfig(kConfig + "/robot.yaml", kConfig + "/control.yaml");
+}
+}  // namespace
+
+TEST(RunCalibration, BadFileExitsTwoNamingTheKey) {
+  host::Calibration c = host::nominalCalibration(hostConfig());
+  c.gyro_z_scale.value = 1.01;
+  std::string text = host::formatCalibration(c);
+  const std::string from = "gyro_z_scale: {value: 1.01,";
+  text.replace(text.find(from), from.size(), "gyro_z_scale: {value: 7,");
+  const std::string bad = write("bad_calibration.yaml", text);
+  std::string out;
+  EXPECT_EQ(shell(kOmni + " run " + kRoute + " --noise ideal --calibration " + bad, out), 2) << out;
+  EXPECT_NE(out.find(bad + ":"), std::string::npos) << out;
+  EXPECT_NE(out.find("key 'gyro_z_scale.value' = 7: allowed [0.5, 2]"), std::string::npos) << out;
+  EXPECT_EQ(out.find("paper-drive-forward"), std::string::npos) << "ran anyway: " << out;
+
+  EXPECT_EQ(shell(kOmni + " run " + kRoute + " --calibration /nonexistent.yaml", out), 2) << out;
+  EXPECT_NE(out.find("/nonexistent.yaml"), std::string::npos) << out;
+}
+
+TEST(RunCalibration, NominalFileRunsAsNoFileAndAnotherFileChangesTheRun) {
+  const host::HostConfig h = hostConfig();
+  const std::string nominal = write("nominal_calibration.yaml",
+                                    host::formatCalibration(host::nominalCalibration(h)));
+  host::Calibration c = host::nominalCalibration(h);
+  c.followers[0].diameter_m.value *= 1.01;  // the host believes a 1 % larger follower
+  const std::string larger = write("larger_calibration.yaml", host::formatCalibration(c));
+  const std::string run = kOmni + " run " + kRoute + " --noise ideal --json";
+  std::string plain, with_nominal, with_larger;
+  ASSERT_EQ(shell(run, plain), 0) << plain;
+  EXPECT_EQ(shell(run + " --calibration " + nominal, with_nominal), 0) << with_nominal;
+  EXPECT_EQ(withoutWallTime(with_nominal), withoutWallTime(plain));
+  shell(run + " --calibration " + larger, with_larger);
+  EXPECT_NE(withoutWallTime(with_larger), withoutWallTime(plain));
+  EXPECT_NE(with_larger.find("paper-drive-forward"), std::string::npos) << with_larger;
+}
