@@ -6,6 +6,8 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "args.hpp"
 #include "omni_cli/report.hpp"
@@ -14,6 +16,7 @@
 #include "omni_core/presets.hpp"
 #include "omni_core/units.hpp"
 #include "omni_core/ziegler_nichols.hpp"
+#include "omni_host/calibration.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_sim/dc_motor.hpp"
 #include "omni_sim/sim_config.hpp"
@@ -318,9 +321,77 @@ int cmdTune(int argc, char** argv) {
   return 0;
 }
 
+/// One line per estimated parameter of a calibration file: value, sigma and
+/// (from the simulator's truth, when known) the true value and the error in
+/// sigmas. FOLLOW-UP: the emulator's plant truth (SimSensorTruth) is not yet
+/// reachable from here, so the truth columns read "n/a".
+void printCalibration(std::ostream& out, const host::Calibration& c) {
+  out << "calibration " << c.file << " (created " << c.created_utc << ", robot " << c.robot_file
+      << ", backend " << c.backend << "), checked against the emulated robot:\n";
+  char line[200];
+  auto row = [&](const std::string& name, const host::Estimate& e) {
+    std::snprintf(line, sizeof line, "  %-32s %14.8g +- %-12.4g true n/a  (est-true)/sigma n/a\n",
+                  name.c_str(), e.value, e.sigma);
+    out << line;
+  };
+  for (int k = 0; k < kNumFollowers; ++k) {
+    const std::string f = "followers[" + std::to_string(k) + "].";
+    row(f + "diameter_m", c.followers[k].diameter_m);
+    row(f + "direction_rad", c.followers[k].direction_rad);
+    row(f + "lever_arm_m", c.followers[k].lever_arm_m);
+  }
+  row("gyro_z_scale", c.gyro_z_scale);
+  row("accel_level.roll_rad", c.accel_roll_rad);
+  row("accel_level.pitch_rad", c.accel_pitch_rad);
+  if (c.mag_calibrated) {
+    row("magnetometer.hard_iron_x_t", c.mag_hard_iron_t[0]);
+    row("magnetometer.hard_iron_y_t", c.mag_hard_iron_t[1]);
+    std::snprintf(line, sizeof line, "  %-32s [%.6g, %.6g; %.6g, %.6g] (no sigma)\n",
+                  "magnetometer.soft_iron", c.mag_soft_iron[0], c.mag_soft_iron[1],
+                  c.mag_soft_iron[2], c.mag_soft_iron[3]);
+    out << line;
+  } else {
+    out << "  magnetometer                     not calibrated\n";
+  }
+}
+
 int cmdMcuEmulator(int argc, char** argv) {
 #ifdef OMNI_HAVE_MCU_EMULATOR
-  return sim::runMcuEmulatorCli(argc - 1, argv + 1);
+  // --calibration is read here, not by the emulator: the file belongs to the
+  // host side (omni_host), which omni_sim does not link. The other flags go
+  // to the emulator unchanged (argv[1] is its command name).
+  std::vector<char*> rest{argv[1]};
+  std::string calibration, robot;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--calibration") {
+      if (i + 1 >= argc) throw UsageError("option --calibration needs a value");
+      calibration = argv[++i];
+      continue;
+    }
+    if (a.rfind("--calibration=", 0) == 0) {
+      calibration = a.substr(std::string("--calibration=").size());
+      continue;
+    }
+    if (a == "--robot" && i + 1 < argc) robot = argv[i + 1];
+    if (a.rfind("--robot=", 0) == 0) robot = a.substr(std::string("--robot=").size());
+    rest.push_back(argv[i]);
+  }
+  if (!calibration.empty()) {
+    const std::string dir = host::defaultConfigDir();
+    try {
+      host::HostConfig h = host::loadHostConfig(
+          robot.empty() ? (std::filesystem::path(dir) / "robot.yaml").string() : robot,
+          (std::filesystem::path(dir) / "control.yaml").string());
+      const host::Calibration c = host::loadCalibration(calibration, h);
+      host::applyCalibrationFile(calibration, h);  // what a host using it would check
+      printCalibration(std::cerr, c);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+  }
+  rest.push_back(nullptr);
+  return sim::runMcuEmulatorCli(static_cast<int>(rest.size()) - 1, rest.data());
 #else
   (void)argc;
   (void)argv;

@@ -39,6 +39,8 @@ constexpr const char* kUsage =
     "Emulates the robot's master microcontroller on a pseudo-terminal (path printed\n"
     "on the first stdout line), with the Bullet simulator as its plant.\n"
     "  --robot FILE        robot.yaml (default: the package's config/robot.yaml)\n"
+    "  --calibration FILE  (omni mcu-emulator only) check an `omni calibrate` file against\n"
+    "                      --robot and print its values on stderr at start\n"
     "  --noise NAME|FILE   noise profile (default realistic)\n"
     "  --seed N            seed of every random source (default 1)\n"
     "  --start X,Y,YAW     world start pose [m, m, deg] (default 0,0,0)\n"

@@ -84,3 +84,27 @@ TEST(RunCalibration, NominalFileRunsAsNoFileAndAnotherFileChangesTheRun) {
   EXPECT_NE(withoutWallTime(with_larger), withoutWallTime(plain));
   EXPECT_NE(with_larger.find("paper-drive-forward"), std::string::npos) << with_larger;
 }
+
+TEST(EmulatorCalibration, BadFileExitsTwoAndAGoodOneIsPrintedPerParameter) {
+  const host::HostConfig h = hostConfig();
+  host::Calibration c = host::nominalCalibration(h);
+  c.followers[1].diameter_m = {0.05858, 2e-5};
+  c.gyro_z_scale = {1.0213, 4e-4};
+  const std::string good = write("emulator_calibration.yaml", host::formatCalibration(c));
+  std::string text = host::formatCalibration(c);
+  const std::string from = "lever_arm_m: {value: 0.2,";
+  text.replace(text.find(from), from.size(), "lever_arm_m: {value: 0.3,");
+  const std::string bad = write("emulator_bad_calibration.yaml", text);
+
+  std::string out;
+  EXPECT_EQ(shell(kOmni + " mcu-emulator --duration 0.1 --calibration " + bad, out), 2) << out;
+  EXPECT_NE(out.find(bad + ":"), std::string::npos) << out;
+  EXPECT_NE(out.find("key 'followers[0].lever_arm_m.value' = 0.3"), std::string::npos) << out;
+
+  ASSERT_EQ(shell(kOmni + " mcu-emulator --duration 0.1 --calibration " + good, out), 0) << out;
+  EXPECT_NE(out.find("followers[1].diameter_m"), std::string::npos) << out;
+  EXPECT_NE(out.find("0.05858 +- 2e-05"), std::string::npos) << out;
+  EXPECT_NE(out.find("gyro_z_scale"), std::string::npos) << out;
+  EXPECT_NE(out.find("1.0213 +- 0.0004"), std::string::npos) << out;
+  EXPECT_NE(out.find("/dev/pts/"), std::string::npos) << "emulator did not start: " << out;
+}

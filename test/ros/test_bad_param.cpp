@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 namespace {
@@ -82,6 +83,19 @@ TEST(BadParameter, MissingConfigFile) {
   const Result r = runDriver("bad_file");
   EXPECT_EQ(r.exit_code, 1);
   expectContains(r.output, "/nonexistent/robot.yaml");
+}
+
+TEST(BadParameter, CalibrationFileOfAnotherFormat) {
+  const std::string path = testing::TempDir() + "/bad_param_calibration.yaml";
+  {
+    std::ofstream out(path);
+    out << "format: omni_robot calibration 2\n";
+  }
+  ros::param::set("/bad_calibration/calibration_file", path);
+  const Result r = runDriver("bad_calibration");
+  EXPECT_EQ(r.exit_code, 2);
+  expectContains(r.output, "'~calibration_file' = '" + path + "'");
+  expectContains(r.output, path + ":1:9: key 'format' = 'omni_robot calibration 2'");
 }
 
 int main(int argc, char** argv) {
