@@ -10,6 +10,7 @@
                           override control.yaml / driver.yaml ("" = keep); at run time:
                           rosrun dynamic_reconfigure dynparam set /omni_driver max_vx_m_s 0.4
        accept_goals:=false  leave move_base_simple/goal to move_base
+       calibration_file:=FILE  an `omni calibrate` file applied to robot.yaml ("" = none)
        record:=true [bag:=PREFIX]  rosbag of the driver's topics (~/.ros/omni_DATE.bag)
        diagnostics:=false  no diagnostic_aggregator (start one per master) -->
 <launch>
@@ -17,6 +18,7 @@
   <arg name="driver_config" default="$(find omni_robot)/config/driver.yaml"/>
   <arg name="robot_config" default="$(find omni_robot)/config/robot.yaml"/>
   <arg name="control_config" default="$(find omni_robot)/config/control.yaml"/>
+  <arg name="calibration_file" default=""/>
   <arg name="robot_state_publisher" default="true"/>
   <arg name="robot_name" default=""/>
   <arg name="laser" default="false"/>
@@ -62,6 +64,7 @@
       <param name="backend" value="$(arg backend)"/>
       <param name="robot_config" value="$(arg robot_config)"/>
       <param name="control_config" value="$(arg control_config)"/>
+      <param name="calibration_file" value="$(arg calibration_file)"/>
       <param name="odom_frame" value="$(arg prefix)odom"/>
       <param name="base_frame" value="$(arg prefix)base_footprint"/>
       <param name="imu_frame" value="$(arg prefix)imu_link"/>
