@@ -104,7 +104,8 @@ const BaseState& BaseController::update(const SensorSample& sample, bool held_st
     const Eigen::Vector3d acc =
         accel_level_ * Eigen::Vector3d(sample.imu.accel_m_s2[0], sample.imu.accel_m_s2[1],
                                        sample.imu.accel_m_s2[2]);
-    const CompassHeading h = compass_.heading(mag, acc);
+    s.tilt = tiltFromAccel(acc);
+    const CompassHeading h = compass_.heading(mag, s.tilt.roll_rad, s.tilt.pitch_rad);
     if (h.valid) {
       if (!have_compass_offset_) {
         compass_offset_rad_ = h.yaw_rad - start_.yaw_rad;

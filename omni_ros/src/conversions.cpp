@@ -139,9 +139,8 @@ void fillImu(const host::BaseState& s, const std::string& frame_id, const ImuNoi
              const std::array<double, 3>& gyro_bias_rad_s, double yaw_variance_rad2,
              sensor_msgs::Imu& msg) {
   fillImuRates(s, frame_id, noise, gyro_bias_rad_s, msg);
-  const auto& a = s.imu.accel_m_s2;
-  const TiltAngles tilt = tiltFromAccel(Eigen::Vector3d(a[0], a[1], a[2]));
-  msg.orientation = rpyToQuaternion(tilt.roll_rad, tilt.pitch_rad, s.estimate.pose.yaw_rad);
+  // Roll and pitch of the accelerometer levelled by the calibration (BaseController).
+  msg.orientation = rpyToQuaternion(s.tilt.roll_rad, s.tilt.pitch_rad, s.estimate.pose.yaw_rad);
   msg.orientation_covariance.fill(0.0);
   const double vo = noise.orientation_rad * noise.orientation_rad;
   msg.orientation_covariance[0] = vo;

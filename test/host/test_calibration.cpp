@@ -321,7 +321,10 @@ TEST(ApplyCalibration, AccelLevelRemovesTheVerticalFieldFromTheHeading) {
     s.imu.accel_m_s2 = {at_rest.x(), at_rest.y(), at_rest.z()};
     s.imu.mag_tesla = {m_body.x(), m_body.y(), m_body.z()};
     // The compass yaw is relative to its first reading (yaw 0 here).
-    EXPECT_NEAR(angleDifference(calibrated.update(s).compass_yaw_rad, yaw), 0.0, 1e-12) << i;
+    const BaseState& st = calibrated.update(s);
+    EXPECT_NEAR(angleDifference(st.compass_yaw_rad, yaw), 0.0, 1e-12) << i;
+    EXPECT_NEAR(st.tilt.roll_rad, 0.0, 1e-15) << i;  // what imu/data reports
+    EXPECT_NEAR(st.tilt.pitch_rad, 0.0, 1e-15) << i;
     worst_nominal =
         std::max(worst_nominal, std::abs(angleDifference(nominal.update(s).compass_yaw_rad, yaw)));
   }

@@ -117,6 +117,19 @@ TEST(Conversions, ImuIsRep145) {
   EXPECT_NEAR(mf.magnetic_field_covariance[0], 0.16, 1e-15);
 }
 
+// imu/data's roll and pitch are the controller's levelled tilt (BaseState::tilt,
+// the accelerometer corrected by a calibration's accel_level), not the raw reading's.
+TEST(Conversions, ImuOrientationUsesTheLevelledTilt) {
+  host::BaseState s;
+  s.imu.accel_m_s2 = {0.0, 0.0, 9.81};  // raw reading: level
+  s.tilt.roll_rad = 0.1;
+  sensor_msgs::Imu m;
+  fillImu(s, "imu_link", ImuNoise{0.1, 0.2, 0.3, 0.4}, {0.0, 0.0, 0.0}, 0.5, m);
+  const auto& q = m.orientation;
+  EXPECT_NEAR(std::atan2(2.0 * (q.w * q.x + q.y * q.z), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)), 0.1,
+              1e-12);
+}
+
 TEST(Conversions, JointStates) {
   sensor_msgs::JointState js = makeJointState();
   ASSERT_EQ(js.name.size(), 7u);

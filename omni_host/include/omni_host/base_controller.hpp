@@ -66,6 +66,9 @@ struct BaseState {
   std::array<double, kNumWheels> wheel_speed_rad_s{};      ///< measured wheel speeds [rad/s]
   std::array<double, kNumFollowers> follower_angle_rad{};  ///< accumulated follower angles [rad]
   ImuReading imu{};                                        ///< last IMU reading
+  /// Roll and pitch of the last IMU reading's accelerometer, levelled by
+  /// HostConfig::accel_level (valid at rest: the sensor also measures motion).
+  TiltAngles tilt{};
   bool imu_valid = false;
   std::uint64_t samples = 0;  ///< samples processed since reset
 };
