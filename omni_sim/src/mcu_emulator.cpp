@@ -41,6 +41,8 @@ constexpr const char* kUsage =
     "  --robot FILE        robot.yaml (default: the package's config/robot.yaml)\n"
     "  --plant FILE        robot.yaml of the robot simulated (plant and board) when it differs\n"
     "                      from --robot's, which the host believes (default: --robot's file)\n"
+    "  --calibration FILE  (omni mcu-emulator only) check an `omni calibrate` file against\n"
+    "                      --robot and print its values on stderr at start\n"
     "  --noise NAME|FILE   noise profile (default realistic)\n"
     "  --seed N            seed of every random source (default 1)\n"
     "  --start X,Y,YAW     world start pose [m, m, deg] (default 0,0,0)\n"
