@@ -8,7 +8,7 @@ add_library(omni_cli_lib STATIC
 target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_cli_lib PUBLIC omni_host)
 
-add_executable(omni src/main.cpp src/commands.cpp src/probe.cpp)
+add_executable(omni src/main.cpp src/commands.cpp src/probe.cpp src/calibrate.cpp)
 target_link_libraries(omni PRIVATE omni_cli_lib)
 if(TARGET omni_serial)
   target_link_libraries(omni PRIVATE omni_serial)

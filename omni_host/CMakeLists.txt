@@ -10,7 +10,9 @@ add_library(omni_host STATIC
   src/base_controller.cpp
   src/backend.cpp
   src/drive_supervisor.cpp
-  src/stop_signals.cpp)
+  src/stop_signals.cpp
+  src/calibration_fit.cpp
+  src/calibration_routine.cpp)
 target_include_directories(omni_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_host PUBLIC omni_core omni_io omni_config)

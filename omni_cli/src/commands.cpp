@@ -332,6 +332,20 @@ void checkRoutesRunTime(const std::vector<Route>& routes, const host::HostConfig
   for (const Route& r : routes) checkRunTime(r, host.route);
 }
 
+std::string configPath(const Args& a, const char* key, const char* file) {
+  if (a.has(key)) return a.value(key, "");
+  return (std::filesystem::path(host::defaultConfigDir()) / file).string();
+}
+
+host::HostConfig hostConfig(const Args& a) {
+  try {
+    return host::loadHostConfig(configPath(a, "config", "robot.yaml"),
+                                configPath(a, "control", "control.yaml"));
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+}
+
 void checkRoutesFit(const std::vector<Route>& routes, const host::BackendOptions& backend) {
   sim::SimConfig c;
   try {

@@ -2,6 +2,7 @@
 // with it.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "omni_cli/route.hpp"
@@ -16,7 +17,14 @@ int cmdFk(int argc, char** argv);
 int cmdMotorTest(int argc, char** argv);
 int cmdTune(int argc, char** argv);
 int cmdMcuEmulator(int argc, char** argv);
-int cmdProbe(int argc, char** argv);  // probe.cpp
+int cmdProbe(int argc, char** argv);      // probe.cpp
+int cmdCalibrate(int argc, char** argv);  // calibrate.cpp
+
+class Args;
+/// --KEY FILE if given, else <config dir>/FILE.
+std::string configPath(const Args& a, const char* key, const char* file);
+/// robot.yaml (--config) and control.yaml (--control); a bad file is a UsageError.
+host::HostConfig hostConfig(const Args& a);
 
 /// Throws RouteError for the first route whose run could exceed kMaxRunTimeS.
 void checkRoutesRunTime(const std::vector<Route>& routes, const host::HostConfig& host);

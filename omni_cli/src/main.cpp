@@ -36,6 +36,7 @@ constexpr const char* kUsage =
     "  motor-test          the paper's Table II on the simulated motors\n"
     "  tune                Ziegler-Nichols tuning of the simulated motor (and relay feedback)\n"
     "  mcu-emulator        the master microcontroller emulator on a pseudo-terminal\n"
+    "  calibrate           find the robot's follower and IMU errors, write a calibration file\n"
     "  probe               check the serial link to the microcontroller (versions, rates, "
     "counters)\n"
     "\n"
@@ -66,20 +67,6 @@ constexpr const char* kRunUsage =
     "  --quiet                no progress bar\n"
     "\n"
     "<config> is $OMNI_ROBOT_CONFIG_DIR, else the installed share/omni_robot/config.\n";
-
-std::string configPath(const Args& a, const char* key, const char* file) {
-  if (a.has(key)) return a.value(key, "");
-  return (std::filesystem::path(host::defaultConfigDir()) / file).string();
-}
-
-host::HostConfig hostConfig(const Args& a) {
-  try {
-    return host::loadHostConfig(configPath(a, "config", "robot.yaml"),
-                                configPath(a, "control", "control.yaml"));
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
-}
 
 void progress(bool show, int done, int total) {
   if (!show) return;
@@ -207,6 +194,7 @@ int dispatch(int argc, char** argv) {
   if (cmd == "tune") return cmdTune(argc, argv);
   if (cmd == "mcu-emulator") return cmdMcuEmulator(argc, argv);
   if (cmd == "probe") return cmdProbe(argc, argv);
+  if (cmd == "calibrate") return cmdCalibrate(argc, argv);
   throw UsageError("unknown command '" + cmd + "' (see omni --help)");
 }
 

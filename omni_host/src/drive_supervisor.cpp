@@ -172,7 +172,8 @@ const DriveStep& DriveSupervisor::onSample(const SensorSample& sample) {
     }
     if (!standstill_) zero_since_valid_ = false;
   }
-  const BaseState& bs = base_.update(sample, heldStill());
+  step_.held_still = heldStill();
+  const BaseState& bs = base_.update(sample, step_.held_still);
 
   if (state_ == DriveState::kCalibrating) {
     ++calibration_done_samples_;
