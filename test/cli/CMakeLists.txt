@@ -1,5 +1,5 @@
 # Tests of the omni command: waypoint files, metrics, end-to-end runs.
-foreach(name test_route test_metrics test_runs test_hardening)
+foreach(name test_route test_metrics test_runs test_hardening test_calibrate)
   catkin_add_gtest(cli_${name} ${name}.cpp)
   target_link_libraries(cli_${name} omni_cli_lib GTest::gtest_main)
   target_compile_definitions(cli_${name} PRIVATE
@@ -9,3 +9,5 @@ foreach(name test_route test_metrics test_runs test_hardening)
 endforeach()
 add_dependencies(cli_test_runs omni)
 add_dependencies(cli_test_hardening omni)
+add_dependencies(cli_test_calibrate omni)
+target_link_libraries(cli_test_calibrate util)  # forkpty
