@@ -95,9 +95,9 @@ void progress(bool show, int done, int total) {
 }
 
 int cmdRun(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
-               {"backend", "port", "baud", "config", "control", "noise", "seed", "trials", "out",
-                "plant"});
+  const Args a(
+      argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
+      {"backend", "port", "baud", "config", "control", "noise", "seed", "trials", "out", "plant"});
   if (a.flag("help")) {
     std::cout << kRunUsage;
     return 0;

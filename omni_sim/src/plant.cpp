@@ -333,7 +333,8 @@ struct Plant::Impl {
   void drawSystematicTerms() {
     const auto& n = cfg.noise;
     SensorTruth& t = truth_terms;
-    t.gyro_matrix = drawSensitivity(rng_init, n.gyro_scale_error_max_rel, n.gyro_cross_axis_max_rel);
+    t.gyro_matrix =
+        drawSensitivity(rng_init, n.gyro_scale_error_max_rel, n.gyro_cross_axis_max_rel);
     for (double& nl : t.gyro_nonlinearity_rel_fs)
       nl = rng_init.symmetric(n.gyro_nonlinearity_max_rel_fs);
     t.gyro_full_scale_rad_s = gyroFullScaleRadS();

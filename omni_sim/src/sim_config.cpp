@@ -177,8 +177,8 @@ void validate(const SimConfig& c, const Locator& w) {
   requireNonNegative("follower.slip_noise_m_sqrt_m", nz.follower_slip_noise_m_sqrt_m, w);
   // A centimetre or 10 degrees is a broken mount, not a tolerance.
   requireRange("follower.position_error_max_m", nz.follower_position_error_max_m, 0.0, 0.01, w);
-  requireRange("follower.direction_error_max_rad", nz.follower_direction_error_max_rad, 0.0,
-               0.175, w);
+  requireRange("follower.direction_error_max_rad", nz.follower_direction_error_max_rad, 0.0, 0.175,
+               w);
 }
 
 std::string directoryOf(const std::string& path) {

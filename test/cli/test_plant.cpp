@@ -54,9 +54,9 @@ double jsonValue(const std::string& json, const std::string& key) {
 // 1.2625 m: an odometry drift of 12.5 mm, against ~0 on the configured robot
 // (ideal noise, the same seed).
 TEST(PlantOption, LargerFollowerOnThePlantShowsAsOdometryDrift) {
-  const std::string plant = plantFile(
-      "      wheel_diameter_m: 0.058     # nominal diameter [m]",
-      "      wheel_diameter_m: 0.05858   # 1 % larger than the host believes", "d1");
+  const std::string plant =
+      plantFile("      wheel_diameter_m: 0.058     # nominal diameter [m]",
+                "      wheel_diameter_m: 0.05858   # 1 % larger than the host believes", "d1");
   std::string same, moved;
   const std::string cmd =
       kOmni + " run " + kConfig + "/waypoints/drive_forward.yaml --noise ideal --json";
@@ -79,9 +79,8 @@ TEST(PlantOption, BadPlantFileIsExit2NamingTheKey) {
       << out;
   EXPECT_NE(out.find("followers.list[0].wheel_diameter_m"), std::string::npos) << out;
   EXPECT_NE(out.find(plant + ":"), std::string::npos) << out;  // FILE:LINE:COL
-  EXPECT_EQ(shell(kOmni + " run " + kConfig + "/waypoints/square.yaml --plant /nonexistent.yaml",
-                  out),
-            2)
+  EXPECT_EQ(
+      shell(kOmni + " run " + kConfig + "/waypoints/square.yaml --plant /nonexistent.yaml", out), 2)
       << out;
   EXPECT_NE(out.find("/nonexistent.yaml"), std::string::npos) << out;
   EXPECT_EQ(shell(kOmni + " run " + kConfig +

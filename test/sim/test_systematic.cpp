@@ -235,8 +235,8 @@ TEST(SimSystematic, MovedFollowerCountsItsMovedLeverArm) {
   const double per_m = 2000.0 / (kPi * 0.058);
   const double moved = yaw * 0.203 * per_m, drawn = yaw * 0.200 * per_m;
   const double counted = static_cast<double>(end - start);
-  std::printf("turned %.3f rad: counted %.0f, moved lever arm %.0f, drawing's %.0f\n", yaw,
-              counted, moved, drawn);
+  std::printf("turned %.3f rad: counted %.0f, moved lever arm %.0f, drawing's %.0f\n", yaw, counted,
+              moved, drawn);
   ASSERT_GT(yaw, 1.8 * kTwoPi);
   EXPECT_NEAR(counted, moved, 0.25 * (moved - drawn));
 }
@@ -261,8 +261,8 @@ TEST(SimSystematic, DrawnMountErrorsActOnTheCounts) {
   for (int k = 0; k < 3; ++k) {
     const FollowerTruth& f = robot.sensorTruth().followers[static_cast<std::size_t>(k)];
     const auto& d = cfg.followers.followers[k];
-    const double lever = f.position_m[0] * f.rolling_direction[1] -
-                         f.position_m[1] * f.rolling_direction[0];
+    const double lever =
+        f.position_m[0] * f.rolling_direction[1] - f.position_m[1] * f.rolling_direction[0];
     const double lever_drawn =
         d.position_m[0] * d.rolling_direction[1] - d.position_m[1] * d.rolling_direction[0];
     const double counted = static_cast<double>(counter[k].update(s.follower_counts[k]) - start[k]);

@@ -20,7 +20,7 @@ namespace omni {
 namespace sim {
 
 struct EmulatorOptions {
-  std::string robot_yaml;           ///< robot.yaml (default: the package's config/robot.yaml)
+  std::string robot_yaml;  ///< robot.yaml (default: the package's config/robot.yaml)
   /// robot.yaml of the robot the emulator simulates (plant and board), when it
   /// differs from the one the host believes; empty = robot_yaml.
   std::string plant_yaml;
