@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "omni_host/backend.hpp"
+
 namespace {
 
 const std::string kConfig = OMNI_TEST_CONFIG_DIR;
@@ -101,6 +103,40 @@ TEST(PlantOption, McuEmulatorAcceptsAPlant) {
   const std::string bad = plantFile("  counter_bits: 16", "  counter_bits: 99", "emubad");
   EXPECT_EQ(shell(kOmni + " mcu-emulator --plant " + bad + " --duration 0.2", out), 2) << out;
   EXPECT_NE(out.find("followers.counter_bits"), std::string::npos) << out;
+}
+
+// openBackend builds the plant from plant_yaml, and the view reports what
+// it built: the plant file's follower 1, not the configured one (ideal
+// noise: no drawn term, the truth is the file).
+TEST(PlantOption, BackendBuildsThePlantAndReportsItsTruth) {
+  const std::string plant = plantFile("      wheel_diameter_m: 0.058     # nominal diameter [m]",
+                                      "      wheel_diameter_m: 0.05858", "backend");
+  omni::host::BackendOptions o;
+  o.robot_yaml = kConfig + "/robot.yaml";
+  o.noise = "ideal";
+  EXPECT_EQ(omni::host::plantYaml(o), o.robot_yaml);
+  const omni::host::Backend configured = omni::host::openBackend(o);
+  EXPECT_DOUBLE_EQ(configured.sim->sensorTruth().followers[0].diameter_m, 0.058);
+  o.plant_yaml = plant;
+  EXPECT_EQ(omni::host::plantYaml(o), plant);
+  const omni::host::Backend b = omni::host::openBackend(o);
+  const omni::host::SimSensorTruth t = b.sim->sensorTruth();
+  EXPECT_DOUBLE_EQ(t.followers[0].diameter_m, 0.05858);
+  EXPECT_DOUBLE_EQ(t.followers[0].effective_diameter_m, 0.05858);  // no slip on ideal
+  EXPECT_DOUBLE_EQ(t.followers[1].diameter_m, 0.058);
+  EXPECT_EQ(t.followers[1].position_m, (std::array<double, 2>{0.2, 0.0}));
+  EXPECT_EQ(t.followers[2].rolling_direction, (std::array<double, 2>{0.0, -1.0}));
+  EXPECT_EQ(t.gyro_matrix, (std::array<double, 9>{1, 0, 0, 0, 1, 0, 0, 0, 1}));
+  EXPECT_NEAR(t.gyro_full_scale_rad_s, 250.0 * 3.14159265358979 / 180.0, 1e-9);
+  EXPECT_DOUBLE_EQ(t.gravity_m_s2, 9.80665);
+  EXPECT_EQ(t.magnetic_field_world_t, (std::array<double, 3>{3.8e-5, 0.0, 2.3e-5}));
+  // With realistic noise the drawn terms come through.
+  o.noise = "realistic";
+  const omni::host::SimSensorTruth r = omni::host::openBackend(o).sim->sensorTruth();
+  EXPECT_NE(r.gyro_matrix[8], 1.0);
+  EXPECT_NE(r.followers[1].position_m[0], 0.2);
+  EXPECT_NEAR(r.followers[0].effective_diameter_m, r.followers[0].diameter_m / (1.0 - 0.001),
+              1e-15);
 }
 
 }  // namespace
