@@ -87,10 +87,10 @@ using Mat3 = std::array<double, 9>;  // row-major
 /// three diagonal terms, then the six off-diagonals row by row.
 Mat3 drawSensitivity(Rng& rng, double scale_max, double cross_max) {
   Mat3 m{};
-  for (int k = 0; k < 3; ++k) m[static_cast<std::size_t>(4 * k)] = 1.0 + rng.symmetric(scale_max);
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      if (r != c) m[static_cast<std::size_t>(3 * r + c)] = rng.symmetric(cross_max);
+  for (std::size_t k = 0; k < 3; ++k) m[4 * k] = 1.0 + rng.symmetric(scale_max);
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      if (r != c) m[3 * r + c] = rng.symmetric(cross_max);
     }
   }
   return m;

@@ -37,7 +37,7 @@ std::string plantFile(const std::string& from, const std::string& to, const std:
   const auto pos = text.find(from);
   EXPECT_NE(pos, std::string::npos) << from;
   if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  const std::string path = testing::TempDir() + "/omni_plant_" + tag + ".yaml";
+  std::string path = testing::TempDir() + "/omni_plant_" + tag + ".yaml";
   std::ofstream(path) << text;
   return path;
 }

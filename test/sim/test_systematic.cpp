@@ -86,9 +86,9 @@ TEST(SimSystematic, DrawnTermsStayWithinTheirBoundsAndFillThem) {
   for (std::uint64_t seed = 1; seed <= 200; ++seed) {
     const Plant plant(cfg, seed);
     const SensorTruth& t = plant.sensorTruth();
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        const std::size_t i = static_cast<std::size_t>(3 * r + c);
+    for (std::size_t r = 0; r < 3; ++r) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        const std::size_t i = 3 * r + c;
         if (r == c) {
           g_scale = std::max(g_scale, std::abs(t.gyro_matrix[i] - 1.0));
           a_scale = std::max(a_scale, std::abs(t.accel_matrix[i] - 1.0));
@@ -97,7 +97,7 @@ TEST(SimSystematic, DrawnTermsStayWithinTheirBoundsAndFillThem) {
           a_cross = std::max(a_cross, std::abs(t.accel_matrix[i]));
         }
       }
-      g_nl = std::max(g_nl, std::abs(t.gyro_nonlinearity_rel_fs[static_cast<std::size_t>(r)]));
+      g_nl = std::max(g_nl, std::abs(t.gyro_nonlinearity_rel_fs[r]));
     }
     for (int k = 0; k < kNumFollowers; ++k) {
       const auto& nominal = cfg.followers.followers[k];
