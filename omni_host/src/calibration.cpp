@@ -358,6 +358,13 @@ std::string formatCalibration(const Calibration& c) {
     << "  validation_duration_s: " << num(c.validation_duration_s) << "\n"
     << "  umbmark_before_m: " << num(c.umbmark_before_m) << "\n"
     << "  umbmark_after_m: " << num(c.umbmark_after_m) << "\n";
+  // Never write a file that would not read back: the text is parsed against
+  // its own nominal geometry, so a NaN sigma or a diverged fit is refused here
+  // (config::ConfigError naming the key), not when the robot next starts.
+  HostConfig own;
+  own.robot_file = c.robot_file;
+  own.followers = c.nominal_followers;
+  parseCalibration(o.str(), "(calibration being written)", own);
   return o.str();
 }
 

@@ -144,6 +144,29 @@ TEST(CalibrationFile, TextNamesTheUnitsAndTheFormat) {
   }
 }
 
+TEST(CalibrationFile, FormatRefusesACalibrationThatWouldNotReadBack) {
+  const HostConfig host = hostConfig();
+  Calibration c = nominalCalibration(host);
+  c.gyro_z_scale.sigma = std::nan("");
+  try {
+    formatCalibration(c);
+    FAIL() << "a NaN sigma was written";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'gyro_z_scale.sigma'"), std::string::npos)
+        << e.what();
+  }
+  c = nominalCalibration(host);
+  c.followers[2].diameter_m.value = 2.0 * 0.058;  // a diverged fit
+  try {
+    formatCalibration(c);
+    FAIL() << "a diameter twice robot.yaml's was written";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'followers[2].diameter_m.value' = 0.116"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ApplyCalibration, NominalCalibrationChangesNothing) {
   const HostConfig host = hostConfig();
   HostConfig applied = host;

@@ -86,6 +86,8 @@ Calibration parseCalibration(const std::string& text, const std::string& name,
 
 /// The YAML text of a calibration file: every value with its unit in the
 /// key name, the date, the robot, the residuals and the validation.
+/// Throws config::ConfigError naming the key if the text would not read back
+/// (a value not finite or out of parseCalibration's ranges).
 std::string formatCalibration(const Calibration& calibration);
 
 /// Applies the calibration to the host's configuration: follower geometry of
