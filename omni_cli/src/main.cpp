@@ -97,8 +97,8 @@ void progress(bool show, int done, int total) {
 
 int cmdRun(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
-               {"backend", "port", "baud", "config", "control", "calibration", "noise", "seed", "trials",
-     "out"});
+               {"backend", "port", "baud", "config", "control", "calibration", "noise", "seed",
+                "trials", "out"});
   if (a.flag("help")) {
     std::cout << kRunUsage;
     return 0;

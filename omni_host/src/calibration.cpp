@@ -37,15 +37,15 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // real mounting error (the plants: diameters 1.5 %, contacts 3 mm and
 // 1 deg off), narrow enough that a file of another robot, a unit mistake
 // (mm for m, deg for rad) or a diverged fit is refused.
-constexpr double kDiameterFraction = 0.20;  // +-20 % of the nominal diameter
+constexpr double kDiameterFraction = 0.20;            // +-20 % of the nominal diameter
 constexpr double kDirectionRad = 10.0 * kPi / 180.0;  // +-10 deg of the nominal direction
 constexpr double kLeverArmM = 0.05;                   // +-5 cm of the nominal lever arm
 constexpr Range kGyroScale = closed(0.5, 2.0);        // as PoseEstimatorConfig::gyro_z_scale
 constexpr Range kLevelRad = closed(-kMaxAccelLevelRad, kMaxAccelLevelRad);  // [rad]
-constexpr Range kSigma = {0.0, Bound::kClosed, kInf, Bound::kOpen};  // finite, >= 0
+constexpr Range kSigma = {0.0, Bound::kClosed, kInf, Bound::kOpen};         // finite, >= 0
 constexpr Range kNonNegative = kSigma;
-constexpr Range kHardIronT = closed(-TiltCompensatedCompass::kMaxHardIronTesla,
-                                    TiltCompensatedCompass::kMaxHardIronTesla);
+constexpr Range kHardIronT =
+    closed(-TiltCompensatedCompass::kMaxHardIronTesla, TiltCompensatedCompass::kMaxHardIronTesla);
 
 // ---- writing -------------------------------------------------------------------
 
@@ -118,8 +118,8 @@ Estimate readEstimate(Section& parent, const std::string& k, const Range& value_
 void requireSame(const Section& s, const std::string& k, double file_value, double robot_value,
                  const HostConfig& host) {
   if (file_value == robot_value) return;
-  throw ConfigError(config::where(s.file(), s.markOf(k)) + ": key '" + s.key(k) + "' = " +
-                    num(file_value) + ": mismatched file: " +
+  throw ConfigError(config::where(s.file(), s.markOf(k)) + ": key '" + s.key(k) +
+                    "' = " + num(file_value) + ": mismatched file: " +
                     (host.robot_file.empty() ? std::string("the robot.yaml") : host.robot_file) +
                     " has " + num(robot_value) +
                     "; this calibration was made for another follower geometry: calibrate again "
@@ -187,10 +187,9 @@ Calibration read(Section& root, const HostConfig& host) {
                   "fit", "validation"});
   const std::string format = root.text("format");
   if (format != kFormat) {
-    throw ConfigError(config::rangeMessage(config::where(root.file(), root.markOf("format")),
-                                           "format", "'" + format + "'",
-                                           std::string("'") + kFormat +
-                                               "' (the calibration file format this build reads)"));
+    throw ConfigError(config::rangeMessage(
+        config::where(root.file(), root.markOf("format")), "format", "'" + format + "'",
+        std::string("'") + kFormat + "' (the calibration file format this build reads)"));
   }
   Calibration c;
   c.file = root.file();
@@ -232,9 +231,7 @@ Calibration read(Section& root, const HostConfig& host) {
   c.mag_soft_iron = mag.numbers<4>("soft_iron");
   mag.finish();
   // The compass's own validation (det > 0, condition <= 100), not a second copy.
-  mag.validated([&] {
-    return TiltCompensatedCompass(magnetometerOf(c, MagnetometerConfig{})), 0;
-  });
+  mag.validated([&] { return TiltCompensatedCompass(magnetometerOf(c, MagnetometerConfig{})), 0; });
 
   Section fit = root.section("fit");
   fit.allowOnly({"residual_position_rms_m", "residual_heading_rms_rad"});

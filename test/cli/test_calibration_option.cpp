@@ -29,7 +29,7 @@ int shell(const std::string& cmd, std::string& output) {
 }
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + "/" + name;
+  std::string path = testing::TempDir() + "/" + name;
   std::ofstream out(path);
   out << text;
   EXPECT_TRUE(out.good()) << path;
@@ -70,8 +70,8 @@ TEST(RunCalibration, BadFileExitsTwoNamingTheKey) {
 
 TEST(RunCalibration, NominalFileRunsAsNoFileAndAnotherFileChangesTheRun) {
   const host::HostConfig h = hostConfig();
-  const std::string nominal = write("nominal_calibration.yaml",
-                                    host::formatCalibration(host::nominalCalibration(h)));
+  const std::string nominal =
+      write("nominal_calibration.yaml", host::formatCalibration(host::nominalCalibration(h)));
   host::Calibration c = host::nominalCalibration(h);
   c.followers[0].diameter_m.value *= 1.01;  // the host believes a 1 % larger follower
   const std::string larger = write("larger_calibration.yaml", host::formatCalibration(c));

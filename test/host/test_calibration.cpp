@@ -109,8 +109,7 @@ TEST(CalibrationFile, FormatThenParseIsExactOnRandomCalibrations) {
     EXPECT_EQ(r.measurements, c.measurements);
     for (int k = 0; k < 3; ++k) {
       EXPECT_EQ(r.nominal_followers[k].position_m, c.nominal_followers[k].position_m);
-      EXPECT_EQ(r.nominal_followers[k].rolling_direction,
-                c.nominal_followers[k].rolling_direction);
+      EXPECT_EQ(r.nominal_followers[k].rolling_direction, c.nominal_followers[k].rolling_direction);
       EXPECT_EQ(r.nominal_followers[k].wheel_diameter_m, c.nominal_followers[k].wheel_diameter_m);
       EXPECT_EQ(r.nominal_followers[k].counts_per_rev, c.nominal_followers[k].counts_per_rev);
       expectSame(r.followers[k].diameter_m, c.followers[k].diameter_m, "diameter");
@@ -136,10 +135,10 @@ TEST(CalibrationFile, FormatThenParseIsExactOnRandomCalibrations) {
 
 TEST(CalibrationFile, TextNamesTheUnitsAndTheFormat) {
   const std::string text = formatCalibration(nominalCalibration(hostConfig()));
-  for (const char* k : {"format: omni_robot calibration 1", "diameter_m: {value: 0.058, sigma: 0}",
-                        "direction_rad:", "lever_arm_m:", "gyro_z_scale:", "roll_rad:",
-                        "pitch_rad:", "hard_iron_x_t:", "residual_position_rms_m:",
-                        "umbmark_before_m:", "routine_duration_s:"}) {
+  for (const char* k :
+       {"format: omni_robot calibration 1", "diameter_m: {value: 0.058, sigma: 0}",
+        "direction_rad:", "lever_arm_m:", "gyro_z_scale:", "roll_rad:", "pitch_rad:",
+        "hard_iron_x_t:", "residual_position_rms_m:", "umbmark_before_m:", "routine_duration_s:"}) {
     EXPECT_NE(text.find(k), std::string::npos) << k << "\n" << text;
   }
 }
@@ -418,9 +417,11 @@ TEST(CalibrationFileErrors, EachBadFileNamesFileLineAndKey) {
        "key 'gyro_z_scale.sigma' = -1", "allowed"},
       {"diameter in mm", replaced(good, "diameter_m: {value: 0.058,", "diameter_m: {value: 58,"),
        "key 'followers[0].diameter_m.value' = 58", "allowed ["},
-      {"direction 20 deg off", replaced(good, "direction_rad: {value: 0,", "direction_rad: {value: 0.35,"),
+      {"direction 20 deg off",
+       replaced(good, "direction_rad: {value: 0,", "direction_rad: {value: 0.35,"),
        "key 'followers[0].direction_rad.value' = 0.35", "within 0.17453"},
-      {"lever arm 6 cm off", replaced(good, "lever_arm_m: {value: 0.2,", "lever_arm_m: {value: 0.26,"),
+      {"lever arm 6 cm off",
+       replaced(good, "lever_arm_m: {value: 0.2,", "lever_arm_m: {value: 0.26,"),
        "key 'followers[0].lever_arm_m.value' = 0.26", "allowed ["},
       {"level in degrees", replaced(good, "roll_rad: {value: 0,", "roll_rad: {value: 2,"),
        "key 'accel_level.roll_rad.value' = 2", "allowed [-0.5, 0.5]"},
@@ -459,8 +460,7 @@ TEST(CalibrationFileErrors, FileOfAnotherRobotIsRefusedNamingBothValues) {
   other = host;
   other.followers[0].position_m.y() = -0.21;
   const std::string moved = errorOf(text, other);
-  EXPECT_NE(moved.find("key 'nominal_followers[0].position_m' = -0.2"), std::string::npos)
-      << moved;
+  EXPECT_NE(moved.find("key 'nominal_followers[0].position_m' = -0.2"), std::string::npos) << moved;
   EXPECT_NE(moved.find("has -0.21"), std::string::npos) << moved;
 }
 
