@@ -12,6 +12,7 @@
 #include "args.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_cli/runner.hpp"
+#include "omni_core/angles.hpp"
 #include "omni_core/kinematics.hpp"
 #include "omni_core/presets.hpp"
 #include "omni_core/units.hpp"
@@ -321,31 +322,49 @@ int cmdTune(int argc, char** argv) {
   return 0;
 }
 
-/// One line per estimated parameter of a calibration file: value, sigma and
-/// (from the simulator's truth, when known) the true value and the error in
-/// sigmas. FOLLOW-UP: the emulator's plant truth (SimSensorTruth) is not yet
-/// reachable from here, so the truth columns read "n/a".
-void printCalibration(std::ostream& out, const host::Calibration& c) {
+/// One line per estimated parameter of a calibration file: value, sigma and,
+/// given the plant's true values in the same terms (`truth`), the true value
+/// and (est - true) / sigma. FOLLOW-UP: the emulator's plant truth
+/// (SimSensorTruth) is not yet reachable from here, so `truth` is null and
+/// those columns read "n/a".
+void printCalibration(std::ostream& out, const host::Calibration& c,
+                      const host::Calibration* truth) {
   out << "calibration " << c.file << " (created " << c.created_utc << ", robot " << c.robot_file
       << ", backend " << c.backend << "), checked against the emulated robot:\n";
   char line[200];
-  auto row = [&](const std::string& name, const host::Estimate& e) {
-    std::snprintf(line, sizeof line, "  %-32s %14.8g +- %-12.4g true n/a  (est-true)/sigma n/a\n",
-                  name.c_str(), e.value, e.sigma);
+  auto row = [&](const std::string& name, const host::Estimate& e, const host::Estimate* t,
+                 bool angle = false) {
+    if (t == nullptr) {
+      std::snprintf(line, sizeof line, "  %-32s %14.8g +- %-12.4g true n/a  (est-true)/sigma n/a\n",
+                    name.c_str(), e.value, e.sigma);
+    } else {
+      const double err = angle ? angleDifference(e.value, t->value) : e.value - t->value;
+      std::snprintf(
+          line, sizeof line, "  %-32s %14.8g +- %-12.4g true %-14.8g (est-true)/sigma %.2f\n",
+          name.c_str(), e.value, e.sigma, t->value,
+          e.sigma > 0.0 ? err / e.sigma : (err == 0.0 ? 0.0 : std::copysign(HUGE_VAL, err)));
+    }
     out << line;
   };
   for (int k = 0; k < kNumFollowers; ++k) {
     const std::string f = "followers[" + std::to_string(k) + "].";
-    row(f + "diameter_m", c.followers[k].diameter_m);
-    row(f + "direction_rad", c.followers[k].direction_rad);
-    row(f + "lever_arm_m", c.followers[k].lever_arm_m);
+    row(f + "diameter_m", c.followers[k].diameter_m,
+        truth != nullptr ? &truth->followers[k].diameter_m : nullptr);
+    row(f + "direction_rad", c.followers[k].direction_rad,
+        truth != nullptr ? &truth->followers[k].direction_rad : nullptr, true);
+    row(f + "lever_arm_m", c.followers[k].lever_arm_m,
+        truth != nullptr ? &truth->followers[k].lever_arm_m : nullptr);
   }
-  row("gyro_z_scale", c.gyro_z_scale);
-  row("accel_level.roll_rad", c.accel_roll_rad);
-  row("accel_level.pitch_rad", c.accel_pitch_rad);
+  row("gyro_z_scale", c.gyro_z_scale, truth != nullptr ? &truth->gyro_z_scale : nullptr);
+  row("accel_level.roll_rad", c.accel_roll_rad,
+      truth != nullptr ? &truth->accel_roll_rad : nullptr);
+  row("accel_level.pitch_rad", c.accel_pitch_rad,
+      truth != nullptr ? &truth->accel_pitch_rad : nullptr);
   if (c.mag_calibrated) {
-    row("magnetometer.hard_iron_x_t", c.mag_hard_iron_t[0]);
-    row("magnetometer.hard_iron_y_t", c.mag_hard_iron_t[1]);
+    row("magnetometer.hard_iron_x_t", c.mag_hard_iron_t[0],
+        truth != nullptr ? &truth->mag_hard_iron_t[0] : nullptr);
+    row("magnetometer.hard_iron_y_t", c.mag_hard_iron_t[1],
+        truth != nullptr ? &truth->mag_hard_iron_t[1] : nullptr);
     std::snprintf(line, sizeof line, "  %-32s [%.6g, %.6g; %.6g, %.6g] (no sigma)\n",
                   "magnetometer.soft_iron", c.mag_soft_iron[0], c.mag_soft_iron[1],
                   c.mag_soft_iron[2], c.mag_soft_iron[3]);
@@ -385,7 +404,7 @@ int cmdMcuEmulator(int argc, char** argv) {
           (std::filesystem::path(dir) / "control.yaml").string());
       const host::Calibration c = host::loadCalibration(calibration, h);
       host::applyCalibrationFile(calibration, h);  // what a host using it would check
-      printCalibration(std::cerr, c);
+      printCalibration(std::cerr, c, nullptr);     // truth: see printCalibration's FOLLOW-UP
     } catch (const std::runtime_error& e) {
       throw UsageError(e.what());
     }
