@@ -369,6 +369,22 @@ int cmdCalibrate(int argc, char** argv) {
     printJsonNumber(o, cal.residual_position_rms_m);
     o << ", \"residual_heading_rms_rad\": ";
     printJsonNumber(o, cal.residual_heading_rms_rad);
+    o << ", \"squares\": [";
+    bool first = true;
+    for (const auto* phase : {&cal_run, &check_run}) {
+      for (const host::SquareRun& q : phase->squares) {
+        o << (first ? "" : ", ") << "{\"phase\": \""
+          << (phase == &cal_run ? "before" : "after") << "\", \"direction\": \""
+          << (q.direction == host::SquareDirection::kClockwise ? "cw" : "ccw")
+          << "\", \"error_x_m\": ";
+        printJsonNumber(o, q.error_x_m);
+        o << ", \"error_y_m\": ";
+        printJsonNumber(o, q.error_y_m);
+        o << "}";
+        first = false;
+      }
+    }
+    o << "]";
     o << ", \"fit_iterations\": " << fit.iterations
       << ", \"converged\": " << (fit.converged ? "true" : "false") << ", \"parameters\": [";
     for (std::size_t i = 0; i < rows.size(); ++i) {

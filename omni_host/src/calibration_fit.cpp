@@ -53,16 +53,31 @@ HostConfig configFor(const HostConfig& nominal, const ParamVector& theta) {
 /// The residual kinds, each with its own sigma: a translating segment's
 /// position error along and across its travel (slip and diameter errors
 /// show along, heading errors across), a closed segment's (spin, square)
-/// position error, the driving heading and the followers' heading.
-enum Kind : int { kAlong = 0, kAcross, kClosed, kYaw, kYawFollowers, kKinds };
+/// position error (squares apart from spins in place: a square's grows with
+/// its 4 m of travel, a spin's does not), and the driving heading and the followers' heading. The
+/// heading errors are dominated by the gyro-bias error integrated over the
+/// leg (and, for the followers, by slip accumulated over it), so their sigma
+/// is a rate [rad/s] times the leg's duration: one rate per kind, estimated
+/// from every leg at once.
+enum Kind : int { kAlong = 0, kAcross, kClosed, kSpin, kYaw, kYawFollowers, kKinds };
 using GroupSigmas = std::array<double, kKinds>;
 
 /// A segment that moves the robot by more than this is "translating" [m].
 constexpr double kTranslatingM = 0.05;
 
+/// Whether segment j (points j to j + 1) is one of the record's spins.
+bool isSpin(const CalibrationRecord& rec, std::size_t j) {
+  const std::size_t a = rec.points[j].sample_index;
+  const std::size_t b = rec.points[j + 1].sample_index;
+  for (const SampleRange& r : rec.spins) {
+    if (r.first > a && r.last <= b) return true;
+  }
+  return false;
+}
+
 /// Each residual of each segment with its kind, in the order of weighted().
 struct SplitResidual {
-  double value = 0.0;
+  double value = 0.0;  ///< already divided by `scale`
   Kind kind = kAlong;
 };
 
@@ -77,17 +92,23 @@ std::vector<SplitResidual> split(const std::vector<SegmentResidual>& res,
     const double dy = b.y_m - a.y_m;
     const double len = std::hypot(dx, dy);
     const SegmentResidual& r = res[j];
+    // Heading residuals per second of the leg (at least one second, so a
+    // short leg is not given an implausibly tight sigma).
+    const double duration_s = rec.samples[rec.points[j + 1].sample_index].stamp_s -
+                              rec.samples[rec.points[j].sample_index].stamp_s;
+    const double per_s = 1.0 / std::max(duration_s, 1.0);
     if (len > kTranslatingM) {
       const double ux = dx / len;
       const double uy = dy / len;
       out.push_back({r.dx_m * ux + r.dy_m * uy, kAlong});
       out.push_back({-r.dx_m * uy + r.dy_m * ux, kAcross});
     } else {
-      out.push_back({r.dx_m, kClosed});
-      out.push_back({r.dy_m, kClosed});
+      const Kind k = isSpin(rec, j) ? kSpin : kClosed;
+      out.push_back({r.dx_m, k});
+      out.push_back({r.dy_m, k});
     }
-    out.push_back({r.dyaw_rad, kYaw});
-    out.push_back({r.dyaw_followers_rad, kYawFollowers});
+    out.push_back({r.dyaw_rad * per_s, kYaw});
+    out.push_back({r.dyaw_followers_rad * per_s, kYawFollowers});
   }
   return out;
 }
@@ -375,8 +396,10 @@ FitResult fitCalibration(const HostConfig& nominal, const CalibrationRecord& rec
   // The floors (a tenth of the priors) only matter for a noise-free plant.
   const double p = options.position_sigma_m;
   const double h = options.heading_sigma_rad;
-  const GroupSigmas prior{p, p, p, h, h};
-  const GroupSigmas floor{0.1 * p, 0.1 * p, 0.1 * p, 0.1 * h, 0.1 * h};
+  // Heading priors as a rate: the measurement's sigma over a 10 s leg.
+  const GroupSigmas prior{p, p, p, p, h / 10.0, h / 10.0};
+  GroupSigmas floor{};
+  for (std::size_t k = 0; k < floor.size(); ++k) floor[k] = 0.1 * prior[k];
   LmOutcome lm =
       levenbergMarquardt(nominal, rec, ParamVector::Zero(), prior, options.max_iterations);
   const GroupSigmas posterior =

@@ -69,6 +69,7 @@ void validateRoutineConfig(const RoutineConfig& c) {
                  Bound::kClosed);
   requireInRange("spin_rate_rad_s", c.spin_rate_rad_s, 0.05, Bound::kClosed, 3.0, Bound::kClosed);
   requireInRange("hold_s", c.hold_s, 0.6, Bound::kClosed, 30.0, Bound::kClosed);
+  requireInRange("spin_repeats", c.spin_repeats, 1, Bound::kClosed, 10, Bound::kClosed);
   requireInRange("straight_repeats", c.straight_repeats, 1, Bound::kClosed, 10, Bound::kClosed);
   requireInRange("run_speed_m_s", c.run_speed_m_s, 0.05, Bound::kClosed, 1.0, Bound::kClosed);
 }
@@ -86,8 +87,10 @@ std::vector<CalibrationLeg> calibrationLegs(const RoutineConfig& c) {
     legs.push_back(straight("-y run", "straight back along body y", 0.0, 0.0));
   }
   for (CalibrationLeg& l : legs) l.max_speed_m_s = c.run_speed_m_s;
-  legs.push_back(spin("spin CCW", c.spin_angle_rad, c.spin_rate_rad_s));
-  legs.push_back(spin("spin CW", -c.spin_angle_rad, c.spin_rate_rad_s));
+  for (int i = 0; i < c.spin_repeats; ++i) {
+    legs.push_back(spin("spin CCW", c.spin_angle_rad, c.spin_rate_rad_s));
+    legs.push_back(spin("spin CW", -c.spin_angle_rad, c.spin_rate_rad_s));
+  }
   legs.push_back(square(SquareDirection::kCounterClockwise, s));
   legs.push_back(square(SquareDirection::kClockwise, s));
   for (CalibrationLeg& l : legs) l.hold_s = c.hold_s;

@@ -43,7 +43,10 @@ struct CalibrationLeg {
 /// (plus the chassis footprint), so side 1.0 m fits the 2.4 m arena.
 struct RoutineConfig {
   double side_m = 1.0;              ///< straight runs and squares [m], (0.2, 5]
-  double spin_angle_rad = 3 * kPi;  ///< each spin (1.5 turns) [rad]
+  /// Each spin [rad]: half a turn, where a lever-arm error moves the
+  /// believed centre farthest (2 |error|; a whole turn brings it back).
+  double spin_angle_rad = kPi;
+  int spin_repeats = 3;             ///< spin pairs (CCW then CW), [1, 10]
   double spin_rate_rad_s = 1.0;     ///< [rad/s], slow enough for the compass (100 samples/rad)
   double hold_s = 0.8;              ///< standstill before each measurement [s]
   int straight_repeats = 3;         ///< out-and-back runs along each body axis, [1, 10]
@@ -53,7 +56,7 @@ struct RoutineConfig {
 void validateRoutineConfig(const RoutineConfig& config);
 
 /// The calibration legs: straight_repeats times out and back along body x
-/// and along body y, a 1.5-turn spin each way, a counter-clockwise and a clockwise square
+/// and along body y, spin_repeats half-turn spins each way, a counter-clockwise and a clockwise square
 /// turning at the corners (UMBmark with robot.yaml's values).
 std::vector<CalibrationLeg> calibrationLegs(const RoutineConfig& config);
 /// The validation legs: the two UMBmark squares again.
