@@ -72,6 +72,41 @@ def run_test(omni, config, test, plant, seed, calibration=None):
     return r[0] if isinstance(r, list) else r
 
 
+SQUARES = {
+    "ccw": "units: m\nmode: centered_turn\nwaypoints:\n  - {x: 1, y: 0}\n  - {x: 1, y: 1}\n"
+           "  - {x: 0, y: 1}\n  - {x: 0, y: 0, heading: 0}\n",
+    "cw": "units: m\nmode: centered_turn\nwaypoints:\n  - {x: 0, y: 1}\n  - {x: 1, y: 1}\n"
+          "  - {x: 1, y: 0}\n  - {x: 0, y: 0, heading: 0}\n",
+}
+
+
+def oracle_calibration(fitted_path, result, path):
+    """The fitted file with every fitted value replaced by the plant's truth."""
+    with open(fitted_path) as f:
+        cal = yaml.safe_load(f)
+    truth = {p["name"]: p["true"] for p in result["parameters"]}
+    for k, fol in enumerate(cal["followers"]):
+        for key in ("diameter_m", "direction_rad", "lever_arm_m"):
+            fol[key]["value"] = truth["followers[%d].%s" % (k, key)]
+    cal["gyro_z_scale"]["value"] = truth["gyro_z_scale"]
+    with open(path, "w") as f:
+        yaml.safe_dump(cal, f, default_flow_style=None, sort_keys=False)
+
+
+def square_emax(omni, work, plant, seed, calibration):
+    """E_max,syst of one CCW and one CW square driven by `omni run` (the return
+    position error is the run's odometry drift)."""
+    worst = 0.0
+    for name, text in SQUARES.items():
+        route = os.path.join(work, "umbmark_%s.yaml" % name)
+        with open(route, "w") as f:
+            f.write(text)
+        r = run_json([omni, "run", route, "--plant", plant, "--seed", str(seed), "--json",
+                      "--quiet", "--calibration", calibration])
+        worst = max(worst, r["odometry_drift_m"])
+    return worst
+
+
 def metric(run, key):
     trial = run["trials"][0] if "trials" in run else run
     return trial[key]
@@ -102,6 +137,10 @@ def main():
         c = run_json([omni, "calibrate", "--plant", plant, "--seed", str(seed), "--out", cal,
                       "--json"])
         after = {t: run_test(omni, a.config, t, plant, seed, cal) for t in TESTS}
+        oracle = os.path.join(work, "oracle_%d.yaml" % seed)
+        oracle_calibration(cal, c, oracle)
+        c["square_emax_fitted_m"] = square_emax(omni, work, plant, seed, cal)
+        c["square_emax_oracle_m"] = square_emax(omni, work, plant, seed, oracle)
         rows.append((seed, before, c, after))
         zmax = max(abs(p["z"]) for p in c["parameters"])
         sys.stderr.write("seed %d: E %.2f -> %.2f mm, max |z| %.2f, routine %.1f s\n" %
@@ -116,9 +155,10 @@ def main():
     out.append("")
     out.append("### UMBmark and the routine")
     out.append("")
-    out.append("| seed | E_max,syst before [mm] | after [mm] | reduction | routine [s] | "
-               "validation [s] | max abs z | params within 3 sigma |")
-    out.append("|---|---|---|---|---|---|---|---|")
+    out.append("| seed | E_max,syst before [mm] | after [mm] | reduction | same squares, "
+               "fitted / true values [mm] | routine [s] | validation [s] | max abs z | "
+               "params within 3 sigma |")
+    out.append("|---|---|---|---|---|---|---|---|---|")
     reductions, inside_all, n_params, n_inside = [], 0, 0, 0
     per_param = {}
     for seed, _, c, _ in rows:
@@ -131,9 +171,16 @@ def main():
         n_params += len(zs)
         n_inside += ok
         inside_all += 1 if ok == len(zs) else 0
-        out.append("| %d | %.2f | %.2f | %.1fx | %.1f | %.1f | %.2f | %d / %d |" %
+        out.append("| %d | %.2f | %.2f | %.1fx | %.2f / %.2f | %.1f | %.1f | %.2f | %d / %d |" %
                    (seed, 1e3 * c["umbmark_before_m"], 1e3 * c["umbmark_after_m"], red,
+                    1e3 * c["square_emax_fitted_m"], 1e3 * c["square_emax_oracle_m"],
                     c["routine_s"], c["validation_s"], max(zs), ok, len(zs)))
+    out.append("")
+    tenfold = sum(1 for r in reductions if r >= 10.0)
+    out.append("Reduced at least 10x on %d of %d seeds. "
+               "'Same squares' drives one square each way with `omni run` and the fitted "
+               "file, then with a file holding the plant's true values: the best any "
+               "calibration could do on that robot (its random floor)." % (tenfold, len(rows)))
     out.append("")
     out.append("Reduction: worst %.1fx, median %.1fx. Seeds with every parameter within 3 "
                "sigma: %d of %d; parameters within 3 sigma: %d of %d (%.1f %%)." %

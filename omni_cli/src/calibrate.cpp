@@ -30,8 +30,9 @@ namespace {
 constexpr const char* kCalibrateUsage =
     "usage: omni calibrate --out FILE [options]\n"
     "\n"
-    "Drives the calibration routine (docs/calibration.md): out and back along body x\n"
-    "and y, a 1.5-turn spin each way and a counter-clockwise and a clockwise square,\n"
+    "Drives the calibration routine (docs/calibration.md): three times out and back\n"
+    "along body x and y, three half-turn spins each way, a counter-clockwise and a\n"
+    "clockwise square,\n"
     "all within a 1 m x 1 m square from the start mark (x forward, y left). After\n"
     "each leg the robot stands still and its real pose is measured: from the\n"
     "simulator's ground truth (--backend sim), or by a person (--backend serial: the\n"
@@ -54,6 +55,8 @@ constexpr const char* kCalibrateUsage =
     "  --measurements FILE    read the measured offsets from FILE instead\n"
     "  --ask                  ask a person for every measurement, also with --backend sim\n"
     "  --side M               side of the runs and squares [m] (default 1.0, 0.2 < M <= 5)\n"
+    "  --validation-runs N    UMBmark square pairs after the fit (default 1, at most 10;\n"
+    "                         Borenstein drives 5: the centroid averages the random part)\n"
     "  --json                 print the result as one JSON object\n"
     "\n"
     "Exit codes: 0 written, 1 runtime failure, 2 bad input, 130/143 stopped by a signal\n"
@@ -228,7 +231,7 @@ void printJsonNumber(std::ostream& o, double v) {
 int cmdCalibrate(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json", "ask"},
                {"backend", "port", "baud", "config", "control", "noise", "seed", "plant", "out",
-                "measurements", "side"});
+                "measurements", "side", "validation-runs"});
   if (a.flag("help")) {
     std::cout << kCalibrateUsage;
     return 0;
@@ -259,6 +262,8 @@ int cmdCalibrate(int argc, char** argv) {
 
   host::RoutineConfig rc;
   if (a.has("side")) rc.side_m = Args::number("--side", a.value("side", ""));
+  rc.validation_runs =
+      static_cast<int>(Args::count("--validation-runs", a.value("validation-runs", "1"), 1, 10));
   std::vector<host::CalibrationLeg> legs;
   std::vector<host::CalibrationLeg> check;
   try {

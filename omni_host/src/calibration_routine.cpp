@@ -69,6 +69,7 @@ void validateRoutineConfig(const RoutineConfig& c) {
                  Bound::kClosed);
   requireInRange("spin_rate_rad_s", c.spin_rate_rad_s, 0.05, Bound::kClosed, 3.0, Bound::kClosed);
   requireInRange("hold_s", c.hold_s, 0.6, Bound::kClosed, 30.0, Bound::kClosed);
+  requireInRange("validation_runs", c.validation_runs, 1, Bound::kClosed, 10, Bound::kClosed);
   requireInRange("spin_repeats", c.spin_repeats, 1, Bound::kClosed, 10, Bound::kClosed);
   requireInRange("straight_repeats", c.straight_repeats, 1, Bound::kClosed, 10, Bound::kClosed);
   requireInRange("run_speed_m_s", c.run_speed_m_s, 0.05, Bound::kClosed, 1.0, Bound::kClosed);
@@ -87,9 +88,13 @@ std::vector<CalibrationLeg> calibrationLegs(const RoutineConfig& c) {
     legs.push_back(straight("-y run", "straight back along body y", 0.0, 0.0));
   }
   for (CalibrationLeg& l : legs) l.max_speed_m_s = c.run_speed_m_s;
-  for (int i = 0; i < c.spin_repeats; ++i) {
-    legs.push_back(spin("spin CCW", c.spin_angle_rad, c.spin_rate_rad_s));
-    legs.push_back(spin("spin CW", -c.spin_angle_rad, c.spin_rate_rad_s));
+  // Half turns CCW, CCW, CW, CW, then CCW, CW pairs: as many each way (the
+  // bias cancels from the scale), and the heading goes once round each way,
+  // so the compass sees every heading (CCW, CW alone sweeps one half circle).
+  for (int i = 0; i < 2 * c.spin_repeats; ++i) {
+    const bool ccw = i < 4 && c.spin_repeats >= 2 ? i < 2 : i % 2 == 0;
+    legs.push_back(ccw ? spin("spin CCW", c.spin_angle_rad, c.spin_rate_rad_s)
+                       : spin("spin CW", -c.spin_angle_rad, c.spin_rate_rad_s));
   }
   legs.push_back(square(SquareDirection::kCounterClockwise, s));
   legs.push_back(square(SquareDirection::kClockwise, s));
@@ -99,8 +104,11 @@ std::vector<CalibrationLeg> calibrationLegs(const RoutineConfig& c) {
 
 std::vector<CalibrationLeg> validationLegs(const RoutineConfig& c) {
   validateRoutineConfig(c);
-  std::vector<CalibrationLeg> legs{square(SquareDirection::kCounterClockwise, c.side_m),
-                                   square(SquareDirection::kClockwise, c.side_m)};
+  std::vector<CalibrationLeg> legs;
+  for (int i = 0; i < c.validation_runs; ++i) {
+    legs.push_back(square(SquareDirection::kCounterClockwise, c.side_m));
+    legs.push_back(square(SquareDirection::kClockwise, c.side_m));
+  }
   for (CalibrationLeg& l : legs) l.hold_s = c.hold_s;
   return legs;
 }

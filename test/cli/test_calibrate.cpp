@@ -60,7 +60,8 @@ double jsonNumber(const std::string& json, const std::string& key) {
 
 const char* const kLegs[] = {"+x run",   "-x run",   "+x run",   "-x run",   "+x run",
                              "-x run",   "+y run",   "-y run",   "+y run",   "-y run",
-                             "+y run",   "-y run",   "spin CCW", "spin CW",  "counter-clockwise square",
+                             "+y run",   "-y run",   "spin CCW", "spin CCW", "spin CW", "spin CW", "spin CCW", "spin CW",
+                             "counter-clockwise square",
                              "clockwise square", "counter-clockwise square", "clockwise square"};
 constexpr int kMeasurements = sizeof(kLegs) / sizeof(kLegs[0]);
 
@@ -195,4 +196,44 @@ TEST(Calibrate, AsksAPersonAtATerminal) {
   EXPECT_NE(seen.find("expected a number"), std::string::npos);
   EXPECT_NE(seen.find("y 1.000 m"), std::string::npos);  // the +y run's mark
   EXPECT_TRUE(fs::exists(dir + "/cal.yaml"));
+}
+
+// A plant whose followers and gyro differ from robot.yaml (follower 1 1.2 %
+// larger, follower 2 turned 0.8 deg, follower 3 2.5 mm further out, and the
+// seed's datasheet IMU terms): uncalibrated, the centred turn misses issue
+// 11's heading target; calibrated on the same robot it meets the targets.
+TEST(Calibrate, CalibratedRunMeetsTheTargetsOnAPerturbedPlant) {
+  const std::string dir = freshDir("plant");
+  std::string robot = readAll(kConfig + "/robot.yaml");
+  auto replace = [&robot](const std::string& from, const std::string& to) {
+    const auto p = robot.find(from);
+    ASSERT_NE(p, std::string::npos) << from;
+    robot.replace(p, from.size(), to);
+  };
+  replace("wheel_diameter_m: 0.058     # nominal", "wheel_diameter_m: 0.058696  # +1.2 %");
+  replace("rolling_direction: [0.0, 1.0]", "rolling_direction: [-0.0139622, 0.9999025]");
+  replace("position_m: [-0.2, 0.0]", "position_m: [-0.2025, 0.0]");
+  std::ofstream(dir + "/plant.yaml") << robot;
+  std::ofstream(dir + "/turn.yaml") << readAll(kConfig + "/waypoints/centered_turn.yaml");
+  const std::string plant = " --plant " + q(dir + "/plant.yaml") + " --seed 9";
+  std::string out;
+  ASSERT_EQ(calibrate("--out " + q(dir + "/cal.yaml") + plant, out), 0) << out;
+
+  auto run = [&](const std::string& extra) {
+    const std::string file = dir + "/run.json";
+    const std::string cmd = "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) +
+                            " run " + q(dir + "/turn.yaml") + plant + extra + " --json > " +
+                            q(file) + " 2>&1";
+    const int rc = std::system(("/bin/bash -c " + q(cmd)).c_str());
+    EXPECT_TRUE(WIFEXITED(rc) && (WEXITSTATUS(rc) == 0 || WEXITSTATUS(rc) == 3)) << readAll(file);
+    return readAll(file);
+  };
+  const std::string before = run("");
+  const std::string after = run(" --calibration " + q(dir + "/cal.yaml"));
+  EXPECT_GT(jsonNumber(before, "final_heading_error_deg"), 0.5) << before;
+  EXPECT_LE(jsonNumber(after, "final_heading_error_deg"), 0.3) << after;
+  EXPECT_LE(jsonNumber(after, "max_cross_track_error_m"), 0.01) << after;
+  EXPECT_LT(jsonNumber(after, "odometry_drift_percent"),
+            0.5 * jsonNumber(before, "odometry_drift_percent"))
+      << before << after;
 }

@@ -66,7 +66,7 @@ TEST(CalibrationRoutine, StaysInsideTheSideSquareAndFitsThreeMinutes) {
   ASSERT_FALSE(r.aborted);
   EXPECT_LE(r.duration_s, 180.0);  // the budget of robot time
   EXPECT_EQ(r.record.points.size(), calibrationLegs(RoutineConfig{}).size() + 1);
-  EXPECT_EQ(r.record.spins.size(), 2u);
+  EXPECT_EQ(r.record.spins.size(), 6u);
   EXPECT_EQ(r.squares.size(), 2u);
   for (const MeasuredPose& p : r.record.points) {
     EXPECT_GT(p.pose.x_m, -0.05);

@@ -46,7 +46,10 @@ struct RoutineConfig {
   /// Each spin [rad]: half a turn, where a lever-arm error moves the
   /// believed centre farthest (2 |error|; a whole turn brings it back).
   double spin_angle_rad = kPi;
-  int spin_repeats = 3;             ///< spin pairs (CCW then CW), [1, 10]
+  /// UMBmark squares of each direction in the validation, [1, 10]
+  /// (Borenstein drives 5; each pair takes about 55 s).
+  int validation_runs = 1;
+  int spin_repeats = 3;             ///< pairs of half turns (a CCW and a CW each), [1, 10]
   double spin_rate_rad_s = 1.0;     ///< [rad/s], slow enough for the compass (100 samples/rad)
   double hold_s = 0.8;              ///< standstill before each measurement [s]
   int straight_repeats = 3;         ///< out-and-back runs along each body axis, [1, 10]
@@ -59,7 +62,7 @@ void validateRoutineConfig(const RoutineConfig& config);
 /// and along body y, spin_repeats half-turn spins each way, a counter-clockwise and a clockwise square
 /// turning at the corners (UMBmark with robot.yaml's values).
 std::vector<CalibrationLeg> calibrationLegs(const RoutineConfig& config);
-/// The validation legs: the two UMBmark squares again.
+/// The validation legs: validation_runs pairs of UMBmark squares.
 std::vector<CalibrationLeg> validationLegs(const RoutineConfig& config);
 
 /// What the routine asks its measurer for.
