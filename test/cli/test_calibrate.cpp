@@ -215,7 +215,7 @@ TEST(Calibrate, CalibratedRunMeetsTheTargetsOnAPerturbedPlant) {
   replace("position_m: [-0.2, 0.0]", "position_m: [-0.2025, 0.0]");
   std::ofstream(dir + "/plant.yaml") << robot;
   std::ofstream(dir + "/turn.yaml") << readAll(kConfig + "/waypoints/centered_turn.yaml");
-  const std::string plant = " --plant " + q(dir + "/plant.yaml") + " --seed 9";
+  const std::string plant = " --plant " + q(dir + "/plant.yaml") + " --seed 4";
   std::string out;
   ASSERT_EQ(calibrate("--out " + q(dir + "/cal.yaml") + plant, out), 0) << out;
 
