@@ -12,8 +12,7 @@ add_library(omni_host STATIC
   src/drive_supervisor.cpp
   src/stop_signals.cpp
   src/calibration_fit.cpp
-  src/calibration_routine.cpp
-  src/calibration_stub_tmp.cpp)
+  src/calibration_routine.cpp)
 target_include_directories(omni_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_host PUBLIC omni_core omni_io omni_config)
