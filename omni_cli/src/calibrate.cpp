@@ -173,19 +173,13 @@ struct TruthRow {
   double truth = 0.0;
 };
 
-std::vector<TruthRow> truthRows(const host::Calibration& c, const host::SimSensorTruth& t,
-                                const host::HostConfig& nominal) {
+std::vector<TruthRow> truthRows(const host::Calibration& c, const host::Calibration& t) {
   std::vector<TruthRow> rows;
   for (int k = 0; k < kNumFollowers; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    const host::SimFollowerTruth& f = t.followers[ku];
     const std::string p = "followers[" + std::to_string(k) + "].";
-    FollowerEncoderGeometry g = nominal.followers[ku];
-    g.position_m = {f.position_m[0], f.position_m[1]};
-    g.rolling_direction = {f.rolling_direction[0], f.rolling_direction[1]};
-    g.wheel_diameter_m = f.effective_diameter_m;
-    const host::FollowerCalibration tv = host::observableFollower(g);
     const host::FollowerCalibration& e = c.followers[ku];
+    const host::FollowerCalibration& tv = t.followers[ku];
     rows.push_back({p + "diameter_m", "m", e.diameter_m.value, e.diameter_m.sigma,
                     tv.diameter_m.value});
     rows.push_back({p + "direction_rad", "rad", e.direction_rad.value, e.direction_rad.sigma,
@@ -193,26 +187,18 @@ std::vector<TruthRow> truthRows(const host::Calibration& c, const host::SimSenso
     rows.push_back({p + "lever_arm_m", "m", e.lever_arm_m.value, e.lever_arm_m.sigma,
                     tv.lever_arm_m.value});
   }
-  rows.push_back({"gyro_z_scale", "-", c.gyro_z_scale.value, c.gyro_z_scale.sigma,
-                  t.gyro_matrix[8]});
-  // At rest on the level floor: reading = M_a (0, 0, g) + bias.
-  const Eigen::Vector3d f(t.accel_matrix[2] * t.gravity_m_s2 + t.accel_bias_m_s2[0],
-                          t.accel_matrix[5] * t.gravity_m_s2 + t.accel_bias_m_s2[1],
-                          t.accel_matrix[8] * t.gravity_m_s2 + t.accel_bias_m_s2[2]);
-  const TiltAngles level = tiltFromAccel(f);
+  rows.push_back(
+      {"gyro_z_scale", "-", c.gyro_z_scale.value, c.gyro_z_scale.sigma, t.gyro_z_scale.value});
   rows.push_back({"accel_roll_rad", "rad", c.accel_roll_rad.value, c.accel_roll_rad.sigma,
-                  level.roll_rad});
+                  t.accel_roll_rad.value});
   rows.push_back({"accel_pitch_rad", "rad", c.accel_pitch_rad.value, c.accel_pitch_rad.sigma,
-                  level.pitch_rad});
+                  t.accel_pitch_rad.value});
   if (c.mag_calibrated) {
-    // A level spin sees hard iron plus the soft iron's z column times the
-    // vertical field as one offset.
-    const double bz = t.magnetic_field_world_t[2];
     for (int k = 0; k < 2; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       rows.push_back({std::string("mag_hard_iron_t.") + (k == 0 ? "x" : "y"), "T",
                       c.mag_hard_iron_t[ku].value, c.mag_hard_iron_t[ku].sigma,
-                      t.mag_hard_iron_t[ku] + t.mag_soft_iron[3 * ku + 2] * bz});
+                      t.mag_hard_iron_t[ku].value});
     }
   }
   return rows;
@@ -227,6 +213,36 @@ void printJsonNumber(std::ostream& o, double v) {
 }
 
 }  // namespace
+
+host::Calibration calibrationFromTruth(const host::SimSensorTruth& t,
+                                       const host::HostConfig& nominal) {
+  host::Calibration c = host::nominalCalibration(nominal);
+  for (int k = 0; k < kNumFollowers; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const host::SimFollowerTruth& f = t.followers[ku];
+    FollowerEncoderGeometry g = nominal.followers[ku];
+    g.position_m = {f.position_m[0], f.position_m[1]};
+    g.rolling_direction = {f.rolling_direction[0], f.rolling_direction[1]};
+    g.wheel_diameter_m = f.effective_diameter_m;
+    c.followers[ku] = host::observableFollower(g);
+  }
+  c.gyro_z_scale.value = t.gyro_matrix[8];
+  // At rest on the level floor the accelerometer reads M_a (0, 0, g) + bias.
+  const Eigen::Vector3d f(t.accel_matrix[2] * t.gravity_m_s2 + t.accel_bias_m_s2[0],
+                          t.accel_matrix[5] * t.gravity_m_s2 + t.accel_bias_m_s2[1],
+                          t.accel_matrix[8] * t.gravity_m_s2 + t.accel_bias_m_s2[2]);
+  const TiltAngles level = tiltFromAccel(f);
+  c.accel_roll_rad.value = level.roll_rad;
+  c.accel_pitch_rad.value = level.pitch_rad;
+  // A level spin sees the hard iron plus the soft iron's z column times the
+  // vertical field as one offset.
+  const double bz = t.magnetic_field_world_t[2];
+  for (std::size_t k = 0; k < 2; ++k) {
+    c.mag_hard_iron_t[k].value = t.mag_hard_iron_t[k] + t.mag_soft_iron[3 * k + 2] * bz;
+  }
+  c.mag_calibrated = true;
+  return c;
+}
 
 int cmdCalibrate(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json", "ask"},
@@ -358,7 +374,8 @@ int cmdCalibrate(int argc, char** argv) {
   out.commit();
 
   const std::vector<TruthRow> rows =
-      sim != nullptr ? truthRows(cal, sim->sensorTruth(), nominal) : std::vector<TruthRow>{};
+      sim != nullptr ? truthRows(cal, calibrationFromTruth(sim->sensorTruth(), nominal))
+                     : std::vector<TruthRow>{};
   if (a.flag("json")) {
     std::ostream& o = std::cout;
     o << "{\"file\": \"" << out_path << "\", \"backend\": \"" << bo.kind << "\", \"seed\": "

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -325,8 +326,7 @@ int cmdTune(int argc, char** argv) {
 
 /// One line per estimated parameter of a calibration file: value, sigma and,
 /// given the plant's true values in the same terms (`truth`), the true value
-/// and (est - true) / sigma. FOLLOW-UP: the emulator's plant truth
-/// (SimSensorTruth) is not yet reachable from here, so `truth` is null and
+/// and (est - true) / sigma. Without `truth`
 /// those columns read "n/a".
 void printCalibration(std::ostream& out, const host::Calibration& c,
                       const host::Calibration* truth) {
@@ -404,8 +404,26 @@ int cmdMcuEmulator(int argc, char** argv) {
           robot.empty() ? (std::filesystem::path(dir) / "robot.yaml").string() : robot,
           (std::filesystem::path(dir) / "control.yaml").string());
       const host::Calibration c = host::loadCalibration(calibration, h);
-      host::applyCalibrationFile(calibration, h);  // what a host using it would check
-      printCalibration(std::cerr, c, nullptr);     // truth: see printCalibration's FOLLOW-UP
+      host::HostConfig applied = h;
+      host::applyCalibrationFile(calibration, applied);  // what a host using it would check
+      // The emulated robot's true values: the same plant, noise and seed
+      // give the same drawn terms (the emulator's own flag parser reads
+      // them; a bad flag is left for the emulator to report).
+      std::optional<host::Calibration> truth;
+      sim::EmulatorOptions eo;
+      std::vector<char*> args = rest;
+      args.push_back(nullptr);
+      if (sim::parseEmulatorArgs(static_cast<int>(args.size()) - 1, args.data(), eo) == 0) {
+        host::BackendOptions bo;
+        bo.kind = "sim";
+        bo.robot_yaml = h.robot_file;
+        bo.plant_yaml = eo.plant_yaml;
+        bo.noise = eo.noise;
+        bo.seed = eo.seed;
+        const host::Backend b = host::openBackend(bo);
+        truth = calibrationFromTruth(b.sim->sensorTruth(), h);
+      }
+      printCalibration(std::cerr, c, truth ? &*truth : nullptr);
     } catch (const std::runtime_error& e) {
       throw UsageError(e.what());
     }

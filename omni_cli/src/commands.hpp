@@ -7,6 +7,7 @@
 
 #include "omni_cli/route.hpp"
 #include "omni_host/backend.hpp"
+#include "omni_host/calibration.hpp"
 #include "omni_host/host_config.hpp"
 
 namespace omni {
@@ -19,6 +20,11 @@ int cmdTune(int argc, char** argv);
 int cmdMcuEmulator(int argc, char** argv);
 int cmdProbe(int argc, char** argv);      // probe.cpp
 int cmdCalibrate(int argc, char** argv);  // calibrate.cpp
+
+/// A simulated plant's true values in the terms of a calibration file (what
+/// a perfect `omni calibrate` would write; sigmas zero). calibrate.cpp.
+host::Calibration calibrationFromTruth(const host::SimSensorTruth& truth,
+                                       const host::HostConfig& nominal);
 
 class Args;
 /// --KEY FILE if given, else <config dir>/FILE.

@@ -106,5 +106,14 @@ TEST(EmulatorCalibration, BadFileExitsTwoAndAGoodOneIsPrintedPerParameter) {
   EXPECT_NE(out.find("0.05858 +- 2e-05"), std::string::npos) << out;
   EXPECT_NE(out.find("gyro_z_scale"), std::string::npos) << out;
   EXPECT_NE(out.find("1.0213 +- 0.0004"), std::string::npos) << out;
+  // The emulated robot's true values beside them: a nominal robot.yaml with
+  // the 'ideal' profile has exactly robot.yaml's geometry and gyro scale 1,
+  // so the file's 1.0213 +- 0.0004 is (1.0213 - 1) / 0.0004 = 53.25 sigma off.
+  ASSERT_EQ(shell(kOmni + " mcu-emulator --duration 0.1 --noise ideal --calibration " + good, out),
+            0)
+      << out;
+  EXPECT_EQ(out.find("true n/a"), std::string::npos) << out;
+  EXPECT_NE(out.find("true 1 "), std::string::npos) << out;
+  EXPECT_NE(out.find("(est-true)/sigma 53.25"), std::string::npos) << out;
   EXPECT_NE(out.find("/dev/pts/"), std::string::npos) << "emulator did not start: " << out;
 }
