@@ -88,7 +88,8 @@ std::string legName(const host::MeasurementRequest& r) {
 
 /// --measurements FILE: `points:` a list of {leg, dx_mm, dy_mm, dyaw_deg},
 /// one per measurement, in the routine's order.
-std::vector<Offset> loadMeasurements(const std::string& path, const std::vector<std::string>& legs) {
+std::vector<Offset> loadMeasurements(const std::string& path,
+                                     const std::vector<std::string>& legs) {
   try {
     config::Section root = config::Section::load(path);
     root.allowOnly({"points"});
@@ -101,8 +102,9 @@ std::vector<Offset> loadMeasurements(const std::string& path, const std::vector<
       p.allowOnly({"leg", "dx_mm", "dy_mm", "dyaw_deg"});
       if (p.has("leg")) {  // a file for another routine is refused by name
         const std::string leg = p.text("leg");
-        if (leg != legs[i]) p.fail("leg", "'" + leg + "': measurement " + std::to_string(i + 1) +
-                                              " of this routine is after '" + legs[i] + "'");
+        if (leg != legs[i])
+          p.fail("leg", "'" + leg + "': measurement " + std::to_string(i + 1) +
+                            " of this routine is after '" + legs[i] + "'");
       }
       Offset o;
       o.dx_m = p.number("dx_mm", offset_mm) * 1e-3;
@@ -150,8 +152,7 @@ Offset askOffset(const host::MeasurementRequest& r) {
   Offset o;
   o.dx_m = askNumber("offset along x [mm, + = forward of the mark]", -500, 500) * 1e-3;
   o.dy_m = askNumber("offset along y [mm, + = left of the mark]", -500, 500) * 1e-3;
-  o.dyaw_rad =
-      degToRad(askNumber("heading offset [deg, + = turned counter-clockwise]", -90, 90));
+  o.dyaw_rad = degToRad(askNumber("heading offset [deg, + = turned counter-clockwise]", -90, 90));
   return o;
 }
 
@@ -180,12 +181,12 @@ std::vector<TruthRow> truthRows(const host::Calibration& c, const host::Calibrat
     const std::string p = "followers[" + std::to_string(k) + "].";
     const host::FollowerCalibration& e = c.followers[ku];
     const host::FollowerCalibration& tv = t.followers[ku];
-    rows.push_back({p + "diameter_m", "m", e.diameter_m.value, e.diameter_m.sigma,
-                    tv.diameter_m.value});
+    rows.push_back(
+        {p + "diameter_m", "m", e.diameter_m.value, e.diameter_m.sigma, tv.diameter_m.value});
     rows.push_back({p + "direction_rad", "rad", e.direction_rad.value, e.direction_rad.sigma,
                     tv.direction_rad.value});
-    rows.push_back({p + "lever_arm_m", "m", e.lever_arm_m.value, e.lever_arm_m.sigma,
-                    tv.lever_arm_m.value});
+    rows.push_back(
+        {p + "lever_arm_m", "m", e.lever_arm_m.value, e.lever_arm_m.sigma, tv.lever_arm_m.value});
   }
   rows.push_back(
       {"gyro_z_scale", "-", c.gyro_z_scale.value, c.gyro_z_scale.sigma, t.gyro_z_scale.value});
@@ -273,7 +274,8 @@ int cmdCalibrate(int argc, char** argv) {
   bo.baud = static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
   if (bo.kind == "serial" && bo.port.empty()) throw UsageError("--backend serial needs --port DEV");
   if (bo.kind == "serial" && a.has("plant")) {
-    throw UsageError("--plant describes a simulated robot; it has no meaning with --backend serial");
+    throw UsageError(
+        "--plant describes a simulated robot; it has no meaning with --backend serial");
   }
 
   host::RoutineConfig rc;
@@ -331,12 +333,13 @@ int cmdCalibrate(int argc, char** argv) {
       return truth;
     }
     if (r.leg == nullptr) return r.target;  // the start is where the robot was placed
-    const Offset o = offsets.empty() ? askOffset(r) : offsets[static_cast<std::size_t>(r.index - 1)];
+    const Offset o =
+        offsets.empty() ? askOffset(r) : offsets[static_cast<std::size_t>(r.index - 1)];
     return applyOffset(r.target, o);
   };
 
-  host::RoutineResult cal_run = host::runCalibrationLegs(nominal, *backend.io, legs, Pose2{}, 1,
-                                                         total, measure, aborted);
+  host::RoutineResult cal_run =
+      host::runCalibrationLegs(nominal, *backend.io, legs, Pose2{}, 1, total, measure, aborted);
   if (cal_run.aborted) {
     std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
               << " (wheels stopped, nothing written)\n";
@@ -378,8 +381,8 @@ int cmdCalibrate(int argc, char** argv) {
                      : std::vector<TruthRow>{};
   if (a.flag("json")) {
     std::ostream& o = std::cout;
-    o << "{\"file\": \"" << out_path << "\", \"backend\": \"" << bo.kind << "\", \"seed\": "
-      << bo.seed << ", \"routine_s\": ";
+    o << "{\"file\": \"" << out_path << "\", \"backend\": \"" << bo.kind
+      << "\", \"seed\": " << bo.seed << ", \"routine_s\": ";
     printJsonNumber(o, cal.routine_duration_s);
     o << ", \"validation_s\": ";
     printJsonNumber(o, cal.validation_duration_s);
@@ -395,8 +398,8 @@ int cmdCalibrate(int argc, char** argv) {
     bool first = true;
     for (const auto* phase : {&cal_run, &check_run}) {
       for (const host::SquareRun& q : phase->squares) {
-        o << (first ? "" : ", ") << "{\"phase\": \""
-          << (phase == &cal_run ? "before" : "after") << "\", \"direction\": \""
+        o << (first ? "" : ", ") << "{\"phase\": \"" << (phase == &cal_run ? "before" : "after")
+          << "\", \"direction\": \""
           << (q.direction == host::SquareDirection::kClockwise ? "cw" : "ccw")
           << "\", \"error_x_m\": ";
         printJsonNumber(o, q.error_x_m);
@@ -442,8 +445,8 @@ int cmdCalibrate(int argc, char** argv) {
                 << std::setprecision(7) << std::setw(14) << r.estimate << " +- "
                 << std::setprecision(2) << std::scientific << r.sigma << std::fixed
                 << std::setprecision(7) << std::setw(14) << r.truth << std::setprecision(2)
-                << std::setw(8) << (r.sigma > 0.0 ? (r.estimate - r.truth) / r.sigma : NAN)
-                << "  " << r.unit << "\n";
+                << std::setw(8) << (r.sigma > 0.0 ? (r.estimate - r.truth) / r.sigma : NAN) << "  "
+                << r.unit << "\n";
     }
   }
   return 0;

@@ -228,19 +228,17 @@ void checkRecord(const CalibrationRecord& rec) {
   for (std::size_t j = 0; j < rec.points.size(); ++j) {
     if (rec.points[j].sample_index >= rec.samples.size() ||
         (j > 0 && rec.points[j].sample_index <= rec.points[j - 1].sample_index)) {
-      throw std::invalid_argument("calibration fit: measured pose " + std::to_string(j) +
-                                  " has sample index " +
-                                  std::to_string(rec.points[j].sample_index) +
-                                  ", out of order or past the " +
-                                  std::to_string(rec.samples.size()) + " samples");
+      throw std::invalid_argument(
+          "calibration fit: measured pose " + std::to_string(j) + " has sample index " +
+          std::to_string(rec.points[j].sample_index) + ", out of order or past the " +
+          std::to_string(rec.samples.size()) + " samples");
     }
   }
 }
 
 }  // namespace
 
-std::vector<SegmentResidual> replayResiduals(const HostConfig& host,
-                                             const CalibrationRecord& rec) {
+std::vector<SegmentResidual> replayResiduals(const HostConfig& host, const CalibrationRecord& rec) {
   PoseEstimatorConfig follower_only = host.estimator;
   follower_only.gyro_weight = 0.0;
   PoseEstimator drive(host.estimator);
@@ -319,7 +317,8 @@ void fitAccelerometerLevel(const CalibrationRecord& rec, Calibration& cal) {
 /// horizontal hard iron, W / sqrt(det W) the soft-iron correction (area
 /// kept; the rotation left in it is a constant heading offset, which the
 /// compass's start alignment removes).
-std::size_t fitMagnetometer(const CalibrationRecord& rec, Calibration& cal, double* residual_rms_t) {
+std::size_t fitMagnetometer(const CalibrationRecord& rec, Calibration& cal,
+                            double* residual_rms_t) {
   std::vector<Eigen::Vector2d> m;
   for (const SampleRange& r : rec.spins) {
     for (std::size_t i = r.first; i <= r.last && i < rec.samples.size(); ++i) {
@@ -360,8 +359,7 @@ std::size_t fitMagnetometer(const CalibrationRecord& rec, Calibration& cal, doub
   };
   for (int it = 0; it < 50; ++it) {
     evaluate(q);
-    const Eigen::Matrix<double, 5, 1> step =
-        (j.transpose() * j).ldlt().solve(-(j.transpose() * r));
+    const Eigen::Matrix<double, 5, 1> step = (j.transpose() * j).ldlt().solve(-(j.transpose() * r));
     q += step;
     if (step.cwiseAbs().maxCoeff() < 1e-12 * q.cwiseAbs().maxCoeff()) break;
   }
@@ -374,7 +372,8 @@ std::size_t fitMagnetometer(const CalibrationRecord& rec, Calibration& cal, doub
   const double det = w.determinant();
   if (!(det > 0.0)) return m.size();
   const Eigen::Matrix2d soft = w / std::sqrt(det);
-  cal.mag_hard_iron_t = {Estimate{q[0], std::sqrt(cov(0, 0))}, Estimate{q[1], std::sqrt(cov(1, 1))}};
+  cal.mag_hard_iron_t = {Estimate{q[0], std::sqrt(cov(0, 0))},
+                         Estimate{q[1], std::sqrt(cov(1, 1))}};
   cal.mag_soft_iron = {soft(0, 0), soft(0, 1), soft(1, 0), soft(1, 1)};
   cal.mag_calibrated = true;
   // Radial residual in tesla: the unit circle's residual times the field.

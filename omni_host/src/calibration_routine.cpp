@@ -144,8 +144,8 @@ class LegRunner {
 
   static SupervisorConfig supervisorConfig() {
     SupervisorConfig sc;
-    sc.cmd_timeout_s = 0.0;   // spins send a command every sample
-    sc.route_hold_s = 0.3;    // settle on the last pose before the route ends
+    sc.cmd_timeout_s = 0.0;  // spins send a command every sample
+    sc.route_hold_s = 0.3;   // settle on the last pose before the route ends
     return sc;
   }
 
@@ -205,8 +205,9 @@ class LegRunner {
       target = Pose2{from.x_m, from.y_m, wrapToPi(from.yaw_rad + leg.spin_angle_rad)};
       while (result.duration_s < until) {
         const CommandResult c = sup_.velocity(cmd);
-        if (!c.accepted()) throw std::runtime_error("omni calibrate: spin refused: " +
-                                                    std::string(toString(c.status)));
+        if (!c.accepted())
+          throw std::runtime_error("omni calibrate: spin refused: " +
+                                   std::string(toString(c.status)));
         if (!step()) return false;
       }
       return true;
@@ -275,7 +276,8 @@ RoutineResult runCalibrationLegs(const HostConfig& host_in, RobotIO& io,
     const std::size_t first_sample = res.record.samples.size();
     Pose2 target{};
     if (!run.drive(leg, target) || !run.hold(leg.hold_s)) return finish(true);
-    if (leg.spin) res.record.spins.push_back(SampleRange{first_sample, res.record.samples.size() - 1});
+    if (leg.spin)
+      res.record.spins.push_back(SampleRange{first_sample, res.record.samples.size() - 1});
     MeasurementRequest req;
     req.index = index++;
     req.count = total_count;

@@ -58,11 +58,28 @@ double jsonNumber(const std::string& json, const std::string& key) {
   return std::stod(json.substr(p + key.size() + 4));
 }
 
-const char* const kLegs[] = {"+x run",   "-x run",   "+x run",   "-x run",   "+x run",
-                             "-x run",   "+y run",   "-y run",   "+y run",   "-y run",
-                             "+y run",   "-y run",   "spin CCW", "spin CCW", "spin CW", "spin CW", "spin CCW", "spin CW",
+const char* const kLegs[] = {"+x run",
+                             "-x run",
+                             "+x run",
+                             "-x run",
+                             "+x run",
+                             "-x run",
+                             "+y run",
+                             "-y run",
+                             "+y run",
+                             "-y run",
+                             "+y run",
+                             "-y run",
+                             "spin CCW",
+                             "spin CCW",
+                             "spin CW",
+                             "spin CW",
+                             "spin CCW",
+                             "spin CW",
                              "counter-clockwise square",
-                             "clockwise square", "counter-clockwise square", "clockwise square"};
+                             "clockwise square",
+                             "counter-clockwise square",
+                             "clockwise square"};
 constexpr int kMeasurements = sizeof(kLegs) / sizeof(kLegs[0]);
 
 std::string measurementsFile(int count, const std::string& first_leg) {
@@ -97,9 +114,10 @@ TEST(Calibrate, BadInputIsRefusedByNameBeforeTheRobotMoves) {
   EXPECT_NE(out.find("--out FILE is required"), std::string::npos) << out;
   EXPECT_EQ(calibrate("--out " + q(dir + "/c.yaml") + " --backend serial", out), 2);
   EXPECT_NE(out.find("needs --port"), std::string::npos) << out;
-  EXPECT_EQ(calibrate("--out " + q(dir + "/c.yaml") + " --backend serial --port /dev/null --plant x",
-                      out),
-            2);
+  EXPECT_EQ(
+      calibrate("--out " + q(dir + "/c.yaml") + " --backend serial --port /dev/null --plant x",
+                out),
+      2);
   EXPECT_NE(out.find("--plant"), std::string::npos) << out;
   EXPECT_EQ(calibrate("--out " + q(dir + "/c.yaml") + " --side 0.1", out), 2);
   EXPECT_NE(out.find("side_m"), std::string::npos) << out;
@@ -107,15 +125,15 @@ TEST(Calibrate, BadInputIsRefusedByNameBeforeTheRobotMoves) {
   EXPECT_NE(out.find("no/such/dir"), std::string::npos) << out;
 
   std::ofstream(dir + "/short.yaml") << measurementsFile(kMeasurements - 1, kLegs[0]);
-  EXPECT_EQ(calibrate("--out " + q(dir + "/c.yaml") + " --measurements " + q(dir + "/short.yaml"),
-                      out),
-            2);
+  EXPECT_EQ(
+      calibrate("--out " + q(dir + "/c.yaml") + " --measurements " + q(dir + "/short.yaml"), out),
+      2);
   EXPECT_NE(out.find("points"), std::string::npos) << out;
   EXPECT_NE(out.find("short.yaml"), std::string::npos) << out;
   std::ofstream(dir + "/other.yaml") << measurementsFile(kMeasurements, "spin CCW");
-  EXPECT_EQ(calibrate("--out " + q(dir + "/c.yaml") + " --measurements " + q(dir + "/other.yaml"),
-                      out),
-            2);
+  EXPECT_EQ(
+      calibrate("--out " + q(dir + "/c.yaml") + " --measurements " + q(dir + "/other.yaml"), out),
+      2);
   EXPECT_NE(out.find("points[0].leg"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/c.yaml"));
 }
@@ -127,8 +145,8 @@ TEST(Calibrate, MeasurementsFileIsRepeatable) {
   std::ofstream(dir + "/m.yaml") << measurementsFile(kMeasurements, kLegs[0]);
   std::string out;
   for (const char* name : {"a.yaml", "b.yaml"}) {
-    ASSERT_EQ(calibrate("--out " + q(dir + "/" + name) + " --measurements " +
-                            q(dir + "/m.yaml") + " --seed 4",
+    ASSERT_EQ(calibrate("--out " + q(dir + "/" + name) + " --measurements " + q(dir + "/m.yaml") +
+                            " --seed 4",
                         out),
               0)
         << out;
@@ -187,7 +205,8 @@ TEST(Calibrate, AsksAPersonAtATerminal) {
   int status = 0;
   waitpid(pid, &status, 0);
   close(master);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << seen.substr(seen.size() > 3000 ? seen.size() - 3000 : 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      << seen.substr(seen.size() > 3000 ? seen.size() - 3000 : 0);
   EXPECT_EQ(answers, 3 * kMeasurements);
   EXPECT_NE(seen.find("Measurement 1 of " + std::to_string(kMeasurements) + ", after '+x run'"),
             std::string::npos);

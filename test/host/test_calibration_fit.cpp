@@ -94,9 +94,7 @@ TEST(CalibrationFit, ReplayIsTheDriveLoopsEstimator) {
   }
 }
 
-double zScore(double estimate, double sigma, double truth) {
-  return (estimate - truth) / sigma;
-}
+double zScore(double estimate, double sigma, double truth) { return (estimate - truth) / sigma; }
 
 // The host believes a robot.yaml that is wrong by what a real build gets
 // wrong: follower 1 1 % too small, follower 2 turned by 1 deg, follower 3's
@@ -135,12 +133,10 @@ TEST(CalibrationFit, RecoversWhatTheHostBelievesWrong) {
     EXPECT_LT(std::abs(zScore(e.diameter_m.value, e.diameter_m.sigma, tv.diameter_m.value)), 3.0)
         << "follower " << k << " diameter " << e.diameter_m.value << " true "
         << tv.diameter_m.value;
-    EXPECT_LT(std::abs(zScore(e.direction_rad.value, e.direction_rad.sigma,
-                              tv.direction_rad.value)),
-              3.0)
+    EXPECT_LT(
+        std::abs(zScore(e.direction_rad.value, e.direction_rad.sigma, tv.direction_rad.value)), 3.0)
         << "follower " << k;
-    EXPECT_LT(std::abs(zScore(e.lever_arm_m.value, e.lever_arm_m.sigma, tv.lever_arm_m.value)),
-              3.0)
+    EXPECT_LT(std::abs(zScore(e.lever_arm_m.value, e.lever_arm_m.sigma, tv.lever_arm_m.value)), 3.0)
         << "follower " << k;
     // and the uncertainties are small against the errors put in
     EXPECT_LT(e.diameter_m.sigma, 0.001 * g.wheel_diameter_m);
@@ -155,8 +151,8 @@ TEST(CalibrationFit, RecoversWhatTheHostBelievesWrong) {
   applyCalibration(fit.calibration, calibrated);
   const double before = umbmarkEmaxSyst(run.squares);
   const std::vector<CalibrationLeg> check = validationLegs(RoutineConfig{});
-  const RoutineResult after_run = runCalibrationLegs(calibrated, *s.backend.io, check,
-                                                     run.final_pose, 1, 2, s.truth(), {});
+  const RoutineResult after_run =
+      runCalibrationLegs(calibrated, *s.backend.io, check, run.final_pose, 1, 2, s.truth(), {});
   const double after = umbmarkEmaxSyst(after_run.squares);
   EXPECT_GT(before, 0.03);  // 2 % of gyro scale over the squares' turns: centimetres
   EXPECT_LT(after, before / 10.0) << "before " << before << " after " << after;
@@ -270,8 +266,7 @@ TEST(CalibrationFit, RefusesTooFewOrDisorderedMeasurements) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("at least 4"), std::string::npos) << e.what();
   }
-  rec.points = {MeasuredPose{0, {}}, MeasuredPose{5, {}}, MeasuredPose{4, {}},
-                MeasuredPose{9, {}}};
+  rec.points = {MeasuredPose{0, {}}, MeasuredPose{5, {}}, MeasuredPose{4, {}}, MeasuredPose{9, {}}};
   try {
     fitCalibration(nominalHost(), rec);
     FAIL() << "disordered poses accepted";

@@ -21,8 +21,8 @@ namespace omni {
 namespace host {
 
 struct BackendOptions {
-  std::string kind = "sim";         ///< "sim" or "serial"
-  std::string robot_yaml;           ///< robot.yaml (sim: the whole model)
+  std::string kind = "sim";  ///< "sim" or "serial"
+  std::string robot_yaml;    ///< robot.yaml (sim: the whole model)
   /// sim: robot.yaml of the robot the simulator builds (`--plant`), while
   /// the host keeps believing robot_yaml; empty = robot_yaml.
   std::string plant_yaml;
@@ -59,15 +59,15 @@ struct SimSensorTruth {
   std::array<SimFollowerTruth, kNumFollowers> followers{};
   /// gyro reading = M (true body rate) + nonlinearity + bias + noise; M row-major
   std::array<double, 9> gyro_matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};
-  std::array<double, 3> gyro_nonlinearity_rel{};  ///< per axis, fraction of full scale
-  double gyro_full_scale_rad_s = 0.0;             ///< range the nonlinearity refers to [rad/s]
+  std::array<double, 3> gyro_nonlinearity_rel{};    ///< per axis, fraction of full scale
+  double gyro_full_scale_rad_s = 0.0;               ///< range the nonlinearity refers to [rad/s]
   std::array<double, 3> gyro_bias_initial_rad_s{};  ///< at t = 0 [rad/s]
   /// accel reading = M (true specific force) + bias + noise; M row-major
   std::array<double, 9> accel_matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};
   std::array<double, 3> accel_bias_m_s2{};
-  std::array<double, 3> mag_hard_iron_t{};                       ///< [T]
+  std::array<double, 3> mag_hard_iron_t{};                         ///< [T]
   std::array<double, 9> mag_soft_iron{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< row-major
-  std::array<double, 3> magnetic_field_world_t{};                ///< [T]
+  std::array<double, 3> magnetic_field_world_t{};                  ///< [T]
   double gravity_m_s2 = 9.80665;
 };
 

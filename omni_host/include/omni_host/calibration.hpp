@@ -42,10 +42,10 @@ struct FollowerCalibration {
 
 /// Calibration of one robot.
 struct Calibration {
-  std::string file;         ///< where it was read from (messages), empty if built in code
-  std::string created_utc;  ///< ISO 8601, e.g. "2026-12-15T06:30:00Z"
-  std::string robot_file;   ///< robot.yaml the host believed while calibrating
-  std::string backend;      ///< "sim" or "serial"
+  std::string file;          ///< where it was read from (messages), empty if built in code
+  std::string created_utc;   ///< ISO 8601, e.g. "2026-12-15T06:30:00Z"
+  std::string robot_file;    ///< robot.yaml the host believed while calibrating
+  std::string backend;       ///< "sim" or "serial"
   std::string measurements;  ///< "simulator ground truth", "typed in", or the --measurements file
 
   /// Follower geometry of robot.yaml the fit started from: a file whose
@@ -57,8 +57,8 @@ struct Calibration {
   Estimate accel_roll_rad{};        ///< apparent roll of the accelerometer at rest [rad]
   Estimate accel_pitch_rad{};       ///< apparent pitch at rest [rad] (FLU, nose down +)
 
-  bool mag_calibrated = false;                   ///< false: no spin data, terms below unused
-  std::array<Estimate, 2> mag_hard_iron_t{};     ///< horizontal offset x, y [T]
+  bool mag_calibrated = false;                      ///< false: no spin data, terms below unused
+  std::array<Estimate, 2> mag_hard_iron_t{};        ///< horizontal offset x, y [T]
   std::array<double, 4> mag_soft_iron{1, 0, 0, 1};  ///< row-major 2x2: m = S (raw - b)
 
   // How well the fit explains its data, and the validation.

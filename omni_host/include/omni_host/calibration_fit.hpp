@@ -25,7 +25,7 @@ namespace host {
 
 /// What the fit needs of one sensor sample, as the drive loop saw it.
 struct RecordedSample {
-  double stamp_s = 0.0;                                   ///< robot clock [s]
+  double stamp_s = 0.0;                                        ///< robot clock [s]
   std::array<std::uint32_t, kNumFollowers> follower_counts{};  ///< raw counters
   bool imu_valid = false;
   ImuReading imu{};
@@ -56,8 +56,8 @@ struct CalibrationRecord {
 };
 
 struct FitOptions {
-  double position_sigma_m = 0.001;       ///< prior sigma of a measured position [m]
-  double heading_sigma_rad = 0.0017;     ///< prior sigma of a measured heading [rad] (0.1 deg)
+  double position_sigma_m = 0.001;    ///< prior sigma of a measured position [m]
+  double heading_sigma_rad = 0.0017;  ///< prior sigma of a measured heading [rad] (0.1 deg)
   int max_iterations = 30;
 };
 
@@ -65,7 +65,7 @@ struct FitOptions {
 struct SegmentResidual {
   double dx_m = 0.0;
   double dy_m = 0.0;
-  double dyaw_rad = 0.0;           ///< heading of the driving estimator (gyro_weight as configured)
+  double dyaw_rad = 0.0;  ///< heading of the driving estimator (gyro_weight as configured)
   double dyaw_followers_rad = 0.0;  ///< heading from the followers alone
 };
 
@@ -73,9 +73,9 @@ struct FitResult {
   Calibration calibration;  ///< fitted values and sigmas; metadata left to the caller
   int iterations = 0;
   bool converged = false;
-  std::vector<SegmentResidual> residuals;  ///< after the fit, one per segment
+  std::vector<SegmentResidual> residuals;          ///< after the fit, one per segment
   std::vector<SegmentResidual> residuals_nominal;  ///< with robot.yaml's values
-  double mag_residual_rms_t = 0.0;  ///< ellipse fit, radial [T]
+  double mag_residual_rms_t = 0.0;                 ///< ellipse fit, radial [T]
   std::size_t mag_samples = 0;
 };
 

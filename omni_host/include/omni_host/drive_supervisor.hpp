@@ -148,8 +148,8 @@ struct RouteOutcome {
 
 /// The result of one step.
 struct DriveStep {
-  bool have_sample = false;                     ///< false: onSampleTimeout()
-  bool held_still = false;  ///< the estimator was told the robot is held still (calibration)
+  bool have_sample = false;  ///< false: onSampleTimeout()
+  bool held_still = false;   ///< the estimator was told the robot is held still (calibration)
   DriveState state = DriveState::kCalibrating;  ///< after the step
   double dt_s = 0.0;                            ///< control dt used (the rule above) [s]
   const BaseState* base = nullptr;  ///< estimates etc. after the sample (valid until the next call)
