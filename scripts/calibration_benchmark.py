@@ -12,7 +12,10 @@ The host keeps believing config/robot.yaml. Then:
 Prints Markdown tables (and writes them to --out). Commands are run with
 argument vectors, never through a shell.
 
-usage: scripts/calibration_benchmark.py [--seeds N] [--first S] [--out FILE]
+With --nominal the plant is config/robot.yaml itself (only the profile's
+own draws): calibration on a robot built to its drawing.
+
+usage: scripts/calibration_benchmark.py [--seeds N] [--first S] [--nominal] [--out FILE]
                                         [--bin DIR] [--config DIR] [--work DIR]
 """
 import argparse
@@ -117,6 +120,7 @@ def main():
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--first", type=int, default=1)
     ap.add_argument("--out", default="")
+    ap.add_argument("--nominal", action="store_true", help="plant = config/robot.yaml")
     ap.add_argument("--bin", default="install/omni_robot/lib/omni_robot")
     ap.add_argument("--config", default="config")
     ap.add_argument("--work", default="")
@@ -132,7 +136,10 @@ def main():
     for seed in range(a.first, a.first + a.seeds):
         plant = os.path.join(work, "plant_%d.yaml" % seed)
         cal = os.path.join(work, "calibration_%d.yaml" % seed)
-        perturbed_plant(robot_yaml, seed, plant)
+        if a.nominal:
+            plant = robot_yaml
+        else:
+            perturbed_plant(robot_yaml, seed, plant)
         before = {t: run_test(omni, a.config, t, plant, seed) for t in TESTS}
         c = run_json([omni, "calibrate", "--plant", plant, "--seed", str(seed), "--out", cal,
                       "--json"])
@@ -148,10 +155,14 @@ def main():
                           c["routine_s"]))
 
     out = []
-    out.append("Seeds %d..%d; plant: followers off by up to %.1f %% (diameter), %.0f mm "
-               "(contact, per axis), %.0f deg (direction), plus the realistic profile's "
-               "draws." % (a.first, a.first + a.seeds - 1, 100 * DIAMETER_MAX_REL,
-                           1e3 * POSITION_MAX_M, math.degrees(DIRECTION_MAX_RAD)))
+    if a.nominal:
+        out.append("Seeds %d..%d; plant: config/robot.yaml with the realistic profile's "
+                   "draws only." % (a.first, a.first + a.seeds - 1))
+    else:
+        out.append("Seeds %d..%d; plant: followers off by up to %.1f %% (diameter), %.0f mm "
+                   "(contact, per axis), %.0f deg (direction), plus the realistic profile's "
+                   "draws." % (a.first, a.first + a.seeds - 1, 100 * DIAMETER_MAX_REL,
+                               1e3 * POSITION_MAX_M, math.degrees(DIRECTION_MAX_RAD)))
     out.append("")
     out.append("### UMBmark and the routine")
     out.append("")
@@ -190,7 +201,7 @@ def main():
     out.append("Per parameter, seeds within 3 sigma: " + ", ".join(
         "%s %d/%d" % (k, sum(v), len(v)) for k, v in per_param.items()) + ".")
     out.append("")
-    out.append("### The paper's tests on the perturbed plants, uncalibrated -> calibrated "
+    out.append("### The paper's tests on these plants, uncalibrated -> calibrated "
                "(worst of %d seeds)" % len(rows))
     out.append("")
     out.append("| test | max cross-track [cm] | final position [cm] | final heading [deg] | "

@@ -292,6 +292,7 @@ int cmdCalibrate(int argc, char** argv) {
   }
   const int total = static_cast<int>(legs.size() + check.size());
   std::vector<std::string> names;
+  names.reserve(legs.size() + check.size());
   for (const auto& l : legs) names.push_back(l.name);
   for (const auto& l : check) names.push_back(l.name);
 

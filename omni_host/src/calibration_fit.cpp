@@ -40,9 +40,10 @@ HostConfig configFor(const HostConfig& nominal, const ParamVector& theta) {
   for (int k = 0; k < kNumFollowers; ++k) {
     const FollowerEncoderGeometry& g = nominal.followers[static_cast<std::size_t>(k)];
     FollowerCalibration c = observableFollower(g);
-    c.diameter_m.value = g.wheel_diameter_m * (1.0 + theta[3 * k]);
-    c.direction_rad.value += theta[3 * k + 1];
-    c.lever_arm_m.value += theta[3 * k + 2];
+    const Eigen::Index i = 3 * static_cast<Eigen::Index>(k);
+    c.diameter_m.value = g.wheel_diameter_m * (1.0 + theta[i]);
+    c.direction_rad.value += theta[i + 1];
+    c.lever_arm_m.value += theta[i + 2];
     h.followers[static_cast<std::size_t>(k)] = calibratedFollower(g, c);
   }
   h.estimator.followers = h.followers;
@@ -423,9 +424,10 @@ FitResult fitCalibration(const HostConfig& nominal, const CalibrationRecord& rec
   for (int k = 0; k < kNumFollowers; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     FollowerCalibration c = observableFollower(fitted.followers[ku]);
-    c.diameter_m.sigma = nominal.followers[ku].wheel_diameter_m * std::sqrt(cov(3 * k, 3 * k));
-    c.direction_rad.sigma = std::sqrt(cov(3 * k + 1, 3 * k + 1));
-    c.lever_arm_m.sigma = std::sqrt(cov(3 * k + 2, 3 * k + 2));
+    const Eigen::Index i = 3 * static_cast<Eigen::Index>(k);
+    c.diameter_m.sigma = nominal.followers[ku].wheel_diameter_m * std::sqrt(cov(i, i));
+    c.direction_rad.sigma = std::sqrt(cov(i + 1, i + 1));
+    c.lever_arm_m.sigma = std::sqrt(cov(i + 2, i + 2));
     cal.followers[ku] = c;
   }
   cal.gyro_z_scale = Estimate{fitted.estimator.gyro_z_scale,

@@ -46,7 +46,7 @@ int calibrate(const std::string& args, std::string& output) {
 }
 
 std::string freshDir(const std::string& tag) {
-  const std::string d = testing::TempDir() + "/omni_calibrate_" + tag;
+  std::string d = testing::TempDir() + "/omni_calibrate_" + tag;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -151,7 +151,7 @@ TEST(Calibrate, MeasurementsFileIsRepeatable) {
               0)
         << out;
   }
-  auto body = [](std::string text) {
+  auto body = [](const std::string& text) {
     std::string kept;
     std::istringstream in(text);
     for (std::string line; std::getline(in, line);) {

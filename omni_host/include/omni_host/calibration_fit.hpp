@@ -87,16 +87,17 @@ FitResult fitCalibration(const HostConfig& nominal, const CalibrationRecord& rec
                          const FitOptions& options = {});
 
 /// The accelerometer's apparent level: roll and pitch of the mean reading
-/// over record.standstill, sigmas from the standard error of the mean.
-/// Throws std::invalid_argument with fewer than 10 readings.
-void fitAccelerometerLevel(const CalibrationRecord& record, Calibration& out);
+/// over rec.standstill, sigmas from the standard error of the mean, into
+/// cal.accel_roll_rad / accel_pitch_rad. Throws std::invalid_argument with
+/// fewer than 10 readings.
+void fitAccelerometerLevel(const CalibrationRecord& rec, Calibration& cal);
 
 /// The magnetometer's horizontal hard iron (the ellipse's centre, with
 /// sigmas) and 2x2 soft-iron correction (area kept) from the readings of
-/// record.spins: fits |W (m - c)| = 1. Sets out.mag_calibrated; with fewer
+/// rec.spins: fits |W (m - c)| = 1. Sets cal.mag_calibrated; with fewer
 /// than 50 readings it stays false. Returns the readings used; the radial
 /// residual rms [T] goes to *residual_rms_t if given.
-std::size_t fitMagnetometer(const CalibrationRecord& record, Calibration& out,
+std::size_t fitMagnetometer(const CalibrationRecord& rec, Calibration& cal,
                             double* residual_rms_t = nullptr);
 
 /// Replays the record through the host's PoseEstimator with `host`'s
