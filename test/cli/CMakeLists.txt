@@ -13,3 +13,5 @@ add_dependencies(cli_test_plant omni)
 add_dependencies(cli_test_calibration_option omni)
 add_dependencies(cli_test_calibrate omni)
 target_link_libraries(cli_test_calibrate util)  # forkpty
+# A calibration through the emulator takes ~40 s of wall time at 5x, the rest ~20 s.
+set_tests_properties(_ctest_omni_robot_gtest_cli_test_calibrate PROPERTIES TIMEOUT 300)

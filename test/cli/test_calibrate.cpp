@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -255,4 +256,35 @@ TEST(Calibrate, CalibratedRunMeetsTheTargetsOnAPerturbedPlant) {
   EXPECT_LT(jsonNumber(after, "odometry_drift_percent"),
             0.5 * jsonNumber(before, "odometry_drift_percent"))
       << before << after;
+}
+
+// The serial path: the routine through the link to the microcontroller
+// emulator (started 0.5 m behind and right of the arena centre, so the
+// routine's 1 m square fits), the offsets from a file as a person would have
+// typed them. The routine takes the same robot time as in the simulator.
+TEST(Calibrate, SerialBackendThroughTheEmulator) {
+  const std::string dir = freshDir("serial");
+  std::ofstream(dir + "/m.yaml") << measurementsFile(kMeasurements, kLegs[0]);
+  // 215 s of emulated time at 5x (the routine and the validation take 186 s):
+  // the emulator ends by itself after the run.
+  const std::string emu = "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " exec " + q(OMNI_CLI_EXE) +
+                          " mcu-emulator --speed 5 --start=-0.5,-0.5 --duration 215 2>/dev/null";
+  FILE* e = popen(("/bin/bash -c " + q(emu)).c_str(), "r");
+  ASSERT_NE(e, nullptr);
+  char line[256] = {0};
+  ASSERT_NE(std::fgets(line, sizeof line, e), nullptr);
+  std::string pty = line;
+  while (!pty.empty() && (pty.back() == '\n' || pty.back() == '\r')) pty.pop_back();
+  ASSERT_EQ(pty.rfind("/dev/pts/", 0), 0u) << pty;
+  std::string out;
+  const int rc = calibrate("--backend serial --port " + q(pty) + " --measurements " +
+                               q(dir + "/m.yaml") + " --out " + q(dir + "/cal.yaml") + " --json",
+                           out);
+  pclose(e);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_LE(jsonNumber(out, "routine_s"), 180.0) << out;
+  EXPECT_GT(jsonNumber(out, "routine_s"), 100.0) << out;
+  const std::string file = readAll(dir + "/cal.yaml");
+  EXPECT_NE(file.find("backend: \"serial\""), std::string::npos) << file;
+  EXPECT_NE(file.find(dir + "/m.yaml"), std::string::npos) << file;
 }
