@@ -148,6 +148,7 @@ def main():
         oracle_calibration(cal, c, oracle)
         c["square_emax_fitted_m"] = square_emax(omni, work, plant, seed, cal)
         c["square_emax_oracle_m"] = square_emax(omni, work, plant, seed, oracle)
+        c["oracle_runs"] = {t: run_test(omni, a.config, t, plant, seed, oracle) for t in TESTS}
         rows.append((seed, before, c, after))
         zmax = max(abs(p["z"]) for p in c["parameters"])
         sys.stderr.write("seed %d: E %.2f -> %.2f mm, max |z| %.2f, routine %.1f s\n" %
@@ -204,27 +205,35 @@ def main():
     out.append("### The paper's tests on these plants, uncalibrated -> calibrated "
                "(worst of %d seeds)" % len(rows))
     out.append("")
+    out.append("Each cell: uncalibrated -> calibrated (with the plant's true values in "
+               "the file instead: the floor no calibration can pass).")
+    out.append("")
     out.append("| test | max cross-track [cm] | final position [cm] | final heading [deg] | "
                "odometry drift [% of distance] | all reached |")
     out.append("|---|---|---|---|---|---|")
+
+    def run_of(r, which, t):
+        return r[2]["oracle_runs"][t] if which == "oracle" else r[which][t]
+
     for t in TESTS:
         def worst(which, key, scale=1.0):
-            return max(scale * metric(r[which][t], key) for r in rows)
+            return max(scale * metric(run_of(r, which, t), key) for r in rows)
 
         def drift(which):
-            return max(100.0 * metric(r[which][t], "odometry_drift_m") /
-                       max(metric(r[which][t], "distance_travelled_m"), 1e-9) for r in rows)
+            return max(metric(run_of(r, which, t), "odometry_drift_percent") for r in rows)
 
         def reached(which):
-            return sum(1 for r in rows if metric(r[which][t], "reached"))
+            return sum(1 for r in rows if metric(run_of(r, which, t), "reached"))
 
-        b, c_ = 1, 3
-        out.append("| %s | %.2f -> %.2f | %.2f -> %.2f | %.2f -> %.2f | %.3f -> %.3f | "
-                   "%d -> %d |" %
-                   (t, worst(b, "max_cross_track_error_m", 100), worst(c_, "max_cross_track_error_m", 100),
-                    worst(b, "final_position_error_m", 100), worst(c_, "final_position_error_m", 100),
-                    worst(b, "final_heading_error_deg"), worst(c_, "final_heading_error_deg"),
-                    drift(b), drift(c_), reached(b), reached(c_)))
+        def cell(fmt, f, *args):
+            return (fmt + " -> " + fmt + " (" + fmt + ")") % (f(1, *args), f(3, *args),
+                                                          f("oracle", *args))
+
+        out.append("| %s | %s | %s | %s | %s | %d -> %d |" %
+                   (t, cell("%.2f", worst, "max_cross_track_error_m", 100),
+                    cell("%.2f", worst, "final_position_error_m", 100),
+                    cell("%.2f", worst, "final_heading_error_deg"), cell("%.3f", drift),
+                    reached(1), reached(3)))
     text = "\n".join(out) + "\n"
     sys.stdout.write(text)
     if a.out:
