@@ -14,9 +14,11 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "omni_cli/output_file.hpp"
+#include "omni_cli/report.hpp"
 #include "omni_config/yaml_file.hpp"
 #include "omni_core/angles.hpp"
 #include "omni_core/imu_attitude.hpp"
+#include "omni_core/se2.hpp"
 #include "omni_host/backend.hpp"
 #include "omni_host/calibration.hpp"
 #include "omni_host/calibration_fit.hpp"
@@ -71,15 +73,6 @@ struct Offset {
 
 Pose2 applyOffset(const Pose2& target, const Offset& o) {
   return Pose2{target.x_m + o.dx_m, target.y_m + o.dy_m, wrapToPi(target.yaw_rad + o.dyaw_rad)};
-}
-
-/// Pose b expressed in the frame of pose a.
-Pose2 relativeTo(const Pose2& a, const Pose2& b) {
-  const double c = std::cos(a.yaw_rad);
-  const double s = std::sin(a.yaw_rad);
-  const double dx = b.x_m - a.x_m;
-  const double dy = b.y_m - a.y_m;
-  return Pose2{c * dx + s * dy, -s * dx + c * dy, angleDifference(b.yaw_rad, a.yaw_rad)};
 }
 
 std::string legName(const host::MeasurementRequest& r) {
@@ -205,14 +198,6 @@ std::vector<TruthRow> truthRows(const host::Calibration& c, const host::Calibrat
   return rows;
 }
 
-void printJsonNumber(std::ostream& o, double v) {
-  if (std::isfinite(v)) {
-    o << std::setprecision(10) << v;
-  } else {
-    o << "null";
-  }
-}
-
 }  // namespace
 
 host::Calibration calibrationFromTruth(const host::SimSensorTruth& t,
@@ -330,7 +315,7 @@ int cmdCalibrate(int argc, char** argv) {
   auto aborted = [] { return host::StopSignals::pending() != 0; };
   auto measure = [&](const host::MeasurementRequest& r) -> Pose2 {
     if (sim != nullptr && !ask && offsets.empty()) {
-      const Pose2 truth = relativeTo(frame, sim->groundTruth().pose);
+      const Pose2 truth = relativePose(frame, sim->groundTruth().pose);
       return truth;
     }
     if (r.leg == nullptr) return r.target;  // the start is where the robot was placed
@@ -382,30 +367,26 @@ int cmdCalibrate(int argc, char** argv) {
                      : std::vector<TruthRow>{};
   if (a.flag("json")) {
     std::ostream& o = std::cout;
-    o << "{\"file\": \"" << out_path << "\", \"backend\": \"" << bo.kind
-      << "\", \"seed\": " << bo.seed << ", \"routine_s\": ";
-    printJsonNumber(o, cal.routine_duration_s);
-    o << ", \"validation_s\": ";
-    printJsonNumber(o, cal.validation_duration_s);
-    o << ", \"umbmark_before_m\": ";
-    printJsonNumber(o, cal.umbmark_before_m);
-    o << ", \"umbmark_after_m\": ";
-    printJsonNumber(o, cal.umbmark_after_m);
-    o << ", \"residual_position_rms_m\": ";
-    printJsonNumber(o, cal.residual_position_rms_m);
-    o << ", \"residual_heading_rms_rad\": ";
-    printJsonNumber(o, cal.residual_heading_rms_rad);
+    auto number = [&o](const char* key, double v) {
+      o << ", " << jsonString(key) << ": " << jsonNumber(v);
+    };
+    o << "{\"file\": " << jsonString(out_path) << ", \"backend\": " << jsonString(bo.kind)
+      << ", \"seed\": " << bo.seed;
+    number("routine_s", cal.routine_duration_s);
+    number("validation_s", cal.validation_duration_s);
+    number("umbmark_before_m", cal.umbmark_before_m);
+    number("umbmark_after_m", cal.umbmark_after_m);
+    number("residual_position_rms_m", cal.residual_position_rms_m);
+    number("residual_heading_rms_rad", cal.residual_heading_rms_rad);
     o << ", \"squares\": [";
     bool first = true;
     for (const auto* phase : {&cal_run, &check_run}) {
       for (const host::SquareRun& q : phase->squares) {
         o << (first ? "" : ", ") << "{\"phase\": \"" << (phase == &cal_run ? "before" : "after")
           << "\", \"direction\": \""
-          << (q.direction == host::SquareDirection::kClockwise ? "cw" : "ccw")
-          << "\", \"error_x_m\": ";
-        printJsonNumber(o, q.error_x_m);
-        o << ", \"error_y_m\": ";
-        printJsonNumber(o, q.error_y_m);
+          << (q.direction == host::SquareDirection::kClockwise ? "cw" : "ccw") << "\"";
+        number("error_x_m", q.error_x_m);
+        number("error_y_m", q.error_y_m);
         o << "}";
         first = false;
       }
@@ -415,15 +396,12 @@ int cmdCalibrate(int argc, char** argv) {
       << ", \"converged\": " << (fit.converged ? "true" : "false") << ", \"parameters\": [";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const TruthRow& r = rows[i];
-      o << (i ? ", " : "") << "{\"name\": \"" << r.name << "\", \"unit\": \"" << r.unit
-        << "\", \"estimate\": ";
-      printJsonNumber(o, r.estimate);
-      o << ", \"sigma\": ";
-      printJsonNumber(o, r.sigma);
-      o << ", \"true\": ";
-      printJsonNumber(o, r.truth);
-      o << ", \"z\": ";
-      printJsonNumber(o, r.sigma > 0.0 ? (r.estimate - r.truth) / r.sigma : NAN);
+      o << (i ? ", " : "") << "{\"name\": " << jsonString(r.name)
+        << ", \"unit\": " << jsonString(r.unit);
+      number("estimate", r.estimate);
+      number("sigma", r.sigma);
+      number("true", r.truth);
+      number("z", r.sigma > 0.0 ? (r.estimate - r.truth) / r.sigma : NAN);
       o << "}";
     }
     o << "]}\n";

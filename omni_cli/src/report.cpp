@@ -45,23 +45,6 @@ std::string num(double v, int prec) {
   return s.str();
 }
 
-std::string jsonString(const std::string& v) {
-  std::string o = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
-}
-
 /// The metric of the worst trial (largest value).
 double worst(const FileResults& f, const std::function<double(const RunResult&)>& get) {
   double w = get(f.trials[0]);
@@ -269,6 +252,23 @@ void printJson(std::ostream& o, const std::vector<FileResults>& files) {
     o << (array ? "  }" : "}") << (i + 1 < files.size() ? "," : "") << "\n";
   }
   if (array) o << "]\n";
+}
+
+std::string jsonString(const std::string& v) {
+  std::string o = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      o += buf;
+    } else {
+      o += c;
+    }
+  }
+  return o + "\"";
 }
 
 std::string jsonNumber(double v) {

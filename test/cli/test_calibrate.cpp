@@ -3,10 +3,12 @@
 // person at a terminal (a pseudo-terminal here), and bad input is refused by
 // name before the robot moves.
 #include <gtest/gtest.h>
+
 #include <poll.h>
 #include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "cli_test_util.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -23,18 +25,8 @@ namespace {
 
 const std::string kConfig = OMNI_TEST_CONFIG_DIR;
 
-std::string q(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using omni_test::q;
+using omni_test::readAll;
 
 /// Runs `omni calibrate ARGS`; stdout and stderr to `output`; the exit code.
 int calibrate(const std::string& args, std::string& output) {

@@ -3,6 +3,8 @@
 // calibration that differs from the plant changes the run.
 #include <gtest/gtest.h>
 
+#include "cli_test_util.hpp"
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -19,13 +21,7 @@ const std::string kOmni = "OMNI_ROBOT_CONFIG_DIR=" + kConfig + " " + OMNI_CLI_EX
 const std::string kRoute = kConfig + "/waypoints/drive_forward.yaml";
 
 int shell(const std::string& cmd, std::string& output) {
-  const std::string file = testing::TempDir() + "/omni_calibration_out.txt";
-  const int rc = std::system((cmd + " > " + file + " 2>&1").c_str());
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  output = s.str();
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return omni_test::shell(cmd, output, "calibration");
 }
 
 std::string write(const std::string& name, const std::string& text) {

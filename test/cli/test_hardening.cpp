@@ -2,7 +2,9 @@
 // ever reached, failed writes are failures, degenerate values are refused
 // before a run could hang, and every bad input names its file and exits 2.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "cli_test_util.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -24,19 +26,8 @@ namespace fs = std::filesystem;
 namespace {
 const std::string kConfig = OMNI_TEST_CONFIG_DIR;
 
-/// One shell word, single-quoted (the test's own shell; the product has none).
-std::string q(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using omni_test::q;
+using omni_test::readAll;
 
 /// Runs `omni ARGS` (the test's shell adds the redirections), returns the exit code.
 int runOmni(const std::string& args, std::string& output, const std::string& prefix = "") {

@@ -2,6 +2,8 @@
 // (omni run and omni mcu-emulator), with the same checks as --config.
 #include <gtest/gtest.h>
 
+#include "cli_test_util.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -16,18 +18,10 @@ const std::string kConfig = OMNI_TEST_CONFIG_DIR;
 const std::string kOmni =
     std::string("OMNI_ROBOT_CONFIG_DIR=") + OMNI_TEST_CONFIG_DIR + " " + OMNI_CLI_EXE;
 
-std::string readAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using omni_test::readAll;
 
 int shell(const std::string& cmd, std::string& output) {
-  const std::string file = testing::TempDir() + "/omni_plant_out.txt";
-  const int rc = std::system((cmd + " > " + file + " 2>&1").c_str());
-  output = readAll(file);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return omni_test::shell(cmd, output, "plant");
 }
 
 /// robot.yaml with one text replaced, written to a temporary file (outside

@@ -2,6 +2,8 @@
 // against ground truth, and the `omni` command's exit codes and JSON.
 #include <gtest/gtest.h>
 
+#include "cli_test_util.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -34,16 +36,7 @@ RunResult run(const std::string& test, const std::string& noise, std::uint64_t s
   return runRoute(loadRoute(kConfig + "/waypoints/" + test + ".yaml"), options(noise, seed, paper));
 }
 
-/// Runs a shell command, returns its exit code and stdout+stderr.
-int shell(const std::string& cmd, std::string& output) {
-  const std::string file = testing::TempDir() + "/omni_cli_out.txt";
-  const int rc = std::system((cmd + " > " + file + " 2>&1").c_str());
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  output = s.str();
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using omni_test::shell;
 
 const std::string kOmni =
     std::string("OMNI_ROBOT_CONFIG_DIR=") + OMNI_TEST_CONFIG_DIR + " " + OMNI_CLI_EXE;

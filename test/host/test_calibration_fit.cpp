@@ -26,15 +26,6 @@ HostConfig nominalHost() {
   return loadHostConfig(kConfig + "/robot.yaml", kConfig + "/control.yaml");
 }
 
-/// Pose b in the frame of pose a.
-Pose2 relativeTo(const Pose2& a, const Pose2& b) {
-  const double c = std::cos(a.yaw_rad);
-  const double s = std::sin(a.yaw_rad);
-  const double dx = b.x_m - a.x_m;
-  const double dy = b.y_m - a.y_m;
-  return Pose2{c * dx + s * dy, -s * dx + c * dy, angleDifference(b.yaw_rad, a.yaw_rad)};
-}
-
 struct SimSession {
   Backend backend;
   Pose2 frame{-0.5, -0.5, 0.0};
@@ -49,7 +40,7 @@ struct SimSession {
   }
   Measurer truth() {
     return [this](const MeasurementRequest&) {
-      return relativeTo(frame, backend.sim->groundTruth().pose);
+      return relativePose(frame, backend.sim->groundTruth().pose);
     };
   }
 };

@@ -68,6 +68,8 @@ std::string writeSvgPlot(const std::string& path, const RunResult& run,
 /// A JSON number that reads back to the same double (shortest round-trip
 /// form); null for NaN and infinities, which JSON does not have.
 std::string jsonNumber(double v);
+/// A JSON string literal of `v`: quotes, backslashes and control characters escaped.
+std::string jsonString(const std::string& v);
 
 }  // namespace cli
 }  // namespace omni
