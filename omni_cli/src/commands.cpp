@@ -366,9 +366,11 @@ void printCalibration(std::ostream& out, const host::Calibration& c,
         truth != nullptr ? &truth->mag_hard_iron_t[0] : nullptr);
     row("magnetometer.hard_iron_y_t", c.mag_hard_iron_t[1],
         truth != nullptr ? &truth->mag_hard_iron_t[1] : nullptr);
-    std::snprintf(line, sizeof line, "  %-32s [%.6g, %.6g; %.6g, %.6g] (no sigma)\n",
+    std::snprintf(line, sizeof line,
+                  "  %-32s [%.6g, %.6g; %.6g, %.6g] +- [%.2g, %.2g; %.2g, %.2g]\n",
                   "magnetometer.soft_iron", c.mag_soft_iron[0], c.mag_soft_iron[1],
-                  c.mag_soft_iron[2], c.mag_soft_iron[3]);
+                  c.mag_soft_iron[2], c.mag_soft_iron[3], c.mag_soft_iron_sigma[0],
+                  c.mag_soft_iron_sigma[1], c.mag_soft_iron_sigma[2], c.mag_soft_iron_sigma[3]);
     out << line;
   } else {
     out << "  magnetometer                     not calibrated\n";

@@ -224,11 +224,12 @@ Calibration read(Section& root, const HostConfig& host) {
   level.finish();
 
   Section mag = root.section("magnetometer");
-  mag.allowOnly({"calibrated", "hard_iron_x_t", "hard_iron_y_t", "soft_iron"});
+  mag.allowOnly({"calibrated", "hard_iron_x_t", "hard_iron_y_t", "soft_iron", "soft_iron_sigma"});
   c.mag_calibrated = mag.boolean("calibrated");
   c.mag_hard_iron_t[0] = readEstimate(mag, "hard_iron_x_t", kHardIronT);
   c.mag_hard_iron_t[1] = readEstimate(mag, "hard_iron_y_t", kHardIronT);
   c.mag_soft_iron = mag.numbers<4>("soft_iron");
+  c.mag_soft_iron_sigma = mag.numbers<4>("soft_iron_sigma", kSigma);
   mag.finish();
   // The compass's own validation (det > 0, condition <= 100), not a second copy.
   mag.validated([&] { return TiltCompensatedCompass(magnetometerOf(c, MagnetometerConfig{})), 0; });
@@ -344,6 +345,9 @@ std::string formatCalibration(const Calibration& c) {
     << "  hard_iron_y_t: " << estimate(c.mag_hard_iron_t[1]) << "\n"
     << "  soft_iron: [" << num(c.mag_soft_iron[0]) << ", " << num(c.mag_soft_iron[1]) << ", "
     << num(c.mag_soft_iron[2]) << ", " << num(c.mag_soft_iron[3]) << "]\n"
+    << "  soft_iron_sigma: [" << num(c.mag_soft_iron_sigma[0]) << ", "
+    << num(c.mag_soft_iron_sigma[1]) << ", " << num(c.mag_soft_iron_sigma[2]) << ", "
+    << num(c.mag_soft_iron_sigma[3]) << "]\n"
     << "\n# RMS residuals of the fit at the measurement points\n"
     << "fit:\n"
     << "  residual_position_rms_m: " << num(c.residual_position_rms_m) << "\n"

@@ -373,9 +373,26 @@ std::size_t fitMagnetometer(const CalibrationRecord& rec, Calibration& cal,
   const double det = w.determinant();
   if (!(det > 0.0)) return m.size();
   const Eigen::Matrix2d soft = w / std::sqrt(det);
+  // Sigmas of S's elements: first-order propagation of the (w11, w12, w22)
+  // block of the covariance through S = W / sqrt(det W), numerically.
+  Eigen::Matrix<double, 4, 3> ds;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Matrix<double, 5, 1> qk = q;
+    const double h = 1e-7 * std::max(1.0, std::abs(q[2 + k]));
+    qk[2 + k] += h;
+    Eigen::Matrix2d wk;
+    wk << qk[2], qk[3], qk[3], qk[4];
+    const Eigen::Matrix2d sk = wk / std::sqrt(wk.determinant());
+    ds.col(k) << (sk(0, 0) - soft(0, 0)) / h, (sk(0, 1) - soft(0, 1)) / h,
+        (sk(1, 0) - soft(1, 0)) / h, (sk(1, 1) - soft(1, 1)) / h;
+  }
+  const Eigen::Matrix4d soft_cov = ds * cov.block<3, 3>(2, 2) * ds.transpose();
   cal.mag_hard_iron_t = {Estimate{q[0], std::sqrt(cov(0, 0))},
                          Estimate{q[1], std::sqrt(cov(1, 1))}};
   cal.mag_soft_iron = {soft(0, 0), soft(0, 1), soft(1, 0), soft(1, 1)};
+  for (int k = 0; k < 4; ++k) {
+    cal.mag_soft_iron_sigma[static_cast<std::size_t>(k)] = std::sqrt(std::max(soft_cov(k, k), 0.0));
+  }
   cal.mag_calibrated = true;
   // Radial residual in tesla: the unit circle's residual times the field.
   if (residual_rms_t != nullptr) *residual_rms_t = std::sqrt(s2) / std::sqrt(det);

@@ -58,6 +58,7 @@ Calibration randomCalibration(const HostConfig& host, std::mt19937_64& rng) {
   c.mag_hard_iron_t = {Estimate{5e-5 * u(rng), 1e-7 * pos(rng)},
                        Estimate{5e-5 * u(rng), 1e-7 * pos(rng)}};
   c.mag_soft_iron = {1.0 + 0.1 * u(rng), 0.05 * u(rng), 0.05 * u(rng), 1.0 + 0.1 * u(rng)};
+  for (double& s : c.mag_soft_iron_sigma) s = 1e-3 * std::abs(u(rng));
   c.residual_position_rms_m = 1e-3 * pos(rng);
   c.residual_heading_rms_rad = 1e-3 * pos(rng);
   c.routine_duration_s = 180.0 * pos(rng);
@@ -123,6 +124,7 @@ TEST(CalibrationFile, FormatThenParseIsExactOnRandomCalibrations) {
     expectSame(r.mag_hard_iron_t[0], c.mag_hard_iron_t[0], "hard iron x");
     expectSame(r.mag_hard_iron_t[1], c.mag_hard_iron_t[1], "hard iron y");
     EXPECT_EQ(r.mag_soft_iron, c.mag_soft_iron);
+    EXPECT_EQ(r.mag_soft_iron_sigma, c.mag_soft_iron_sigma);
     EXPECT_EQ(r.residual_position_rms_m, c.residual_position_rms_m);
     EXPECT_EQ(r.residual_heading_rms_rad, c.residual_heading_rms_rad);
     EXPECT_EQ(r.routine_duration_s, c.routine_duration_s);

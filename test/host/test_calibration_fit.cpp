@@ -239,6 +239,15 @@ TEST(CalibrationFit, MagnetometerEllipseGivesHardAndSoftIron) {
     for (double e : err) ss += std::pow(angleDifference(e, mean), 2);
     return std::sqrt(ss / count);
   };
+  // A symmetric distortion is undone by its own inverse, area kept:
+  // S = soft^-1 sqrt(det soft), each element within 3 sigma.
+  const Eigen::Matrix2d expected = soft.inverse() * std::sqrt(soft.determinant());
+  for (int k = 0; k < 4; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    EXPECT_GT(c.mag_soft_iron_sigma[ku], 0.0);
+    EXPECT_LT(c.mag_soft_iron_sigma[ku], 0.01);
+    EXPECT_NEAR(c.mag_soft_iron[ku], expected(k / 2, k % 2), 3.0 * c.mag_soft_iron_sigma[ku]) << k;
+  }
   EXPECT_LT(spread(true), 1.1 * 0.6e-6 / b);
   EXPECT_GT(spread(false), degToRad(5.0));
   rec.spins = {SampleRange{0, 20}};

@@ -60,6 +60,7 @@ struct Calibration {
   bool mag_calibrated = false;                      ///< false: no spin data, terms below unused
   std::array<Estimate, 2> mag_hard_iron_t{};        ///< horizontal offset x, y [T]
   std::array<double, 4> mag_soft_iron{1, 0, 0, 1};  ///< row-major 2x2: m = S (raw - b)
+  std::array<double, 4> mag_soft_iron_sigma{};      ///< 1-sigma of each element of S [-]
 
   // How well the fit explains its data, and the validation.
   double residual_position_rms_m = 0.0;   ///< at the measurement points [m]
