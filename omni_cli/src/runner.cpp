@@ -74,10 +74,7 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
     if ((res.stopped_by_signal = host::StopSignals::pending()) != 0) break;
     if (next().events.calibration_overdue) {
       sup.stopNow();
-      throw std::runtime_error(
-          "omni: the gyro bias is not known after " + std::to_string(opt.host.calibration_time_s) +
-          " s of standstill (estimator.calibration_time_s in " + opt.host.control_file +
-          " must exceed gyro_bias_tau_s + gyro_bias_settle_s)");
+      throw std::runtime_error("omni: " + host::calibrationOverdueMessage(opt.host));
     }
   }
   const double t0 = sup.baseState().stamp_s;

@@ -166,10 +166,7 @@ class LegRunner {
     r.held_still = st.held_still;
     if (st.events.calibration_overdue) {
       sup_.stopNow();
-      throw std::runtime_error("omni calibrate: the gyro bias is not known after " +
-                               std::to_string(host_.calibration_time_s) +
-                               " s of standstill (estimator.calibration_time_s in " +
-                               host_.control_file + ")");
+      throw std::runtime_error("omni calibrate: " + calibrationOverdueMessage(host_));
     }
     result.record.samples.push_back(r);
     if (!have_t0_) {

@@ -369,6 +369,12 @@ void DriveSupervisor::setEmergencyStop(bool on) {
   state_ = calibrated_ ? DriveState::kIdle : DriveState::kCalibrating;
 }
 
+std::string calibrationOverdueMessage(const HostConfig& host) {
+  return "the gyro bias is not known after " + std::to_string(host.calibration_time_s) +
+         " s of standstill (estimator.calibration_time_s in " + host.control_file +
+         " must exceed gyro_bias_tau_s + gyro_bias_settle_s)";
+}
+
 void DriveSupervisor::resetOdometry(const Pose2& pose) {
   if (state_ == DriveState::kRoute) endRoute(false, false, true);
   base_.reset(pose);

@@ -32,7 +32,7 @@ inline std::string q(const std::string& s) {
 /// code (-1 if it did not exit). `tag` names the temporary output file.
 inline int shell(const std::string& cmd, std::string& output, const std::string& tag = "cli") {
   const std::string file = testing::TempDir() + "/omni_" + tag + "_out.txt";
-  const int rc = std::system((cmd + " > " + file + " 2>&1").c_str());
+  const int rc = std::system((cmd + " > " + q(file) + " 2>&1").c_str());
   output = readAll(file);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }

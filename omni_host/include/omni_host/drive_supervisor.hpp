@@ -173,6 +173,10 @@ struct CommandResult {
 /// "accepted", "emergency stop is set", "calibrating", ...
 const char* toString(CommandStatus status);
 
+/// What a front end says when DriveEvents::calibration_overdue fires: the
+/// standstill ended with the gyro bias still unknown, and which keys to fix.
+std::string calibrationOverdueMessage(const HostConfig& host);
+
 class DriveSupervisor {
  public:
   static constexpr int kMaxWaypoints = 64;
