@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fails when the firmware image exceeds its budget (issue 10: 64 KiB of flash,
+# Fails when the firmware image exceeds its budget (64 KiB of flash,
 # 16 KiB of RAM, the stack included). Registered as a ctest entry, so that a
 # budget overrun counts as a failed test in `make test`.
 #   firmware/check_size.sh ELF [FLASH_MAX_BYTES] [RAM_MAX_BYTES]

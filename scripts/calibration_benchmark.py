@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Benchmark of `omni calibrate` (docs/calibration.md, issue 11's targets).
+"""Benchmark of `omni calibrate` (docs/calibration.md, its targets).
 
 For each seed: a perturbed plant (robot.yaml with every follower's diameter
 off by up to +-1.5 %, its contact point by up to +-3 mm per axis and its

@@ -5,7 +5,7 @@
 # arena centre, z up.
 
 simulation:
-  physics_rate_hz: 1000       # Bullet step rate [Hz]; >= 1000 (issue 3)
+  physics_rate_hz: 1000       # Bullet step rate [Hz]; >= 1000 (below it the wheel contacts are not resolved: docs/simulator.md)
   control_rate_hz: 1000       # wheel PID loop rate [Hz], as the paper's master MCU; divides physics_rate_hz
   sample_period_s: 0.01       # SensorSample period [s] (100 Hz telemetry); whole number of physics steps
   solver_iterations: 10       # Bullet sequential-impulse iterations per step
