@@ -114,6 +114,12 @@ foreach(component omni_sim omni_serial omni_host omni_cli omni_ros)
   endif()
 endforeach()
 
+# libFuzzer targets (clang only; fuzz/run_fuzz.sh configures a build with them).
+option(OMNI_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
+if(OMNI_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # Configuration files (robot model, noise profiles, control, waypoints).
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds every libFuzzer target (clang, -fsanitize=fuzzer,address,undefined,
-# every report fatal) and runs each for SECONDS (default 60), starting from
+# Builds every libFuzzer target of fuzz/CMakeLists.txt (clang,
+# -fsanitize=fuzzer,address,undefined, every report fatal; the project's own
+# CMake build in BUILD_DIR) and runs each for SECONDS (default 60), starting from
 # the seed corpus in fuzz/corpus/<target>/ (copied: new inputs stay in
 # BUILD_DIR, the repository's corpus stays small). Prints, per target, the
 # executions, the edge coverage libFuzzer measured and the findings.
@@ -13,30 +14,21 @@ src=$here/..
 out=${2:-$src/build-fuzz}
 cxx=${CXX_FUZZ:-clang++}
 mkdir -p "$out"
-flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined,float-cast-overflow -fno-sanitize-recover=all
-       -I"$src/omni_core/include" -I"$src/omni_io/include" -I"$src/omni_config/include"
-       -I"$src/omni_host/include" -I"$src/omni_sim/include" -I"$src/omni_cli/include" -I/usr/include/eigen3
-       -DOMNI_FUZZ_CONFIG_DIR="\"$src/config\"")
-# The protocol code is moving from omni_serial/ to omni_protocol/: use whichever holds it.
-proto_inc=$src/omni_serial/include
-proto_src=("$src/omni_serial/src/parser.cpp" "$src/omni_serial/src/protocol.cpp")
-if [[ -d $src/omni_protocol ]]; then
-  proto_inc=$src/omni_protocol/include
-  mapfile -t proto_src < <(ls "$src"/omni_protocol/src/*.cpp)
-fi
-config_src=("$src/omni_config/src/yaml_file.cpp")
-declare -A sources=(
-  [fuzz_frame_parser]="${proto_src[*]}"
-  [fuzz_waypoint_file]="${config_src[*]} $src/omni_cli/src/route.cpp"
-  [fuzz_robot_yaml]="${config_src[*]} $src/omni_sim/src/sim_config.cpp $src/omni_host/src/host_config.cpp"
-  [fuzz_control_yaml]="${config_src[*]} $src/omni_host/src/host_config.cpp"
-  [fuzz_noise_yaml]="${config_src[*]} $src/omni_sim/src/sim_config.cpp"
-)
-targets=(fuzz_frame_parser fuzz_waypoint_file fuzz_robot_yaml fuzz_control_yaml fuzz_noise_yaml)
-for t in "${targets[@]}"; do
-  # shellcheck disable=SC2086  # the source lists are split on purpose
-  "$cxx" "${flags[@]}" -I"$proto_inc" "$here/$t.cpp" ${sources[$t]} -lyaml-cpp -o "$out/$t"
-done
+touch "$out/COLCON_IGNORE"  # not a package for colcon's crawl of the tree
+# The project's own CMake build (fuzz/CMakeLists.txt lists the targets and the
+# libraries that hold their parsers), every file instrumented for coverage.
+san="-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all"
+PATH=/usr/bin:$PATH cmake -S "$src" -B "$out" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug \
+  "-DCMAKE_CXX_FLAGS=-O1 -g $san" "-DCMAKE_EXE_LINKER_FLAGS=$san" "-DCMAKE_SHARED_LINKER_FLAGS=$san" \
+  -DOMNI_BUILD_FUZZ=ON -DOMNI_BUILD_OMNI_ROS=OFF -DCATKIN_ENABLE_TESTING=OFF \
+  -DPYTHON_EXECUTABLE=/usr/bin/python3 >"$out/configure.log" 2>&1 || { tail -n 40 "$out/configure.log"; exit 1; }
+declare -A binary=()
+targets=()
+while read -r name path; do
+  targets+=("$name")
+  binary[$name]=$path
+done <"$out/fuzz_targets.txt"
+cmake --build "$out" --target "${targets[@]}" -- -j"$(nproc)" >"$out/build.log" 2>&1 || { tail -n 60 "$out/build.log"; exit 1; }
 
 printf '\n%-20s %10s %8s %8s %8s  %s\n' target executions exec/s cov ft findings
 status=0
@@ -45,7 +37,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$work" "$out/$t.findings"
   cp -n "$here/corpus/$t"/* "$work"/ 2>/dev/null || true
   rc=0
-  (cd "$out/$t.findings" && "$out/$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+  (cd "$out/$t.findings" && "${binary[$t]}" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 "$work" >"$out/$t.log" 2>&1) || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$out/$t.log" | tail -1)
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$out/$t.log" | tail -1)
