@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "args.hpp"
+#include "omni_config/args.hpp"
 #include "commands.hpp"
 #include "omni_cli/output_file.hpp"
 #include "omni_cli/report.hpp"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "args.hpp"
+#include "omni_config/args.hpp"
 #include "commands.hpp"
 #include "omni_cli/output_file.hpp"
 #include "omni_cli/report.hpp"

@@ -1,10 +1,15 @@
-// Minimal command-line parsing for the `omni` subcommands: --flag, --key VALUE,
-// positional arguments (numbers such as -0.2 count as positional). Errors
-// throw UsageError, which main() turns into exit code 2.
+/// @file args.hpp
+/// @brief The one command-line parser of the project's programs (the `omni`
+///        subcommands and the microcontroller emulator): --flag, --key VALUE,
+///        --key=VALUE, positional arguments (numbers such as -0.2 count as
+///        positional). Errors throw UsageError, which the programs turn into
+///        exit code 2. Namespace omni::cli: the names the `omni` commands were
+///        written with (and forward-declare); the emulator uses the same ones.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -72,6 +77,17 @@ class Args {
     }
     if (used != text.size() || !std::isfinite(v)) {
       throw UsageError(what + ": expected a finite number, got '" + text + "'");
+    }
+    return v;
+  }
+
+  /// A finite number in [min, max].
+  static double numberIn(const std::string& what, const std::string& text, double min, double max) {
+    const double v = number(what, text);
+    if (v < min || v > max) {
+      char range[64];
+      std::snprintf(range, sizeof range, "[%g, %g]", min, max);
+      throw UsageError(what + ": expected a number in " + range + ", got '" + text + "'");
     }
     return v;
   }
