@@ -1,10 +1,13 @@
-# omni_serial: the host's serial link to the master microcontroller (the
-# SerialRobot backend over omni_protocol and termios). No ROS, no Bullet: the
-# emulator lives beside the simulator (omni_sim). The host side talks termios directly (docs/serial_protocol.md,
-# "Why termios": Debian 12's libcxx-serial-dev ships a header that includes a
-# file the package lacks, and LibSerial 1.0's SerialPort aborts the process
-# from its destructor once the device has disappeared).
+# omni_serial: the host's serial link to the master microcontroller: the one
+# serial port (SerialPort, termios), the pure protocol session (LinkSession)
+# and the SerialRobot backend over both. No ROS, no Bullet: the emulator is
+# its own component (omni_emulator). The port talks termios directly
+# (docs/serial_protocol.md, "Why termios": Debian 12's libcxx-serial-dev ships
+# a header that includes a file the package lacks, and LibSerial 1.0's
+# SerialPort aborts the process from its destructor once the device has
+# disappeared).
 add_library(omni_serial
+  src/serial_port.cpp
   src/link_session.cpp
   src/serial_robot.cpp)
 target_include_directories(omni_serial PUBLIC
@@ -19,12 +22,3 @@ install(TARGETS omni_serial
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/omni_serial DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-
-# Telemetry rate, loss and set-point latency through a pty against the
-# emulator (docs/serial_protocol.md); needs the simulator's emulator.
-if(TARGET omni_mcu_emulator)
-  add_executable(omni_serial_bench bench/serial_bench.cpp)
-  target_link_libraries(omni_serial_bench PRIVATE omni_serial)
-  target_compile_definitions(omni_serial_bench PRIVATE OMNI_MCU_EMULATOR_PATH="$<TARGET_FILE:omni_mcu_emulator>")
-  add_dependencies(omni_serial_bench omni_mcu_emulator)
-endif()

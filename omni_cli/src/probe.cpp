@@ -5,39 +5,34 @@
 // behaves. It never sends SET_SPEEDS or SET_GAINS: probing does not move the
 // robot.
 //
-// It uses the protocol library and the frame parser of omni_serial directly
-// (and its baudConstant()), not SerialRobot: a probe must see the raw
-// replies (an ACK "bad version", a wrong INFO), which the backend turns into
-// a fault, and must measure the heartbeat round trip per echo.
-#include <fcntl.h>
-#include <poll.h>
-#include <sys/file.h>
-#include <termios.h>
-#include <unistd.h>
-
-#include <algorithm>
-#include <cerrno>
+// It drives the host's link session (LinkSession: handshake, heartbeats,
+// counters) over the serial port (SerialPort) itself rather than through
+// SerialRobot: a probe must report a refused handshake (an ACK "bad version",
+// an INFO of another version) by its exit code instead of waiting for a
+// session, and must be able to offer another protocol version.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <iostream>
-#include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "args.hpp"
 #include "commands.hpp"
-#include "omni_serial/parser.hpp"
-#include "omni_serial/protocol.hpp"
-#include "omni_serial/serial_robot.hpp"
+#include "omni_config/args.hpp"
+#include "omni_protocol/protocol.hpp"
+#include "omni_serial/link_session.hpp"
+#include "omni_serial/serial_port.hpp"
 
 namespace omni {
 namespace cli {
 namespace {
 
-namespace ps = omni::serial;
+namespace ps = omni::protocol;
+using omni::serial::LinkSession;
+using omni::serial::SerialPort;
+using omni::serial::SerialPortError;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kProbeUsage =
@@ -76,84 +71,56 @@ class ProbeFailure : public std::runtime_error {
   int code_;
 };
 
-/// The port, raw 8N1, non-blocking, locked against a second user.
-class RawPort {
- public:
-  RawPort(const std::string& path, int baud) {
-    fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ < 0)
-      throw ProbeFailure(kExitNoDevice,
-                         "no device: cannot open " + path + ": " + std::strerror(errno));
-    auto fail = [&](const std::string& what) {
-      const std::string why = path + ": " + what + ": " + std::strerror(errno);
-      ::close(fd_);
-      throw ProbeFailure(kExitNoDevice, "no device: " + why);
-    };
-    if (!isatty(fd_)) fail("not a terminal device");
-    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) fail("in use by another process (flock)");
-    termios t{};
-    if (tcgetattr(fd_, &t) != 0) fail("tcgetattr");
-    cfmakeraw(&t);
-    t.c_cflag &= ~(CSTOPB | CRTSCTS | PARENB | CSIZE);
-    t.c_cflag |= CS8 | CLOCAL | CREAD;
-    t.c_cc[VMIN] = 1;
-    t.c_cc[VTIME] = 0;
-    const speed_t sp = ps::baudConstant(baud);
-    cfsetispeed(&t, sp);
-    cfsetospeed(&t, sp);
-    if (tcsetattr(fd_, TCSANOW, &t) != 0) fail("tcsetattr");
-    tcflush(fd_, TCIOFLUSH);
-  }
-  ~RawPort() { ::close(fd_); }
-  RawPort(const RawPort&) = delete;
-  RawPort& operator=(const RawPort&) = delete;
+double nowS() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
-  template <class Msg>
-  void send(const Msg& m) {
-    ps::WireFrame w;
-    ps::encodeMessage(m, seq_++, w);
-    // Leading delimiter (the protocol's idle rule), then the frame.
-    std::uint8_t bytes[ps::kMaxEncodedSize + 2] = {0};
-    std::memcpy(bytes + 1, w.bytes.data(), w.size);
-    const std::size_t n = w.size + 1;
-    const ssize_t r = ::write(fd_, bytes, n);
-    if (r != static_cast<ssize_t>(n)) ++tx_short_;
-  }
-  /// Waits up to `timeout_s` for bytes; feeds them to `parser`, calls `on_frame`.
-  template <class OnFrame>
-  void receive(double timeout_s, ps::FrameParser& parser, OnFrame&& on_frame) {
-    pollfd p{fd_, POLLIN, 0};
-    const int ms = std::max(0, static_cast<int>(timeout_s * 1000.0));
-    if (::poll(&p, 1, ms) <= 0) return;
-    if ((p.revents & (POLLHUP | POLLERR)) != 0 && (p.revents & POLLIN) == 0) {
-      throw ProbeFailure(kExitNoDevice, "device hung up");
+/// The session on the port: heartbeats every 0.1 s, HELLO retried with
+/// back-off 0.1 s .. 1 s, and never a set point.
+serial::LinkSessionOptions probeSessionOptions(std::uint8_t hello_version) {
+  serial::LinkSessionOptions o;
+  o.heartbeat_period_s = kHeartbeatPeriodS;
+  o.hello_retry_s = 0.1;
+  o.hello_retry_max_s = 1.0;
+  o.hello_version = hello_version;
+  o.send_setpoints = false;
+  return o;
+}
+
+/// The port and the session on it, pumped by the probe's loops.
+class ProbeLink {
+ public:
+  ProbeLink(const std::string& path, int baud, std::uint8_t hello_version)
+      : session_(probeSessionOptions(hello_version)) {
+    try {
+      port_.open(path, baud);
+    } catch (const SerialPortError& e) {
+      throw ProbeFailure(kExitNoDevice, std::string("no device: ") + e.what());
     }
-    std::uint8_t buf[512];
-    const ssize_t r = ::read(fd_, buf, sizeof buf);
-    if (r > 0) {
-      bytes_rx_ += static_cast<std::uint64_t>(r);
-      parser.feed(buf, static_cast<std::size_t>(r), on_frame);
+    session_.onConnected(nowS());
+  }
+
+  /// Session timers, the bytes it queued out, then up to `wait_s` for bytes in.
+  void pump(double wait_s) {
+    try {
+      session_.poll(nowS());
+      const std::vector<std::uint8_t>& tx = session_.txPending();
+      if (!tx.empty()) session_.txConsumed(port_.write(tx.data(), tx.size(), 0.0));
+      std::uint8_t buf[512];
+      const std::size_t n = port_.read(buf, sizeof buf, wait_s);
+      if (n > 0) session_.onBytes(buf, n, nowS());
+    } catch (const SerialPortError& e) {
+      throw ProbeFailure(kExitNoDevice, std::string("device hung up: ") + e.what());
     }
   }
-  std::uint64_t bytesReceived() const { return bytes_rx_; }
-  std::uint64_t shortWrites() const { return tx_short_; }
+
+  LinkSession& session() { return session_; }
 
  private:
-  int fd_ = -1;
-  std::uint16_t seq_ = 0;
-  std::uint64_t bytes_rx_ = 0;
-  std::uint64_t tx_short_ = 0;
+  SerialPort port_;
+  LinkSession session_;
 };
 
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
-  return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 
 struct ProbeResult {
@@ -161,7 +128,8 @@ struct ProbeResult {
   double telemetry_hz = 0.0;
   std::uint64_t telemetry_samples = 0;
   double telemetry_span_s = 0.0;
-  std::vector<double> rtt_ms;
+  double rtt_p50_ms = std::nan(""), rtt_p99_ms = std::nan("");
+  std::uint64_t echoes = 0;  ///< heartbeat echoes while listening
   std::uint64_t heartbeats_sent = 0;
   std::uint64_t frames_lost = 0;
   ps::ParserCounters parser{};
@@ -170,100 +138,74 @@ struct ProbeResult {
   std::uint16_t last_flags = 0;
 };
 
-ProbeResult runProbe(const std::string& port, int baud, double seconds,
-                     std::uint8_t hello_version) {
-  RawPort link(port, baud);
-  ps::FrameParser parser;
-  ps::SequenceTracker seq;
-  ProbeResult res;
-  std::mt19937 rng(std::random_device{}());
-  ps::HelloMsg hello;
-  hello.version = hello_version;
-  hello.host_nonce = static_cast<std::uint32_t>(rng()) | 1u;
-
-  // --- handshake: HELLO with back-off until INFO (same nonce) or a refusal --
-  bool have_info = false;
-  std::string refusal;
+/// HELLO with back-off until INFO (same nonce) or a refusal; throws the
+/// probe's failure for no answer (5) or a version mismatch (6).
+void handshake(ProbeLink& link, const std::string& port, int baud, std::uint8_t hello_version) {
+  const LinkSession& s = link.session();
   const auto t0 = Clock::now();
-  double retry_s = 0.1, next_hello_s = 0.0;
-  while (!have_info && refusal.empty() && since(t0) < kConnectTimeoutS) {
-    if (since(t0) >= next_hello_s) {
-      link.send(hello);
-      next_hello_s = since(t0) + retry_s;
-      retry_s = std::min(1.0, retry_s * 2.0);
-    }
-    link.receive(0.02, parser, [&](const ps::Frame& f) {
-      ps::InfoMsg info;
-      ps::AckMsg ack;
-      if (ps::unpack(f, info) && info.host_nonce == hello.host_nonce) {
-        res.info = info;
-        have_info = true;
-        if (info.version != ps::kProtocolVersion) {
-          refusal = "the MCU speaks protocol version " + std::to_string(info.version) +
-                    ", this host speaks " + std::to_string(ps::kProtocolVersion);
-        }
-      } else if (ps::unpack(f, ack) &&
-                 ack.acked_type == static_cast<std::uint8_t>(ps::MsgType::kHello) &&
-                 ack.result == static_cast<std::uint8_t>(ps::AckResult::kBadVersion)) {
-        refusal = "the MCU refused protocol version " + std::to_string(hello_version) +
-                  " (ACK bad version); this host speaks " + std::to_string(ps::kProtocolVersion);
-      }
-    });
-  }
-  if (!refusal.empty()) throw ProbeFailure(kExitWrongVersion, port + ": " + refusal);
-  if (!have_info) {
+  while (!s.sessionUp() && !s.refusal().refused && since(t0) < kConnectTimeoutS) link.pump(0.02);
+  const serial::HandshakeRefusal& r = s.refusal();
+  const std::string host = std::to_string(ps::kProtocolVersion);
+  if (r.hello_refused)
+    throw ProbeFailure(kExitWrongVersion, port + ": the MCU refused protocol version " +
+                                              std::to_string(hello_version) +
+                                              " (ACK bad version); this host speaks " + host);
+  if (r.refused)
+    throw ProbeFailure(kExitWrongVersion, port + ": the MCU speaks protocol version " +
+                                              std::to_string(r.mcu_version) +
+                                              ", this host speaks " + host);
+  if (!s.sessionUp()) {
     std::ostringstream os;
     os << "no answer: no INFO from " << port << " within " << kConnectTimeoutS << " s of HELLO ("
-       << link.bytesReceived() << " bytes and " << parser.counters().frames_ok
+       << s.stats().parser.bytes << " bytes and " << s.stats().parser.frames_ok
        << " valid frames received; check the baud rate (" << baud << ") and the wiring)";
     throw ProbeFailure(kExitNoAnswer, os.str());
   }
+}
 
-  // --- listen: telemetry on the MCU clock, heartbeat round trips, STATUS ----
-  bool have_first = false;
-  std::uint32_t last_us = 0;
-  std::uint64_t span_us = 0;
-  const auto listen0 = Clock::now();
-  double next_heartbeat_s = 0.0;
-  while (since(listen0) < seconds) {
-    if (since(listen0) >= next_heartbeat_s) {
-      ps::HeartbeatMsg hb;
-      hb.host_time_us = static_cast<std::uint32_t>(
-          std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
-              .count());
-      link.send(hb);
-      ++res.heartbeats_sent;
-      next_heartbeat_s += kHeartbeatPeriodS;
+/// Telemetry on the MCU clock, heartbeat round trips and STATUS for `seconds`.
+ProbeResult listen(ProbeLink& link, double seconds) {
+  LinkSession& s = link.session();
+  SensorSample sample;
+  // The samples of the handshake are not the listening's.
+  while (s.popSample(sample)) {
+  }
+  const serial::SerialStats before = s.stats();
+  ProbeResult res;
+  double first_s = 0.0, last_s = 0.0;
+  const auto t0 = Clock::now();
+  while (since(t0) < seconds) {
+    link.pump(0.01);
+    while (s.popSample(sample)) {
+      if (res.telemetry_samples++ == 0) first_s = sample.stamp_s;
+      last_s = sample.stamp_s;
     }
-    link.receive(0.01, parser, [&](const ps::Frame& f) {
-      res.frames_lost += seq.update(f.seq);
-      ps::TelemetryMsg tm;
-      ps::HeartbeatEchoMsg echo;
-      ps::StatusMsg status;
-      if (ps::unpack(f, tm)) {
-        if (have_first)
-          span_us += static_cast<std::uint32_t>(tm.mcu_time_us - last_us);  // wraps correctly
-        have_first = true;
-        last_us = tm.mcu_time_us;
-        ++res.telemetry_samples;
-        res.last_flags = tm.flags;
-      } else if (ps::unpack(f, echo)) {
-        const auto now_us = static_cast<std::uint32_t>(
-            std::chrono::duration_cast<std::chrono::microseconds>(Clock::now().time_since_epoch())
-                .count());
-        res.rtt_ms.push_back(static_cast<std::uint32_t>(now_us - echo.host_time_us) / 1000.0);
-      } else if (ps::unpack(f, status)) {
-        res.status = status;
-        res.have_status = true;
-      }
-    });
   }
-  res.parser = parser.counters();
-  res.telemetry_span_s = static_cast<double>(span_us) * 1e-6;
-  if (res.telemetry_samples >= 2 && span_us > 0) {
+  const serial::SerialStats& st = s.stats();
+  const serial::LinkProbe p = s.probe();
+  res.info = s.mcuInfo();
+  res.echoes = st.rtt_count - before.rtt_count;
+  res.heartbeats_sent = st.heartbeats_sent - before.heartbeats_sent;
+  if (p.rtt_window > 0) {
+    res.rtt_p50_ms = p.rtt_p50_s * 1e3;
+    res.rtt_p99_ms = p.rtt_p99_s * 1e3;
+  }
+  res.frames_lost = st.frames_lost - before.frames_lost;
+  res.parser = st.parser;
+  res.have_status = st.have_mcu_status;
+  res.status = st.mcu_status;
+  res.last_flags = st.mcu_flags;
+  res.telemetry_span_s = last_s - first_s;
+  if (res.telemetry_samples >= 2 && res.telemetry_span_s > 0)
     res.telemetry_hz = static_cast<double>(res.telemetry_samples - 1) / res.telemetry_span_s;
-  }
   return res;
+}
+
+ProbeResult runProbe(const std::string& port, int baud, double seconds,
+                     std::uint8_t hello_version) {
+  ProbeLink link(port, baud, hello_version);
+  handshake(link, port, baud, hello_version);
+  return listen(link, seconds);
 }
 
 std::string hex32(std::uint32_t v) {
@@ -289,8 +231,8 @@ void printText(std::ostream& os, const std::string& port, int baud, const ProbeR
                 r.telemetry_span_s, r.info.telemetry_period_us);
   os << line;
   std::snprintf(line, sizeof line,
-                "  heartbeat RTT      p50 %.3f ms, p99 %.3f ms (%zu echoes of %llu heartbeats)\n",
-                percentile(r.rtt_ms, 50), percentile(r.rtt_ms, 99), r.rtt_ms.size(),
+                "  heartbeat RTT      p50 %.3f ms, p99 %.3f ms (%llu echoes of %llu heartbeats)\n",
+                r.rtt_p50_ms, r.rtt_p99_ms, static_cast<unsigned long long>(r.echoes),
                 static_cast<unsigned long long>(r.heartbeats_sent));
   os << line;
   os << "  watchdog           " << r.info.watchdog_ms << " ms\n";
@@ -328,8 +270,8 @@ void printJson(std::ostream& os, const ProbeResult& r) {
   os << "{\"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
      << int(r.info.firmware_major) << "." << int(r.info.firmware_minor)
      << "\", \"boot_id\": " << r.info.boot_id << ", \"telemetry_hz\": " << num(r.telemetry_hz)
-     << ", \"heartbeat_rtt_ms_p50\": " << num(percentile(r.rtt_ms, 50))
-     << ", \"heartbeat_rtt_ms_p99\": " << num(percentile(r.rtt_ms, 99))
+     << ", \"heartbeat_rtt_ms_p50\": " << num(r.rtt_p50_ms)
+     << ", \"heartbeat_rtt_ms_p99\": " << num(r.rtt_p99_ms)
      << ", \"watchdog_ms\": " << r.info.watchdog_ms << ", \"frames_ok\": " << r.parser.frames_ok
      << ", \"crc_errors\": " << r.parser.crc_errors << ", \"frames_lost\": " << r.frames_lost
      << "}\n";
@@ -349,7 +291,7 @@ int cmdProbe(int argc, char** argv) {
   if (port.empty()) throw UsageError("probe: --port DEV is required (see omni probe --help)");
   const int baud =
       static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
-  if (ps::baudConstant(baud) == 0)
+  if (serial::baudConstant(baud) == 0)
     throw UsageError("--baud: " + std::to_string(baud) + " is not a standard termios rate");
   const double seconds = Args::number("--seconds", a.value("seconds", "2"));
   if (seconds < 0.5 || seconds > 600)
@@ -358,7 +300,7 @@ int cmdProbe(int argc, char** argv) {
       "--hello-version", a.value("hello-version", std::to_string(ps::kProtocolVersion)), 0, 255));
   try {
     const ProbeResult r = runProbe(port, baud, seconds, hello_version);
-    const bool healthy = r.telemetry_samples >= 2 && !r.rtt_ms.empty();
+    const bool healthy = r.telemetry_samples >= 2 && r.echoes > 0;
     if (a.flag("json")) {
       printJson(std::cout, r);
     } else {
@@ -366,8 +308,8 @@ int cmdProbe(int argc, char** argv) {
     }
     if (!healthy) {
       std::cerr << "omni probe: link unhealthy: " << r.telemetry_samples
-                << " telemetry samples and " << r.rtt_ms.size() << " heartbeat echoes in "
-                << seconds << " s after the handshake\n";
+                << " telemetry samples and " << r.echoes << " heartbeat echoes in " << seconds
+                << " s after the handshake\n";
       return kExitUnhealthy;
     }
     return 0;

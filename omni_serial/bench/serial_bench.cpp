@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "omni_serial/protocol.hpp"
+#include "omni_protocol/protocol.hpp"
 #include "omni_serial/serial_robot.hpp"
 
 using Clock = std::chrono::steady_clock;
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
       return lat.empty() ? 0.0 : lat[static_cast<std::size_t>(p * (lat.size() - 1))];
     };
     const double frame =
-        static_cast<double>(omni::serial::wireSize(0x42)) + 1;  // + leading delimiter
+        static_cast<double>(omni::protocol::wireSize(0x42)) + 1;  // + leading delimiter
     std::printf(
         "period %d ms, baud %d: %.1f samples/s over %.1f s (nominal %.1f), lost %lu, frames lost "
         "%lu, "

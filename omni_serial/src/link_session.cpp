@@ -57,7 +57,7 @@ void LinkSession::onDisconnected(const std::string& why, double now_s) {
 }
 
 void LinkSession::onBytes(const std::uint8_t* data, std::size_t size, double now_s) {
-  parser_.feed(data, size, [this, now_s](const Frame& f) { onFrame(f, now_s); });
+  parser_.feed(data, size, [this, now_s](const protocol::Frame& f) { onFrame(f, now_s); });
   st_.parser = parser_.counters();
 }
 
@@ -73,9 +73,10 @@ void LinkSession::poll(double now_s) {
         std::min(st_.session ? 0.25 : opt_.hello_retry_max_s, hello_interval_s_ * 2.0);
   }
   if (now_s >= next_heartbeat_s_) {
-    HeartbeatMsg hb;
+    protocol::HeartbeatMsg hb;
     hb.host_time_us = micros(now_s);
     send(hb);
+    ++st_.heartbeats_sent;
     next_heartbeat_s_ = now_s + opt_.heartbeat_period_s;
   }
   if (st_.session && !st_.fault && now_s - last_telemetry_s_ > opt_.stale_timeout_s) {
@@ -98,8 +99,8 @@ void LinkSession::poll(double now_s) {
 template <class Msg>
 std::uint16_t LinkSession::send(const Msg& msg) {
   const std::uint16_t seq = tx_seq_++;
-  WireFrame w;
-  if (!encodeMessage(msg, seq, w)) return seq;
+  protocol::WireFrame w;
+  if (!protocol::encodeMessage(msg, seq, w)) return seq;
   if (!st_.connected || tx_.size() + w.size + 1 > opt_.tx_capacity) {
     ++st_.tx_dropped;
     return seq;
@@ -115,14 +116,15 @@ void LinkSession::txConsumed(std::size_t bytes) {
 }
 
 void LinkSession::sendStop() {
-  if (!st_.connected) return;
-  last_setpoint_seq_ = send(SetSpeedsMsg{});
+  if (!st_.connected || !opt_.send_setpoints) return;
+  last_setpoint_seq_ = send(protocol::SetSpeedsMsg{});
 }
 
 void LinkSession::sendHello(double now_s) {
-  HelloMsg h;
+  protocol::HelloMsg h;
   hello_nonce_ = micros(now_s) ^ 0x5A5A0000u ^ static_cast<std::uint32_t>(st_.handshakes);
   h.host_nonce = hello_nonce_;
+  h.version = opt_.hello_version;
   send(h);
 }
 
@@ -132,11 +134,12 @@ void LinkSession::setWheelSpeeds(const std::array<double, kNumWheels>& setpoints
     ++st_.setpoints_overridden;  // zeros are being sent by the fault handling
     return;
   }
-  SetSpeedsMsg msg;
+  if (!opt_.send_setpoints) return;
+  protocol::SetSpeedsMsg msg;
   bool finite = true;
   for (double v : sp) finite = finite && std::isfinite(v);
   if (finite) {
-    for (int i = 0; i < kNumWheels; ++i) msg.speed_raw[i] = speedToRaw(sp[i]);
+    for (int i = 0; i < kNumWheels; ++i) msg.speed_raw[i] = protocol::speedToRaw(sp[i]);
   } else {
     st_.message = "non-finite wheel set point rejected: wheels stopped";
   }
@@ -145,14 +148,14 @@ void LinkSession::setWheelSpeeds(const std::array<double, kNumWheels>& setpoints
   st_.stopped_by_host = false;
 }
 
-std::uint16_t LinkSession::sendGains(const SetGainsMsg& gains) {
+std::uint16_t LinkSession::sendGains(const protocol::SetGainsMsg& gains) {
   ack_wait_ = true;
   ack_have_ = false;
   ack_seq_ = send(gains);
   return ack_seq_;
 }
 
-bool LinkSession::ackReceived(AckMsg& out) const {
+bool LinkSession::ackReceived(protocol::AckMsg& out) const {
   if (!ack_have_) return false;
   out = ack_;
   return true;
@@ -179,36 +182,33 @@ void LinkSession::clearFault(const std::string& note, double now_s) {
 
 // --- receive ------------------------------------------------------------------------
 
-void LinkSession::onFrame(const Frame& f, double now_s) {
+void LinkSession::onFrame(const protocol::Frame& f, double now_s) {
   rx_seq_.update(f.seq);
   st_.frames_lost = rx_seq_.lost();
-  switch (static_cast<MsgType>(f.type)) {
-    case MsgType::kInfo: {
-      InfoMsg im;
-      if (unpack(f, im)) onInfo(im, now_s);
+  switch (static_cast<protocol::MsgType>(f.type)) {
+    case protocol::MsgType::kInfo: {
+      protocol::InfoMsg im;
+      if (protocol::unpack(f, im)) onInfo(im, now_s);
       break;
     }
-    case MsgType::kTelemetry: {
-      TelemetryMsg tm;
-      if (unpack(f, tm)) onTelemetry(tm, now_s);
+    case protocol::MsgType::kTelemetry: {
+      protocol::TelemetryMsg tm;
+      if (protocol::unpack(f, tm)) onTelemetry(tm, now_s);
       break;
     }
-    case MsgType::kStatus: {
-      StatusMsg sm;
-      if (unpack(f, sm)) onStatus(sm, now_s);
+    case protocol::MsgType::kStatus: {
+      protocol::StatusMsg sm;
+      if (protocol::unpack(f, sm)) onStatus(sm, now_s);
       break;
     }
-    case MsgType::kHeartbeatEcho: {
-      HeartbeatEchoMsg e;
-      if (unpack(f, e)) onHeartbeatEcho(e, now_s);
+    case protocol::MsgType::kHeartbeatEcho: {
+      protocol::HeartbeatEchoMsg e;
+      if (protocol::unpack(f, e)) onHeartbeatEcho(e, now_s);
       break;
     }
-    case MsgType::kAck: {
-      AckMsg a;
-      if (unpack(f, a) && ack_wait_ && a.acked_seq == ack_seq_) {
-        ack_ = a;
-        ack_have_ = true;
-      }
+    case protocol::MsgType::kAck: {
+      protocol::AckMsg a;
+      if (protocol::unpack(f, a)) onAck(a, now_s);
       break;
     }
     default:
@@ -216,7 +216,22 @@ void LinkSession::onFrame(const Frame& f, double now_s) {
   }
 }
 
-void LinkSession::onHeartbeatEcho(const HeartbeatEchoMsg& e, double now_s) {
+void LinkSession::onAck(const protocol::AckMsg& a, double now_s) {
+  if (a.acked_type == static_cast<std::uint8_t>(protocol::MsgType::kHello) &&
+      a.result == static_cast<std::uint8_t>(protocol::AckResult::kBadVersion)) {
+    refusal_.refused = refusal_.hello_refused = true;
+    raiseFault("the MCU refused protocol version " + std::to_string(opt_.hello_version) +
+                   " (ACK bad version)",
+               now_s);
+    return;
+  }
+  if (ack_wait_ && a.acked_seq == ack_seq_) {
+    ack_ = a;
+    ack_have_ = true;
+  }
+}
+
+void LinkSession::onHeartbeatEcho(const protocol::HeartbeatEchoMsg& e, double now_s) {
   const double rtt = static_cast<std::uint32_t>(micros(now_s) - e.host_time_us) * 1e-6;
   if (!(rtt < 10.0)) return;  // not one of ours (or a wrapped clock)
   st_.rtt_last_s = rtt;
@@ -229,11 +244,13 @@ void LinkSession::onHeartbeatEcho(const HeartbeatEchoMsg& e, double now_s) {
   rtt_next_ = (rtt_next_ + 1) % kRttWindow;
 }
 
-void LinkSession::onInfo(const InfoMsg& im, double now_s) {
+void LinkSession::onInfo(const protocol::InfoMsg& im, double now_s) {
   if (im.host_nonce != hello_nonce_) return;  // a late reply to an older HELLO
-  if (im.version != kProtocolVersion) {
+  if (im.version != protocol::kProtocolVersion) {
+    refusal_.refused = true;
+    refusal_.mcu_version = im.version;
     raiseFault("protocol version mismatch: MCU speaks " + std::to_string(im.version) + ", host " +
-                   std::to_string(kProtocolVersion),
+                   std::to_string(protocol::kProtocolVersion),
                now_s);
     return;
   }
@@ -287,7 +304,7 @@ void LinkSession::noteReset(std::uint32_t new_boot) {
   st_.message = buf;
 }
 
-void LinkSession::onStatus(const StatusMsg& sm, double now_s) {
+void LinkSession::onStatus(const protocol::StatusMsg& sm, double now_s) {
   st_.mcu_status = sm;
   st_.have_mcu_status = true;
   if (have_info_ && sm.boot_id != st_.boot_id) {
@@ -296,13 +313,13 @@ void LinkSession::onStatus(const StatusMsg& sm, double now_s) {
     st_.session = false;
     next_hello_s_ = now_s;
   }
-  if ((sm.flags & kFlagNoSession) && st_.session) {
+  if ((sm.flags & protocol::kFlagNoSession) && st_.session) {
     st_.session = false;
     next_hello_s_ = now_s;
   }
 }
 
-void LinkSession::onTelemetry(const TelemetryMsg& tm, double now_s) {
+void LinkSession::onTelemetry(const protocol::TelemetryMsg& tm, double now_s) {
   if (!st_.session) return;
   const std::uint32_t period_us = first_info_.telemetry_period_us;
   // MCU clock, unwrapped (32-bit microseconds; a step backwards is ignored).
@@ -344,7 +361,7 @@ void LinkSession::onTelemetry(const TelemetryMsg& tm, double now_s) {
   s.sequence = host_seq_;
   for (int i = 0; i < kNumWheels; ++i) {
     s.motor_counts[i] = (tm.motor_counts[i] + motor_offset_[i]) & motor_mask_;
-    s.wheel_speed_rad_s[i] = rawToSpeed(tm.wheel_speed_raw[i]);
+    s.wheel_speed_rad_s[i] = protocol::rawToSpeed(tm.wheel_speed_raw[i]);
     last_motor_[i] = s.motor_counts[i];
   }
   for (int k = 0; k < kNumFollowers; ++k) {
@@ -352,11 +369,11 @@ void LinkSession::onTelemetry(const TelemetryMsg& tm, double now_s) {
     last_follower_[k] = s.follower_counts[k];
   }
   for (int a = 0; a < 3; ++a) {
-    s.imu.accel_m_s2[a] = tm.accel_raw[a] * kAccelLsbMs2;
-    s.imu.gyro_rad_s[a] = tm.gyro_raw[a] * kGyroLsbRadS;
-    s.imu.mag_tesla[a] = tm.mag_raw[a] * kMagLsbTesla;
+    s.imu.accel_m_s2[a] = tm.accel_raw[a] * protocol::kAccelLsbMs2;
+    s.imu.gyro_rad_s[a] = tm.gyro_raw[a] * protocol::kGyroLsbRadS;
+    s.imu.mag_tesla[a] = tm.mag_raw[a] * protocol::kMagLsbTesla;
   }
-  s.imu_valid = (tm.flags & kFlagImuNew) != 0;
+  s.imu_valid = (tm.flags & protocol::kFlagImuNew) != 0;
   last_stamp_us_ = stamp;
   have_stamp_ = true;
   last_telemetry_s_ = now_s;
@@ -387,7 +404,7 @@ LinkStatus LinkSession::status() const {
   s.message = st_.message;
   s.samples_received = st_.samples_received;
   s.samples_lost = st_.samples_lost;
-  const ParserCounters& pc = parser_.counters();
+  const protocol::ParserCounters& pc = parser_.counters();
   s.addCounter("frames_ok", pc.frames_ok);
   s.addCounter("crc_errors", pc.crc_errors);
   s.addCounter("cobs_errors", pc.cobs_errors);

@@ -1,16 +1,8 @@
 #include "omni_serial/serial_robot.hpp"
 
-#include <fcntl.h>
-#include <linux/serial.h>
 #include <poll.h>
 #include <sys/eventfd.h>
-#include <sys/file.h>
-#include <sys/ioctl.h>
-#include <termios.h>
 #include <unistd.h>
-
-#include <climits>
-#include <cstdlib>
 
 #include <algorithm>
 #include <atomic>
@@ -19,11 +11,12 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstring>
-#include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include "omni_serial/serial_port.hpp"
 
 namespace omni {
 namespace serial {
@@ -40,74 +33,6 @@ Clock::duration seconds(double s) {
 double nowS() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 std::string errnoText(int e) { return std::string(std::strerror(e)); }
-
-/// What can be done about the adapter's latency timer (FTDI-style USB serial
-/// adapters batch received bytes for up to 16 ms by default).
-std::string lowerLatency(int fd, const std::string& port) {
-  serial_struct ss{};
-  if (ioctl(fd, TIOCGSERIAL, &ss) != 0) {
-    const int e = errno;
-    if (e == ENOTTY || e == EINVAL)
-      return "not a UART driver (" + errnoText(e) + "): no latency timer to lower";
-    return "TIOCGSERIAL failed: " + errnoText(e);
-  }
-  std::string note;
-  if (ss.flags & ASYNC_LOW_LATENCY) {
-    note = "ASYNC_LOW_LATENCY already set";
-  } else {
-    ss.flags |= ASYNC_LOW_LATENCY;
-    note = ioctl(fd, TIOCSSERIAL, &ss) == 0
-               ? "ASYNC_LOW_LATENCY set (ftdi_sio: latency timer 1 ms)"
-               : "TIOCSSERIAL ASYNC_LOW_LATENCY failed: " + errnoText(errno);
-  }
-  // Report the USB adapter's latency timer if sysfs has one.
-  char real[PATH_MAX];
-  if (realpath(port.c_str(), real) != nullptr) {
-    std::string name(real);
-    name = name.substr(name.find_last_of('/') + 1);
-    std::ifstream f("/sys/bus/usb-serial/devices/" + name + "/latency_timer");
-    int ms = -1;
-    if (f >> ms) note += "; latency_timer = " + std::to_string(ms) + " ms";
-  }
-  return note;
-}
-
-}  // namespace
-
-unsigned baudConstant(int baud) {
-  switch (baud) {
-    case 9600:
-      return B9600;
-    case 19200:
-      return B19200;
-    case 38400:
-      return B38400;
-    case 57600:
-      return B57600;
-    case 115200:
-      return B115200;
-    case 230400:
-      return B230400;
-    case 460800:
-      return B460800;
-    case 500000:
-      return B500000;
-    case 576000:
-      return B576000;
-    case 921600:
-      return B921600;
-    case 1000000:
-      return B1000000;
-    case 1500000:
-      return B1500000;
-    case 2000000:
-      return B2000000;
-    default:
-      return 0;
-  }
-}
-
-namespace {
 
 LinkSessionOptions sessionOptions(const SerialOptions& o) {
   LinkSessionOptions s;
@@ -141,7 +66,7 @@ struct SerialRobot::Impl {
   std::condition_variable cv_sample;
   std::condition_variable cv_session;
   std::condition_variable cv_ack;
-  int fd = -1;
+  SerialPort port;
   std::string open_error;
   std::string low_latency_note;
   Clock::time_point next_open{};
@@ -156,42 +81,20 @@ struct SerialRobot::Impl {
 
   /// Opens and configures the device (locked). Returns false with open_error.
   bool openDevice() {
-    const int f = ::open(opt.port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    if (f < 0) {
-      open_error = "cannot open " + opt.port + ": " + errnoText(errno);
+    try {
+      port.open(opt.port, opt.baud);
+    } catch (const SerialPortError& e) {
+      open_error = e.what();
       return false;
     }
-    auto fail = [&](const std::string& what) {
-      open_error = opt.port + ": " + what + ": " + errnoText(errno);
-      ::close(f);
-      return false;
-    };
-    if (!isatty(f)) return fail("not a terminal device");
-    if (flock(f, LOCK_EX | LOCK_NB) != 0) return fail("port is in use by another process (flock)");
-    termios t{};
-    if (tcgetattr(f, &t) != 0) return fail("tcgetattr");
-    cfmakeraw(&t);
-    t.c_cflag |= CLOCAL | CREAD;
-    t.c_cflag &= ~(CSTOPB | CRTSCTS | PARENB | CSIZE);
-    t.c_cflag |= CS8;
-    t.c_iflag &= ~(IXON | IXOFF | IXANY);
-    t.c_cc[VMIN] = 1;  // with O_NONBLOCK: EAGAIN = no data, 0 = hang-up
-    t.c_cc[VTIME] = 0;
-    const speed_t sp = baudConstant(opt.baud);
-    cfsetispeed(&t, sp);
-    cfsetospeed(&t, sp);
-    if (tcsetattr(f, TCSANOW, &t) != 0) return fail("tcsetattr");
-    tcflush(f, TCIOFLUSH);
-    low_latency_note = opt.low_latency ? lowerLatency(f, opt.port) : "not requested";
-    fd = f;
+    low_latency_note = opt.low_latency ? port.lowerLatency() : "not requested";
     open_error.clear();
     session.onConnected(nowS());
     return true;
   }
 
   void closeDevice(const std::string& why) {
-    if (fd >= 0) ::close(fd);
-    fd = -1;
+    port.close();
     session.onDisconnected(why, nowS());
     reopen_delay = opt.reconnect_min_s;
     next_open = Clock::now() + seconds(reopen_delay);
@@ -199,21 +102,34 @@ struct SerialRobot::Impl {
 
   /// Writes what the session queued, as far as the device takes it (locked).
   void flush() {
-    while (fd >= 0 && !session.txPending().empty()) {
-      const std::vector<std::uint8_t>& tx = session.txPending();
-      const ssize_t n = ::write(fd, tx.data(), tx.size());
-      if (n > 0) {
-        session.txConsumed(static_cast<std::size_t>(n));
-        continue;
+    try {
+      while (port.isOpen() && !session.txPending().empty()) {
+        const std::vector<std::uint8_t>& tx = session.txPending();
+        const std::size_t n = port.write(tx.data(), tx.size(), 0.0);
+        if (n == 0) {
+          wake();  // let the I/O thread wait for POLLOUT
+          return;
+        }
+        session.txConsumed(n);
       }
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && errno != EAGAIN) {
-        const int e = errno;
-        closeDevice("write: " + errnoText(e));
-      } else {
-        wake();  // let the I/O thread wait for POLLOUT
+    } catch (const SerialPortError& e) {
+      closeDevice(e.reason());
+    }
+  }
+
+  /// Reads what the device has and feeds it to the session (locked).
+  void drain() {
+    std::uint8_t buf[512];
+    try {
+      while (port.isOpen()) {
+        const std::size_t got = port.read(buf, sizeof buf, 0.0);
+        if (got == 0) return;
+        session.onBytes(buf, got, nowS());
+        flush();
+        notify();
       }
-      return;
+    } catch (const SerialPortError& e) {
+      closeDevice(e.reason());
     }
   }
 
@@ -221,23 +137,22 @@ struct SerialRobot::Impl {
   void notify() {
     if (session.hasSample()) cv_sample.notify_one();
     if (session.infoKnown() && session.sessionUp()) cv_session.notify_all();
-    AckMsg a;
+    protocol::AckMsg a;
     if (session.ackReceived(a)) cv_ack.notify_all();
   }
 
   void run() {
-    std::uint8_t buf[512];
     std::unique_lock<std::mutex> lk(m);
     while (!quit.load()) {
       const auto now = Clock::now();
-      if (fd < 0 && now >= next_open) {
+      if (!port.isOpen() && now >= next_open) {
         if (!openDevice()) {
           reopen_delay =
               std::min(opt.reconnect_max_s, std::max(opt.reconnect_min_s, reopen_delay * 2.0));
           next_open = now + seconds(reopen_delay);
         }
       }
-      if (fd >= 0) {
+      if (port.isOpen()) {
         session.poll(nowS());
         flush();
       }
@@ -245,9 +160,11 @@ struct SerialRobot::Impl {
       pollfd p[2];
       int n = 0;
       p[n++] = {wake_fd, POLLIN, 0};
-      const bool have_fd = fd >= 0;
-      if (have_fd)
-        p[n++] = {fd, static_cast<short>(POLLIN | (session.txPending().empty() ? 0 : POLLOUT)), 0};
+      const bool have_fd = port.isOpen();
+      if (have_fd) {
+        const short out = session.txPending().empty() ? 0 : POLLOUT;
+        p[n++] = {port.fd(), static_cast<short>(POLLIN | out), 0};
+      }
       lk.unlock();
       const int r = ::poll(p, static_cast<nfds_t>(n), 5);
       lk.lock();
@@ -256,31 +173,13 @@ struct SerialRobot::Impl {
         std::uint64_t v;
         [[maybe_unused]] ssize_t rr = ::read(wake_fd, &v, sizeof v);
       }
-      if (!have_fd || fd < 0 || n < 2) continue;
+      if (!have_fd || !port.isOpen() || n < 2) continue;
       if (p[1].revents & POLLIN) {
-        for (;;) {
-          const ssize_t got = ::read(fd, buf, sizeof buf);
-          if (got > 0) {
-            session.onBytes(buf, static_cast<std::size_t>(got), nowS());
-            flush();
-            notify();
-            if (fd < 0) break;
-            continue;
-          }
-          if (got == 0) {
-            closeDevice("hang-up");
-          } else if (errno == EINTR) {
-            continue;
-          } else if (errno != EAGAIN) {
-            const int e = errno;
-            closeDevice("read: " + errnoText(e));
-          }
-          break;
-        }
+        drain();
       } else if (p[1].revents & (POLLHUP | POLLERR | POLLNVAL)) {
         closeDevice(p[1].revents & POLLHUP ? "hang-up" : "poll error");
       }
-      if (fd >= 0 && (p[1].revents & POLLOUT)) flush();
+      if (port.isOpen() && (p[1].revents & POLLOUT)) flush();
     }
   }
 };
@@ -315,7 +214,7 @@ SerialRobot::SerialRobot(const SerialOptions& options) {
     d.quit = true;
     d.wake();
     d.thread.join();
-    if (d.fd >= 0) ::close(d.fd);
+    d.port.close();
     ::close(d.wake_fd);
     throw std::runtime_error("serial: no handshake with the microcontroller on " + options.port +
                              " within " + std::to_string(options.connect_timeout_s) + " s: " + why);
@@ -332,7 +231,7 @@ SerialRobot::~SerialRobot() {
   d.quit = true;
   d.wake();
   if (d.thread.joinable()) d.thread.join();
-  if (d.fd >= 0) ::close(d.fd);
+  d.port.close();
   if (d.wake_fd >= 0) ::close(d.wake_fd);
 }
 
@@ -397,23 +296,23 @@ bool SerialRobot::setWheelPidGains(double kp, double ti_s, double td_s, double t
   if (!std::isfinite(kp) || !(kp > 0) || !(ti_s > 0) || !std::isfinite(td_s) || td_s < 0)
     return fail("gains must be finite with kp > 0, ti > 0 (inf allowed), td >= 0");
   std::unique_lock<std::mutex> lk(d.m);
-  SetGainsMsg g;
+  protocol::SetGainsMsg g;
   g.kp = static_cast<float>(kp);
   g.ti_s = static_cast<float>(ti_s);
   g.td_s = static_cast<float>(td_s);
   d.session.sendGains(g);
   d.flush();
-  AckMsg ack;
+  protocol::AckMsg ack;
   const bool got =
       d.cv_ack.wait_for(lk, seconds(timeout_s), [&] { return d.session.ackReceived(ack); });
   d.session.cancelAckWait();
   if (!got) return fail("no acknowledgement from the microcontroller");
-  switch (static_cast<AckResult>(ack.result)) {
-    case AckResult::kOk:
+  switch (static_cast<protocol::AckResult>(ack.result)) {
+    case protocol::AckResult::kOk:
       return true;
-    case AckResult::kBusy:
+    case protocol::AckResult::kBusy:
       return fail("rejected: wheels not at rest");
-    case AckResult::kBadValue:
+    case protocol::AckResult::kBadValue:
       return fail("rejected: gains out of range");
     default:
       return fail("rejected (result " + std::to_string(ack.result) + ")");

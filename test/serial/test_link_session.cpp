@@ -7,9 +7,11 @@
 #include <cmath>
 #include <vector>
 
+#include "omni_protocol/protocol.hpp"
 #include "omni_serial/link_session.hpp"
 
 using namespace omni::serial;
+using namespace omni::protocol;
 
 namespace {
 

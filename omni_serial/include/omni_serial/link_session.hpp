@@ -4,7 +4,8 @@
 ///        send and counters out. No file descriptor, no thread, no lock, no
 ///        clock of its own, so it is unit-tested without a pty
 ///        (test/serial/test_link_session.cpp). SerialRobot (serial_robot.hpp)
-///        is the port around it: termios, open/reopen back-off, the I/O thread.
+///        is the backend around it: the port (SerialPort), open/reopen back-off,
+///        the I/O thread; `omni probe` drives it over the port directly.
 ///
 /// What it does (docs/serial_protocol.md, "Host behaviour"):
 /// - handshake: kHello with a nonce until a matching kInfo arrives; checks the
@@ -30,8 +31,8 @@
 #include <vector>
 
 #include "omni_io/robot_io.hpp"
-#include "omni_serial/parser.hpp"
-#include "omni_serial/protocol.hpp"
+#include "omni_protocol/parser.hpp"
+#include "omni_protocol/protocol.hpp"
 
 namespace omni {
 namespace serial {
@@ -60,18 +61,19 @@ struct SerialStats {
   std::uint64_t mcu_resets = 0;    ///< boot_id changes seen
   std::uint64_t stale_events = 0;  ///< stale-telemetry faults raised
   std::uint64_t device_losses = 0;
-  ParserCounters parser{};
+  protocol::ParserCounters parser{};
   double rtt_last_s = 0.0, rtt_min_s = 0.0, rtt_max_s = 0.0,
          rtt_mean_s = 0.0;  ///< heartbeat round trip
   std::uint64_t rtt_count = 0;
+  std::uint64_t heartbeats_sent = 0;
   bool have_mcu_status = false;
-  StatusMsg mcu_status{};  ///< last kStatus (the MCU's own counters)
+  protocol::StatusMsg mcu_status{};  ///< last kStatus (the MCU's own counters)
 };
 
 /// What `omni probe` reports about the robot on the other side.
 struct LinkProbe {
   bool session = false;  ///< handshake done
-  int host_protocol_version = kProtocolVersion;
+  int host_protocol_version = protocol::kProtocolVersion;
   int mcu_protocol_version = 0;  ///< from kInfo (0: no kInfo yet)
   int firmware_major = 0, firmware_minor = 0;
   std::uint32_t boot_id = 0;
@@ -90,6 +92,22 @@ struct LinkSessionOptions {
   double stop_repeat_s = 0.1;        ///< while faulted, zero set points are re-sent this often
   std::size_t queue_capacity = 512;  ///< samples buffered for a slow caller (oldest dropped beyond)
   std::size_t tx_capacity = 4096;    ///< bytes buffered for the device (frames dropped beyond)
+  /// Protocol version offered in kHello (another one tests that an MCU
+  /// refuses a version it does not speak: `omni probe --hello-version`).
+  std::uint8_t hello_version = protocol::kProtocolVersion;
+  /// false: never send wheel set points, not even the zeros of the fault
+  /// handling (`omni probe` must not command the robot).
+  bool send_setpoints = true;
+};
+
+/// Why the handshake was refused, if it was.
+struct HandshakeRefusal {
+  bool refused = false;
+  /// The MCU answered kHello with kAck "bad version" (it does not speak the
+  /// offered version).
+  bool hello_refused = false;
+  /// Else: the version of the MCU's kInfo, which the host does not speak.
+  int mcu_version = 0;
 };
 
 class LinkSession {
@@ -117,9 +135,9 @@ class LinkSession {
   /// Queues zero set points (also during a fault).
   void sendStop();
   /// Queues kSetGains and waits for its kAck: see ackReceived(). Returns the frame seq.
-  std::uint16_t sendGains(const SetGainsMsg& gains);
+  std::uint16_t sendGains(const protocol::SetGainsMsg& gains);
   /// The kAck of the last sendGains(), once received.
-  bool ackReceived(AckMsg& out) const;
+  bool ackReceived(protocol::AckMsg& out) const;
   void cancelAckWait() { ack_wait_ = false; }
 
   // --- outputs -----------------------------------------------------------------
@@ -137,6 +155,10 @@ class LinkSession {
   /// The robot's facts are known (first kInfo accepted).
   bool infoKnown() const { return have_info_; }
   const RobotInfo& robotInfo() const { return info_; }
+  /// The first accepted kInfo (the robot's facts as the MCU sent them).
+  const protocol::InfoMsg& mcuInfo() const { return first_info_; }
+  /// The handshake's refusal (a protocol version mismatch), if any.
+  const HandshakeRefusal& refusal() const { return refusal_; }
   const SerialStats& stats() const { return st_; }
   LinkStatus status() const;
   LinkProbe probe() const;
@@ -149,11 +171,12 @@ class LinkSession {
   void sendHello(double now_s);
   void raiseFault(const std::string& why, double now_s);
   void clearFault(const std::string& note, double now_s);
-  void onFrame(const Frame& f, double now_s);
-  void onInfo(const InfoMsg& im, double now_s);
-  void onStatus(const StatusMsg& sm, double now_s);
-  void onTelemetry(const TelemetryMsg& tm, double now_s);
-  void onHeartbeatEcho(const HeartbeatEchoMsg& e, double now_s);
+  void onFrame(const protocol::Frame& f, double now_s);
+  void onInfo(const protocol::InfoMsg& im, double now_s);
+  void onStatus(const protocol::StatusMsg& sm, double now_s);
+  void onTelemetry(const protocol::TelemetryMsg& tm, double now_s);
+  void onHeartbeatEcho(const protocol::HeartbeatEchoMsg& e, double now_s);
+  void onAck(const protocol::AckMsg& a, double now_s);
   void noteReset(std::uint32_t new_boot);
 
   LinkSessionOptions opt_;
@@ -167,14 +190,14 @@ class LinkSession {
 
   // Handshake
   bool have_info_ = false;
-  InfoMsg first_info_{};
+  protocol::InfoMsg first_info_{};
   std::uint32_t hello_nonce_ = 0;
   double next_hello_s_ = 0.0;
   double hello_interval_s_ = 0.1;
 
   // Telemetry bookkeeping
-  FrameParser parser_;
-  SequenceTracker rx_seq_;
+  protocol::FrameParser parser_;
+  protocol::SequenceTracker rx_seq_;
   double last_telemetry_s_ = 0.0;
   std::uint32_t last_mcu_time_raw_ = 0;
   std::uint64_t mcu_time_us_ = 0;     // unwrapped (this boot)
@@ -201,7 +224,8 @@ class LinkSession {
   bool ack_wait_ = false;
   std::uint16_t ack_seq_ = 0;
   bool ack_have_ = false;
-  AckMsg ack_{};
+  protocol::AckMsg ack_{};
+  HandshakeRefusal refusal_{};
 };
 
 }  // namespace serial

@@ -3,8 +3,9 @@
 ///        docs/serial_protocol.md, to the master microcontroller (or to
 ///        `omni mcu-emulator` on a pseudo-terminal).
 ///
-/// Two parts: this file is the port (termios, open and reopen with back-off,
-/// one I/O thread that polls the device); the protocol state -- handshake,
+/// Two parts: this file is the backend around the port (SerialPort,
+/// serial_port.hpp; open and reopen with back-off, one I/O thread that polls
+/// the device); the protocol state -- handshake,
 /// re-basing, the stale/fault state machine, counters, RTT statistics -- is
 /// the pure LinkSession (link_session.hpp), which the port feeds with bytes
 /// and the time under one mutex. The control loop only touches the sample
@@ -30,7 +31,6 @@
 
 #include "omni_io/robot_io.hpp"
 #include "omni_serial/link_session.hpp"
-#include "omni_serial/protocol.hpp"
 
 namespace omni {
 namespace serial {
@@ -86,9 +86,6 @@ class SerialRobot : public RobotIO {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-/// termios speed constant for a standard rate; 0 if not standard.
-unsigned baudConstant(int baud);
 
 }  // namespace serial
 }  // namespace omni

@@ -21,12 +21,12 @@
 #include <string>
 #include <vector>
 
-#include "omni_serial/parser.hpp"
-#include "omni_serial/protocol.hpp"
+#include "omni_protocol/parser.hpp"
+#include "omni_protocol/protocol.hpp"
 
 namespace omni_fw_test {
 
-namespace ps = omni::serial;
+namespace ps = omni::protocol;
 using Clock = std::chrono::steady_clock;
 
 class QemuFirmware {
