@@ -94,11 +94,13 @@ add_subdirectory(firmware/sim)
 # ...); a component whose requirements are switched off is left out with a
 # warning naming them, so every combination configures and builds (omni_host
 # then refuses the missing backend by name at run time).
-set(OMNI_REQUIRES_omni_serial "")        # the host link only: the MCU emulator lives in omni_sim
+set(OMNI_REQUIRES_omni_serial "")        # the host link only: the MCU emulator is omni_emulator
+set(OMNI_REQUIRES_omni_emulator omni_sim omni_serial)  # the plant, and the serial port's raw mode for its pty
 set(OMNI_REQUIRES_omni_host "")          # backends optional
-set(OMNI_REQUIRES_omni_cli omni_host omni_sim)  # motor-test, tune and arena checks use the simulator
+# motor-test, tune and arena checks use the simulator; `omni mcu-emulator` the emulator
+set(OMNI_REQUIRES_omni_cli omni_host omni_sim omni_emulator)
 set(OMNI_REQUIRES_omni_ros omni_host)  # the sim backend (ground truth, arena) is optional, behind omni_host
-foreach(component omni_sim omni_serial omni_host omni_cli omni_ros)
+foreach(component omni_sim omni_serial omni_emulator omni_host omni_cli omni_ros)
   string(TOUPPER ${component} component_upper)
   option(OMNI_BUILD_${component_upper} "Build ${component}" ON)
   set(missing "")

@@ -9,7 +9,7 @@ target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 target_link_libraries(omni_cli_lib PUBLIC omni_host)
 
 add_executable(omni src/main.cpp src/commands.cpp src/probe.cpp src/calibrate.cpp)
-target_link_libraries(omni PRIVATE omni_cli_lib)
+target_link_libraries(omni PRIVATE omni_cli_lib omni_emulator)
 if(TARGET omni_serial)
   target_link_libraries(omni PRIVATE omni_serial)
 endif()

@@ -1,6 +1,7 @@
 # omni_sim: Bullet physics simulation of the robot behind omni::RobotIO: the
-# plant with the robot's firmware core on the simulated board (Sitl), and the
-# microcontroller emulator on a pty (the same firmware behind a UART).
+# plant with the robot's firmware core on the simulated board (Sitl). The
+# microcontroller emulator on a pty (the same firmware behind a UART) is its
+# own component, omni_emulator.
 # No ROS dependency (links neither roscpp nor any catkin library).
 find_package(Bullet REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/bullet)
 find_package(yaml-cpp REQUIRED)
@@ -22,8 +23,7 @@ add_library(omni_sim
   src/plant.cpp
   src/sitl.cpp
   src/sim_robot.cpp
-  src/tuning.cpp
-  src/mcu_emulator.cpp)
+  src/tuning.cpp)
 target_include_directories(omni_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
@@ -32,14 +32,10 @@ target_link_directories(omni_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS
 find_package(Threads REQUIRED)
 target_link_libraries(omni_sim
   PUBLIC omni_core omni_io omni_fw_sim
-  PRIVATE omni_config ${OMNI_SIM_BULLET_LIBRARIES} Threads::Threads util)
+  PRIVATE omni_config ${OMNI_SIM_BULLET_LIBRARIES} Threads::Threads)
 target_compile_definitions(omni_sim PUBLIC
   OMNI_SIM_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 set_target_properties(omni_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-# The master microcontroller on a pty (docs/serial_protocol.md, "The emulator").
-add_executable(omni_mcu_emulator src/emulator_main.cpp)
-target_link_libraries(omni_mcu_emulator PRIVATE omni_sim)
 
 add_executable(omni_sim_bench bench/sim_bench.cpp)
 target_link_libraries(omni_sim_bench PRIVATE omni_sim)
@@ -47,7 +43,7 @@ target_link_libraries(omni_sim_bench PRIVATE omni_sim)
 add_executable(omni_sim_tune tools/sim_tune.cpp)
 target_link_libraries(omni_sim_tune PRIVATE omni_sim)
 
-install(TARGETS omni_sim omni_sim_bench omni_sim_tune omni_mcu_emulator
+install(TARGETS omni_sim omni_sim_bench omni_sim_tune
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

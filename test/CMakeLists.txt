@@ -23,11 +23,13 @@ add_subdirectory(firmware)
 # Each suite needs its component's target (a component switched off, or left
 # out for a missing requirement, takes its tests with it).
 set(OMNI_TEST_TARGET_sim omni_sim)
-set(OMNI_TEST_TARGET_serial omni_serial omni_host omni_sim)  # the route tests compare with the simulator
+# the route tests compare with the simulator; the link tests run the emulator
+set(OMNI_TEST_TARGET_serial omni_serial omni_host omni_sim omni_emulator)
+set(OMNI_TEST_TARGET_emulator omni_emulator omni_serial)
 set(OMNI_TEST_TARGET_host omni_host)
 set(OMNI_TEST_TARGET_cli omni_cli_lib)
 set(OMNI_TEST_TARGET_ros omni_ros_edge)
-foreach(subdir sim serial host cli ros)
+foreach(subdir sim serial emulator host cli ros)
   set(have_targets TRUE)
   foreach(target ${OMNI_TEST_TARGET_${subdir}})
     if(NOT TARGET ${target})

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "args.hpp"
+#include "omni_config/args.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_cli/runner.hpp"
 #include "omni_core/angles.hpp"
@@ -26,8 +26,8 @@
 #include "omni_sim/sim_robot.hpp"
 #include "omni_sim/tuning.hpp"
 
-#if __has_include("omni_sim/mcu_emulator.hpp")
-#include "omni_sim/mcu_emulator.hpp"
+#if __has_include("omni_emulator/mcu_emulator.hpp")
+#include "omni_emulator/mcu_emulator.hpp"
 #define OMNI_HAVE_MCU_EMULATOR 1
 #endif
 

@@ -1,4 +1,4 @@
 // omni_mcu_emulator: the same entry point as `omni mcu-emulator`.
-#include "omni_sim/mcu_emulator.hpp"
+#include "omni_emulator/mcu_emulator.hpp"
 
 int main(int argc, char** argv) { return omni::sim::runMcuEmulatorCli(argc, argv); }

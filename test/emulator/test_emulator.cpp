@@ -1,6 +1,6 @@
-// The emulator process's own behaviour (issue 12): a signal stops the wheels,
-// closes its outputs and exits 130/143; --start must place the robot inside
-// the arena.
+// The emulator process's own behaviour: its exit codes for flags, a signal
+// stops the wheels, closes its outputs and exits 130/143; --start must place
+// the robot inside the arena.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -45,6 +45,15 @@ int signalWhileSpinning(int signal, std::vector<TruthLine>& truth, bool& link_go
 }
 
 }  // namespace
+
+TEST(McuEmulator, CliExitCodes) {
+  EXPECT_EQ(EmulatorProcess::runToExit({"--help"}), 0);
+  EXPECT_EQ(EmulatorProcess::runToExit({"--bogus"}), 2);
+  EXPECT_EQ(EmulatorProcess::runToExit({"--drop", "1.5"}), 2);
+  EXPECT_EQ(EmulatorProcess::runToExit({"--speed"}), 2);
+  EXPECT_EQ(EmulatorProcess::runToExit({"--robot", "/nonexistent.yaml"}), 2);
+  EXPECT_EQ(EmulatorProcess::runToExit({"--duration", "0.2", "--speed", "10"}), 0);
+}
 
 TEST(McuEmulator, SigtermStopsTheWheelsClosesOutputsAndExits143) {
   std::vector<TruthLine> truth;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "../serial/emulator_process.hpp"
+#include "../emulator/emulator_process.hpp"
 #include "ros_test_util.hpp"
 
 using namespace omni_test;

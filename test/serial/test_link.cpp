@@ -9,7 +9,7 @@
 
 #include "emulator_process.hpp"
 #include "omni_host/backend.hpp"
-#include "omni_serial/protocol.hpp"
+#include "omni_protocol/protocol.hpp"
 #include "omni_serial/serial_robot.hpp"
 #include "route_runner.hpp"
 
@@ -98,15 +98,6 @@ TEST(SerialLink, OpenFailsClearly) {
   EXPECT_THROW(SerialRobot r(o), std::runtime_error);
 }
 
-TEST(SerialLink, EmulatorCliExitCodes) {
-  EXPECT_EQ(EmulatorProcess::runToExit({"--help"}), 0);
-  EXPECT_EQ(EmulatorProcess::runToExit({"--bogus"}), 2);
-  EXPECT_EQ(EmulatorProcess::runToExit({"--drop", "1.5"}), 2);
-  EXPECT_EQ(EmulatorProcess::runToExit({"--speed"}), 2);
-  EXPECT_EQ(EmulatorProcess::runToExit({"--robot", "/nonexistent.yaml"}), 2);
-  EXPECT_EQ(EmulatorProcess::runToExit({"--duration", "0.2", "--speed", "10"}), 0);
-}
-
 TEST(SerialLink, McuWatchdogStopsMotorsWithoutSetPoints) {
   TempDir dir;
   EmulatorProcess emu(
@@ -121,7 +112,7 @@ TEST(SerialLink, McuWatchdogStopsMotorsWithoutSetPoints) {
   // The control loop "hangs": no set points, the link itself stays up.
   for (int i = 0; i < 80; ++i) ASSERT_TRUE(robot.waitForSample(s, 2.0));
   EXPECT_NEAR(s.wheel_speed_rad_s[0], 0.0, 0.2);
-  EXPECT_TRUE(robot.stats().mcu_flags & omni::serial::kFlagWatchdogStop);
+  EXPECT_TRUE(robot.stats().mcu_flags & omni::protocol::kFlagWatchdogStop);
   EXPECT_FALSE(robot.status().fault);  // telemetry kept flowing: not a link fault
   emu.stop();
   const auto truth = readTruth(dir.file("truth.txt"));

@@ -1,0 +1,34 @@
+#include "omni_emulator/mcu_emulator.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "omni_emulator/signals.hpp"
+
+namespace omni {
+namespace sim {
+
+int runMcuEmulatorCli(int argc, char** argv) {
+  EmulatorOptions o;
+  const int r = parseEmulatorArgs(argc, argv, o);
+  if (r == 1) return 0;
+  if (r != 0) return r;
+  installStopSignals();
+  try {
+    const int code = runMcuEmulator(o, stopRequested(), [](const std::string& path) {
+      std::printf("%s\n", path.c_str());
+      std::fflush(stdout);
+    });
+    // Stopped by a signal: the shell's convention, 128 + signal number
+    // (130 SIGINT, 143 SIGTERM).
+    if (stopSignal() != 0) return 128 + stopSignal();
+    return code;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "omni mcu-emulator: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace sim
+}  // namespace omni

@@ -1,0 +1,142 @@
+#include "omni_emulator/options.hpp"
+
+#include <cstdio>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "omni_config/args.hpp"
+#include "omni_core/angles.hpp"
+
+namespace omni {
+namespace sim {
+
+namespace {
+
+using cli::Args;
+using cli::UsageError;
+
+constexpr const char* kUsage =
+    "usage: omni mcu-emulator [flags]\n"
+    "Emulates the robot's master microcontroller on a pseudo-terminal (path printed\n"
+    "on the first stdout line), with the Bullet simulator as its plant.\n"
+    "  --robot FILE        robot.yaml (default: the package's config/robot.yaml)\n"
+    "  --plant FILE        robot.yaml of the robot simulated (plant and board) when it differs\n"
+    "                      from --robot's, which the host believes (default: --robot's file)\n"
+    "  --calibration FILE  (omni mcu-emulator only) check an `omni calibrate` file against\n"
+    "                      --robot and print its values on stderr at start\n"
+    "  --noise NAME|FILE   noise profile (default realistic)\n"
+    "  --seed N            seed of every random source (default 1)\n"
+    "  --start X,Y,YAW     world start pose [m, m, deg] (default 0,0,0)\n"
+    "  --baud N            emulated UART rate, limits telemetry bytes/s; 0 = unlimited (default "
+    "115200)\n"
+    "  --speed X           time scale, plant seconds per wall second (default 1)\n"
+    "  --period-ms N       telemetry period (default robot.yaml sample_period_s)\n"
+    "  --watchdog-ms N     stop the motors after N ms without a set point (default 500)\n"
+    "  --drop F            drop a fraction F of bytes (0..1)\n"
+    "  --corrupt F         flip one bit in a fraction F of bytes (0..1)\n"
+    "  --fault-dir D       drop/corrupt direction: tx (MCU->host), rx, both (default both)\n"
+    "  --silence-at S      stop transmitting at plant time S [s] ...\n"
+    "  --silence-ms N      ... for N ms\n"
+    "  --silence-rx        also ignore received bytes while silent\n"
+    "  --reset-at S        emulate a microcontroller reset at plant time S [s]\n"
+    "  --unplug-at S       close the pty at plant time S [s] (the device disappears) ...\n"
+    "  --unplug-ms N       ... and create a new one after N ms\n"
+    "  --link PATH         keep a symlink PATH pointing at the current pty\n"
+    "  --truth-out FILE    ground-truth trace (evaluation only): 10 Hz 'T' lines, final 'F' line\n"
+    "  --duration S        exit after S plant seconds (default: until SIGINT/SIGTERM)\n"
+    "  --verbose           events on stderr\n"
+    "  --help              this text\n";
+
+const std::set<std::string> kFlags = {"help", "silence-rx", "verbose"};
+const std::set<std::string> kOptions = {
+    "robot",     "plant",       "noise",     "seed",    "start",     "baud",       "speed",
+    "period-ms", "watchdog-ms", "drop",      "corrupt", "fault-dir", "silence-at", "silence-ms",
+    "reset-at",  "unplug-at",   "unplug-ms", "link",    "truth-out", "duration"};
+
+/// --start X,Y[,YAW_DEG]: two or three finite numbers.
+void parseStart(const std::string& text, EmulatorOptions& o) {
+  std::vector<std::string> fields(1);
+  for (char c : text) {
+    if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  if (fields.size() < 2 || fields.size() > 3)
+    throw UsageError("--start: expected X,Y[,YAW_DEG], got '" + text + "'");
+  o.start_x_m = Args::number("--start", fields[0]);
+  o.start_y_m = Args::number("--start", fields[1]);
+  o.start_yaw_rad = fields.size() == 3 ? degToRad(Args::number("--start", fields[2])) : 0.0;
+}
+
+int whole(const Args& a, const std::string& key, int min, int max) {
+  return static_cast<int>(Args::count("--" + key, a.value(key, ""), static_cast<std::uint64_t>(min),
+                                      static_cast<std::uint64_t>(max)));
+}
+
+double number(const Args& a, const std::string& key) {
+  return Args::number("--" + key, a.value(key, ""));
+}
+
+/// The line, the robot and the plant's start.
+void readRobotAndLine(const Args& a, EmulatorOptions& o) {
+  o.robot_yaml = a.value("robot", o.robot_yaml);
+  o.plant_yaml = a.value("plant", o.plant_yaml);
+  o.noise = a.value("noise", o.noise);
+  if (a.has("seed")) o.seed = Args::count("--seed", a.value("seed", ""), 0, 0x7FFFFFFFFFFFFFFFull);
+  if (a.has("start")) parseStart(a.value("start", ""), o);
+  if (a.has("baud")) o.baud = whole(a, "baud", 0, 20000000);
+  if (a.has("speed")) o.speed = Args::numberIn("--speed", a.value("speed", ""), 0.01, 100.0);
+  if (a.has("period-ms")) o.period_ms = whole(a, "period-ms", 1, 1000);
+  if (a.has("watchdog-ms")) o.watchdog_ms = whole(a, "watchdog-ms", 1, 60000);
+  o.link = a.value("link", o.link);
+  o.truth_out = a.value("truth-out", o.truth_out);
+  if (a.has("duration")) {
+    o.duration_s = number(a, "duration");
+    if (o.duration_s < 0) throw UsageError("--duration: must be >= 0");
+  }
+  if (a.flag("verbose")) o.verbose = true;
+}
+
+/// The faults to inject.
+void readFaults(const Args& a, EmulatorOptions& o) {
+  if (a.has("drop")) o.drop_rate = Args::numberIn("--drop", a.value("drop", ""), 0.0, 1.0);
+  if (a.has("corrupt"))
+    o.corrupt_rate = Args::numberIn("--corrupt", a.value("corrupt", ""), 0.0, 1.0);
+  o.fault_dir = a.value("fault-dir", o.fault_dir);
+  if (o.fault_dir != "tx" && o.fault_dir != "rx" && o.fault_dir != "both")
+    throw UsageError("--fault-dir: expected tx, rx or both, got '" + o.fault_dir + "'");
+  if (a.has("silence-at")) o.silence_at_s = number(a, "silence-at");
+  if (a.has("silence-ms")) o.silence_ms = whole(a, "silence-ms", 0, 3600000);
+  if (a.flag("silence-rx")) o.silence_rx = true;
+  if (a.has("reset-at")) o.reset_at_s = number(a, "reset-at");
+  if (a.has("unplug-at")) o.unplug_at_s = number(a, "unplug-at");
+  if (a.has("unplug-ms")) o.unplug_ms = whole(a, "unplug-ms", 0, 3600000);
+}
+
+}  // namespace
+
+int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
+  try {
+    const Args a(argc, argv, 1, kFlags, kOptions);
+    if (a.flag("help")) {
+      std::fputs(kUsage, stdout);
+      return 1;
+    }
+    readRobotAndLine(a, o);
+    readFaults(a, o);
+    for (const std::string& p : a.positional()) {
+      if (p != "-v") throw UsageError("unknown argument '" + p + "'");
+      o.verbose = true;  // the short form of --verbose
+    }
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "omni mcu-emulator: %s\n(try --help)\n", e.what());
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace sim
+}  // namespace omni

@@ -1,0 +1,143 @@
+// The emulator's flags, parsed in-process (parseEmulatorArgs on the project's
+// one argument parser): values, ranges, the short forms and what is refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "omni_emulator/options.hpp"
+
+using omni::sim::EmulatorOptions;
+using omni::sim::parseEmulatorArgs;
+
+namespace {
+
+int parse(std::vector<std::string> args, EmulatorOptions& o) {
+  args.insert(args.begin(), "omni_mcu_emulator");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return parseEmulatorArgs(static_cast<int>(args.size()), argv.data(), o);
+}
+
+}  // namespace
+
+TEST(EmulatorOptions, DefaultsWithoutFlags) {
+  EmulatorOptions o;
+  ASSERT_EQ(parse({}, o), 0);
+  EXPECT_EQ(o.baud, 115200);
+  EXPECT_EQ(o.noise, "realistic");
+  EXPECT_EQ(o.fault_dir, "both");
+  EXPECT_FALSE(o.verbose);
+}
+
+TEST(EmulatorOptions, EveryFlagIsRead) {
+  EmulatorOptions o;
+  ASSERT_EQ(parse({"--robot",
+                   "r.yaml",
+                   "--plant=p.yaml",
+                   "--noise",
+                   "ideal",
+                   "--seed",
+                   "7",
+                   "--start",
+                   "0.5,-0.25,90",
+                   "--baud",
+                   "0",
+                   "--speed",
+                   "4",
+                   "--period-ms",
+                   "5",
+                   "--watchdog-ms",
+                   "200",
+                   "--drop",
+                   "0.1",
+                   "--corrupt=0.01",
+                   "--fault-dir",
+                   "tx",
+                   "--silence-at",
+                   "1.5",
+                   "--silence-ms",
+                   "300",
+                   "--silence-rx",
+                   "--reset-at",
+                   "2",
+                   "--unplug-at",
+                   "3",
+                   "--unplug-ms",
+                   "400",
+                   "--link",
+                   "/tmp/l",
+                   "--truth-out",
+                   "/tmp/t",
+                   "--duration",
+                   "6",
+                   "-v"},
+                  o),
+            0);
+  EXPECT_EQ(o.robot_yaml, "r.yaml");
+  EXPECT_EQ(o.plant_yaml, "p.yaml");
+  EXPECT_EQ(o.noise, "ideal");
+  EXPECT_EQ(o.seed, 7u);
+  EXPECT_DOUBLE_EQ(o.start_x_m, 0.5);
+  EXPECT_DOUBLE_EQ(o.start_y_m, -0.25);
+  EXPECT_NEAR(o.start_yaw_rad, M_PI / 2, 1e-12);
+  EXPECT_EQ(o.baud, 0);
+  EXPECT_DOUBLE_EQ(o.speed, 4.0);
+  EXPECT_EQ(o.period_ms, 5);
+  EXPECT_EQ(o.watchdog_ms, 200);
+  EXPECT_DOUBLE_EQ(o.drop_rate, 0.1);
+  EXPECT_DOUBLE_EQ(o.corrupt_rate, 0.01);
+  EXPECT_EQ(o.fault_dir, "tx");
+  EXPECT_DOUBLE_EQ(o.silence_at_s, 1.5);
+  EXPECT_EQ(o.silence_ms, 300);
+  EXPECT_TRUE(o.silence_rx);
+  EXPECT_DOUBLE_EQ(o.reset_at_s, 2.0);
+  EXPECT_DOUBLE_EQ(o.unplug_at_s, 3.0);
+  EXPECT_EQ(o.unplug_ms, 400);
+  EXPECT_EQ(o.link, "/tmp/l");
+  EXPECT_EQ(o.truth_out, "/tmp/t");
+  EXPECT_DOUBLE_EQ(o.duration_s, 6.0);
+  EXPECT_TRUE(o.verbose);
+}
+
+TEST(EmulatorOptions, StartWithoutYawIsZeroYaw) {
+  EmulatorOptions o;
+  ASSERT_EQ(parse({"--start", "0.1,0.2"}, o), 0);
+  EXPECT_DOUBLE_EQ(o.start_x_m, 0.1);
+  EXPECT_DOUBLE_EQ(o.start_yaw_rad, 0.0);
+}
+
+TEST(EmulatorOptions, BadValuesAreUsageErrors) {
+  for (const std::vector<std::string>& bad :
+       std::vector<std::vector<std::string>>{{"--bogus"},
+                                             {"stray"},
+                                             {"--speed"},
+                                             {"--speed", "0"},
+                                             {"--speed", "fast"},
+                                             {"--drop", "1.5"},
+                                             {"--corrupt", "-0.1"},
+                                             {"--baud", "-1"},
+                                             {"--period-ms", "0"},
+                                             {"--watchdog-ms", "60001"},
+                                             {"--fault-dir", "up"},
+                                             {"--start", "1"},
+                                             {"--start", "1,2,3,4"},
+                                             {"--start", "nan,0"},
+                                             {"--start", "1e999,0"},
+                                             {"--duration", "-1"},
+                                             {"--verbose=1"}}) {
+    EmulatorOptions o;
+    EXPECT_EQ(parse(bad, o), 2) << bad[0];
+  }
+}
+
+TEST(EmulatorOptions, HelpIsOne) {
+  EmulatorOptions o;
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(parse({"--help"}, o), 1);
+  EXPECT_NE(testing::internal::GetCapturedStdout().find("usage: omni mcu-emulator"),
+            std::string::npos);
+  EXPECT_EQ(parse({"-h"}, o), 1);
+}
