@@ -1,6 +1,6 @@
 # omni_sim: Bullet physics simulation of the robot behind omni::RobotIO: the
 # plant with the robot's firmware core on the simulated board (Sitl). The
-# microcontroller emulator on a pty (the same firmware behind a UART) is its
+# microcontroller emulator (the same firmware behind a UART) is its
 # own component, omni_emulator.
 # No ROS dependency (links neither roscpp nor any catkin library).
 find_package(Bullet REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/bullet)

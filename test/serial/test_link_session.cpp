@@ -21,6 +21,7 @@ class ScriptedMcu {
   InfoMsg info;
   std::uint16_t seq = 0;
   std::uint32_t last_nonce = 0;
+  std::uint8_t last_version = 0;
   int hellos = 0, heartbeats = 0;
   std::vector<SetSpeedsMsg> speeds;
   std::vector<HeartbeatMsg> beats;
@@ -48,6 +49,7 @@ class ScriptedMcu {
           if (unpack(f, h)) {
             ++hellos;
             last_nonce = h.host_nonce;
+            last_version = h.version;
           }
           break;
         }
@@ -171,6 +173,52 @@ TEST(LinkSession, ProtocolVersionMismatchIsAFaultNamingBothVersions) {
   EXPECT_TRUE(host.stats().fault);
   EXPECT_NE(host.stats().message.find("MCU speaks 2, host 1"), std::string::npos)
       << host.stats().message;
+}
+
+TEST(LinkSession, AVersionMismatchIsARefusalWithTheMcuVersion) {
+  LinkSession host{LinkSessionOptions{}};
+  ScriptedMcu mcu;
+  host.onConnected(0.0);
+  host.poll(0.0);
+  mcu.take(host);
+  EXPECT_FALSE(host.refusal().refused);
+  mcu.info.version = kProtocolVersion + 1;
+  mcu.answerHello(host, 0.001);
+  EXPECT_TRUE(host.refusal().refused);
+  EXPECT_FALSE(host.refusal().hello_refused);
+  EXPECT_EQ(host.refusal().mcu_version, kProtocolVersion + 1);
+}
+
+// What `omni probe` asks of the session: another HELLO version, no set points
+// (not even the fault handling's zeros), and the MCU's ACK "bad version" as a
+// refusal.
+TEST(LinkSession, AProbeSessionOffersItsVersionSendsNoSetPointsAndSeesARefusal) {
+  LinkSessionOptions o;
+  o.hello_version = 2;
+  o.send_setpoints = false;
+  LinkSession host{o};
+  ScriptedMcu mcu;
+  host.onConnected(0.0);
+  host.poll(0.0);
+  host.setWheelSpeeds({1.0, 1.0, 1.0, 1.0});
+  host.sendStop();
+  mcu.take(host);
+  ASSERT_EQ(mcu.hellos, 1);
+  EXPECT_EQ(mcu.last_version, 2);
+  EXPECT_EQ(host.stats().heartbeats_sent, 1u);
+  mcu.say(host,
+          AckMsg{static_cast<std::uint8_t>(MsgType::kHello), 0,
+                 static_cast<std::uint8_t>(AckResult::kBadVersion)},
+          0.001);
+  EXPECT_TRUE(host.refusal().refused);
+  EXPECT_TRUE(host.refusal().hello_refused);
+  EXPECT_FALSE(host.sessionUp());
+  EXPECT_TRUE(host.stats().fault);
+  EXPECT_NE(host.stats().message.find("refused protocol version 2"), std::string::npos)
+      << host.stats().message;
+  for (int ms = 1; ms <= 500; ++ms) host.poll(ms * 1e-3);  // fault handling runs
+  mcu.take(host);
+  EXPECT_TRUE(mcu.speeds.empty());
 }
 
 TEST(LinkSession, TelemetryBecomesSamplesAndGapsAreCountedAsLost) {
