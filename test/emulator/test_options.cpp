@@ -16,6 +16,7 @@ namespace {
 int parse(std::vector<std::string> args, EmulatorOptions& o) {
   args.insert(args.begin(), "omni_mcu_emulator");
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   return parseEmulatorArgs(static_cast<int>(args.size()), argv.data(), o);
