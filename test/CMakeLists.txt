@@ -28,7 +28,7 @@ set(OMNI_TEST_TARGET_serial omni_serial omni_host omni_sim omni_emulator)
 set(OMNI_TEST_TARGET_emulator omni_emulator omni_serial)
 set(OMNI_TEST_TARGET_host omni_host)
 set(OMNI_TEST_TARGET_cli omni_cli_lib)
-set(OMNI_TEST_TARGET_ros omni_ros_edge)
+set(OMNI_TEST_TARGET_ros omni_ros_edge omni_emulator)  # the driver-shutdown test runs the emulator
 foreach(subdir sim serial emulator host cli ros)
   set(have_targets TRUE)
   foreach(target ${OMNI_TEST_TARGET_${subdir}})
