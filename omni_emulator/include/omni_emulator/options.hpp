@@ -1,19 +1,11 @@
-/// @file mcu_emulator.hpp
-/// @brief The master microcontroller, emulated on a pseudo-terminal: the
-///        robot's firmware core (firmware/core) on the simulated board, over
-///        the Bullet plant (omni::sim::Sitl), with its UART on the pty at an
-///        emulated line rate, and fault injection. The protocol session, the
-///        wheel loops, the watchdog and the clamp are the firmware's, so this
-///        backend behaves as SimRobot does. Beside the simulator, not in
-///        omni_serial: the host's serial driver does not link Bullet.
-///
-/// `omni mcu-emulator [flags]` and the standalone `omni_mcu_emulator` both call
-/// runMcuEmulatorCli(). The first line on stdout is the pty path (flushed).
+/// @file options.hpp
+/// @brief What the microcontroller emulator is asked to do: the robot, the
+///        plant's start, the emulated line and the faults to inject, read from
+///        the command line by the project's one argument parser
+///        (omni_config/args.hpp).
 #pragma once
 
-#include <atomic>
 #include <cstdint>
-#include <functional>
 #include <string>
 
 namespace omni {
@@ -51,18 +43,6 @@ struct EmulatorOptions {
 /// Parses flags (argv[0] is the command name). Returns 0 and fills `out`, 1
 /// after printing --help (caller exits 0), or 2 after printing an error.
 int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& out);
-
-/// Runs the emulator until `stop` becomes true, duration_s elapses or a
-/// fatal error. `on_ready(pty_path)` is called once the pty exists. Returns a
-/// process exit code. Throws std::runtime_error on a bad configuration.
-int runMcuEmulator(const EmulatorOptions& options, const std::atomic<bool>& stop,
-                   const std::function<void(const std::string&)>& on_ready);
-
-/// The `omni mcu-emulator` entry point: flags, SIGINT/SIGTERM handling, pty
-/// path on stdout. On SIGINT/SIGTERM the wheels are stopped, the pty, link
-/// and truth file closed, and the exit code is 130/143. Exit 0 after
-/// --duration, 2 bad flags or configuration (e.g. --start outside the arena).
-int runMcuEmulatorCli(int argc, char** argv);
 
 }  // namespace sim
 }  // namespace omni
