@@ -96,9 +96,10 @@ add_subdirectory(firmware/sim)
 # then refuses the missing backend by name at run time).
 set(OMNI_REQUIRES_omni_serial "")        # the host link only: the MCU emulator lives in omni_sim
 set(OMNI_REQUIRES_omni_host "")          # backends optional
-set(OMNI_REQUIRES_omni_cli omni_host omni_sim)  # motor-test, tune and arena checks use the simulator
-set(OMNI_REQUIRES_omni_ros omni_host)  # the sim backend (ground truth, arena) is optional, behind omni_host
-foreach(component omni_sim omni_serial omni_host omni_cli omni_ros)
+set(OMNI_REQUIRES_omni_calibration omni_host)  # the routine drives through the DriveSupervisor
+set(OMNI_REQUIRES_omni_cli omni_host omni_calibration omni_sim)  # motor-test, tune and arena checks use the simulator
+set(OMNI_REQUIRES_omni_ros omni_host omni_calibration)  # ~calibration_file; the sim backend is optional, behind omni_host
+foreach(component omni_sim omni_serial omni_host omni_calibration omni_cli omni_ros)
   string(TOUPPER ${component} component_upper)
   option(OMNI_BUILD_${component_upper} "Build ${component}" ON)
   set(missing "")

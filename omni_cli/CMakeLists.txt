@@ -6,7 +6,7 @@ add_library(omni_cli_lib STATIC
   src/report.cpp
   src/output_file.cpp)
 target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(omni_cli_lib PUBLIC omni_host)
+target_link_libraries(omni_cli_lib PUBLIC omni_host omni_calibration)
 
 add_executable(omni src/main.cpp src/commands.cpp src/probe.cpp src/calibrate.cpp)
 target_link_libraries(omni PRIVATE omni_cli_lib)

@@ -1,5 +1,6 @@
 # omni_host: the host side shared by the `omni` command and the ROS driver
 # (config loading, backend selection, estimators, the drive loop). No ROS.
+# The calibration above it is omni_calibration.
 # The backends are optional: each one left out of the build
 # (OMNI_BUILD_OMNI_SIM / OMNI_BUILD_OMNI_SERIAL = OFF) is refused by name at
 # run time.
@@ -8,12 +9,9 @@ find_package(yaml-cpp REQUIRED)
 add_library(omni_host STATIC
   src/host_config.cpp
   src/base_controller.cpp
-  src/calibration.cpp
   src/backend.cpp
   src/drive_supervisor.cpp
-  src/stop_signals.cpp
-  src/calibration_fit.cpp
-  src/calibration_routine.cpp)
+  src/stop_signals.cpp)
 target_include_directories(omni_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_host PUBLIC omni_core omni_io omni_config)

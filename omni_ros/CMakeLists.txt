@@ -32,7 +32,7 @@ target_include_directories(omni_ros_edge PUBLIC
 target_include_directories(omni_ros_edge SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
   ${OMNI_DR_OUT}/include ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 add_dependencies(omni_ros_edge omni_driver_config_h ${PROJECT_NAME}_generate_messages_cpp)
-target_link_libraries(omni_ros_edge PUBLIC omni_host ${catkin_LIBRARIES})
+target_link_libraries(omni_ros_edge PUBLIC omni_host omni_calibration ${catkin_LIBRARIES})
 
 add_executable(omni_driver
   src/omni_driver.cpp

@@ -1,4 +1,4 @@
-// `omni calibrate`: drives the calibration routine (omni_host/calibration_routine.hpp),
+// `omni calibrate`: drives the calibration routine (omni_calibration/calibration_routine.hpp),
 // fits the robot's systematic sensor errors (calibration_fit.hpp), validates the
 // result with UMBmark squares and writes the calibration file
 // (docs/calibration.md).
@@ -20,9 +20,9 @@
 #include "omni_core/imu_attitude.hpp"
 #include "omni_core/se2.hpp"
 #include "omni_host/backend.hpp"
-#include "omni_host/calibration.hpp"
-#include "omni_host/calibration_fit.hpp"
-#include "omni_host/calibration_routine.hpp"
+#include "omni_calibration/calibration.hpp"
+#include "omni_calibration/calibration_fit.hpp"
+#include "omni_calibration/calibration_routine.hpp"
 #include "omni_host/stop_signals.hpp"
 
 namespace omni {

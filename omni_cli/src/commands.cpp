@@ -19,7 +19,7 @@
 #include "omni_core/units.hpp"
 #include "omni_core/ziegler_nichols.hpp"
 #include "omni_host/backend.hpp"
-#include "omni_host/calibration.hpp"
+#include "omni_calibration/calibration.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_sim/dc_motor.hpp"
 #include "omni_sim/sim_config.hpp"

@@ -7,7 +7,7 @@
 
 #include "omni_cli/route.hpp"
 #include "omni_host/backend.hpp"
-#include "omni_host/calibration.hpp"
+#include "omni_calibration/calibration.hpp"
 #include "omni_host/host_config.hpp"
 
 namespace omni {

@@ -19,7 +19,7 @@
 #include "omni_cli/report.hpp"
 #include "omni_cli/route.hpp"
 #include "omni_cli/runner.hpp"
-#include "omni_host/calibration.hpp"
+#include "omni_calibration/calibration.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_host/stop_signals.hpp"
 

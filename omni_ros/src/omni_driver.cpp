@@ -11,7 +11,7 @@
 
 #include "omni_core/angles.hpp"
 #include "omni_host/backend.hpp"
-#include "omni_host/calibration.hpp"
+#include "omni_calibration/calibration.hpp"
 #include "omni_ros/reconfigure.hpp"
 
 namespace omni {

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "omni_host/calibration.hpp"
+#include "omni_calibration/calibration.hpp"
 #include "omni_host/host_config.hpp"
 
 using namespace omni;

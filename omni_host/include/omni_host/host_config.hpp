@@ -49,7 +49,7 @@ struct HostConfig {
   double calibration_time_s = 2.0;      ///< estimator.calibration_time_s
   WaypointFollowerConfig route{};       ///< route.* + position_controller.*
 
-  // Calibration (omni_host/calibration.hpp; identity unless a calibration file is applied)
+  // Calibration (omni_calibration/calibration.hpp; identity unless a calibration file is applied)
   MagnetometerConfig magnetometer{};  ///< hard/soft-iron terms of the compass
   TiltAngles accel_level{};           ///< accelerometer reading at rest on a level floor [rad]
   std::string calibration_file;       ///< the calibration applied, empty if none

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "omni_core/se2.hpp"
-#include "omni_host/calibration.hpp"
+#include "omni_calibration/calibration.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_io/robot_io.hpp"
 

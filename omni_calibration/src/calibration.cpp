@@ -1,7 +1,7 @@
 /// @file calibration.cpp
-/// @brief The calibration file (omni_host/calibration.hpp): its YAML text,
+/// @brief The calibration file (omni_calibration/calibration.hpp): its YAML text,
 ///        reading it through omni_config's one reader, and applying it.
-#include "omni_host/calibration.hpp"
+#include "omni_calibration/calibration.hpp"
 
 #include <algorithm>
 #include <array>

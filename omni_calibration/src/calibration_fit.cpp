@@ -1,7 +1,7 @@
 /// @file calibration_fit.cpp
-/// @brief The batch fits of omni_host/calibration_fit.hpp (docs/calibration.md
+/// @brief The batch fits of omni_calibration/calibration_fit.hpp (docs/calibration.md
 ///        derives the model and the observability argument).
-#include "omni_host/calibration_fit.hpp"
+#include "omni_calibration/calibration_fit.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>

@@ -1,6 +1,6 @@
 /// @file calibration_routine.cpp
-/// @brief The legs and the runner of omni_host/calibration_routine.hpp.
-#include "omni_host/calibration_routine.hpp"
+/// @brief The legs and the runner of omni_calibration/calibration_routine.hpp.
+#include "omni_calibration/calibration_routine.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// The calibration routine and fit (omni_host/calibration_routine.hpp,
+// The calibration routine and fit (omni_calibration/calibration_routine.hpp,
 // calibration_fit.hpp) on the simulated robot: the replay is the drive loop's
 // own estimator, a host that believes wrong follower and gyro values is
 // corrected to the plant's true ones within 3 sigma, and UMBmark's E_max,syst
@@ -11,9 +11,9 @@
 
 #include "omni_core/angles.hpp"
 #include "omni_host/backend.hpp"
-#include "omni_host/calibration.hpp"
-#include "omni_host/calibration_fit.hpp"
-#include "omni_host/calibration_routine.hpp"
+#include "omni_calibration/calibration.hpp"
+#include "omni_calibration/calibration_fit.hpp"
+#include "omni_calibration/calibration_routine.hpp"
 #include "omni_host/host_config.hpp"
 
 namespace omni {

@@ -1,8 +1,8 @@
-// The calibration file (omni_host/calibration.hpp): its text round-trips
+// The calibration file (omni_calibration/calibration.hpp): its text round-trips
 // exactly, the nominal calibration changes nothing, a calibrated follower,
 // gyro scale and accelerometer level undo the systematic error they describe,
 // and every bad file is refused naming the file, line and key.
-#include "omni_host/calibration.hpp"
+#include "omni_calibration/calibration.hpp"
 
 #include <gtest/gtest.h>
 

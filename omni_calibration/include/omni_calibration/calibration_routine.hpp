@@ -14,7 +14,7 @@
 #include "omni_core/angles.hpp"
 #include "omni_core/se2.hpp"
 #include "omni_core/waypoint_follower.hpp"
-#include "omni_host/calibration_fit.hpp"
+#include "omni_calibration/calibration_fit.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_io/robot_io.hpp"
 
