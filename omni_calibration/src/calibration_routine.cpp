@@ -3,7 +3,9 @@
 #include "omni_calibration/calibration_routine.hpp"
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
+#include <utility>
 
 #include "omni_core/validation.hpp"
 #include "omni_host/drive_supervisor.hpp"
@@ -149,48 +151,39 @@ class LegRunner {
     return sc;
   }
 
-  /// One sample through the supervisor, recorded. false: aborted.
-  bool step() {
-    if (abort_ && abort_()) return false;
-    SensorSample s;
-    if (!io_.waitForSample(s, 2.0)) {
-      sup_.stopNow();
-      throw std::runtime_error("omni calibrate: no sample within 2 s: " + io_.status().message);
-    }
-    const DriveStep& st = sup_.onSample(s);
+  /// Steps the supervisor until `done()`, recording every sample. false: aborted.
+  bool stepUntil(const std::function<bool()>& done, std::function<void()> before_step = {}) {
+    StepLoop loop;
+    loop.who = "omni calibrate";
+    loop.abort = abort_;
+    loop.before_step = std::move(before_step);
+    loop.on_step = [this](const SensorSample& s, const DriveStep& st) { record(s, st); };
+    return runUntil(sup_, io_, host_, done, loop);
+  }
+
+  void record(const SensorSample& s, const DriveStep& st) {
     RecordedSample r;
     r.stamp_s = s.stamp_s;
     r.follower_counts = s.follower_counts;
     r.imu_valid = s.imu_valid;
     r.imu = s.imu;
     r.held_still = st.held_still;
-    if (st.events.calibration_overdue) {
-      sup_.stopNow();
-      throw std::runtime_error("omni calibrate: " + calibrationOverdueMessage(host_));
-    }
     result.record.samples.push_back(r);
     if (!have_t0_) {
       t0_ = s.stamp_s;
       have_t0_ = true;
     }
     result.duration_s = s.stamp_s - t0_;
-    return true;
   }
 
   bool calibrate() {
-    while (sup_.state() == DriveState::kCalibrating) {
-      if (!step()) return false;
-    }
-    return true;
+    return stepUntil([this] { return sup_.state() != DriveState::kCalibrating; });
   }
 
   bool hold(double seconds) {
     sup_.stopNow();
     const double until = result.duration_s + seconds;
-    while (result.duration_s < until) {
-      if (!step()) return false;
-    }
-    return true;
+    return stepUntil([this, until] { return result.duration_s >= until; });
   }
 
   bool drive(const CalibrationLeg& leg, Pose2& target) {
@@ -200,14 +193,14 @@ class LegRunner {
       const double until = result.duration_s + turn_s;
       const Pose2 from = sup_.drivingEstimate();
       target = Pose2{from.x_m, from.y_m, wrapToPi(from.yaw_rad + leg.spin_angle_rad)};
-      while (result.duration_s < until) {
-        const CommandResult c = sup_.velocity(cmd);
-        if (!c.accepted())
-          throw std::runtime_error("omni calibrate: spin refused: " +
-                                   std::string(toString(c.status)));
-        if (!step()) return false;
-      }
-      return true;
+      // Open loop: the same twist every sample.
+      return stepUntil([this, until] { return result.duration_s >= until; },
+                       [this, cmd] {
+                         const CommandResult c = sup_.velocity(cmd);
+                         if (!c.accepted())
+                           throw std::runtime_error("omni calibrate: spin refused: " +
+                                                    std::string(toString(c.status)));
+                       });
     }
     WaypointFollowerConfig fc = host_.route;
     fc.mode = leg.mode;
@@ -217,9 +210,7 @@ class LegRunner {
       throw std::runtime_error("omni calibrate: leg '" + leg.name +
                                "' refused: " + toString(c.status) + " " + c.detail);
     }
-    while (sup_.state() == DriveState::kRoute) {
-      if (!step()) return false;
-    }
+    if (!stepUntil([this] { return sup_.state() != DriveState::kRoute; })) return false;
     target = sup_.routeOutcome().target;
     return true;
   }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "omni_cli/metrics.hpp"
@@ -14,15 +15,8 @@ namespace cli {
 
 namespace {
 
-Pose2 finalTarget(const Route& route) {
-  const std::vector<Pose2> pts = referencePolyline(route);
-  return pts.back();
-}
-
-}  // namespace
-
-RunResult runRoute(const Route& route, const RunOptions& opt) {
-  const auto wall_start = std::chrono::steady_clock::now();
+/// What a result says before the run: the route, the backend, the estimator.
+RunResult resultHeader(const Route& route, const RunOptions& opt) {
   RunResult res;
   res.file = route.file;
   res.name = route.name;
@@ -32,125 +26,166 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   res.backend = opt.backend.kind;
   res.estimator = opt.paper_estimator ? "paper" : "omni";
   res.waypoints = static_cast<int>(route.waypoints.size());
-  res.target = finalTarget(route);
+  res.target = referencePolyline(route).back();
+  return res;
+}
 
-  host::Backend backend = host::openBackend(opt.backend);
-  RobotIO& io = *backend.io;
-  host::SimulationView* sim = backend.sim.get();
-  res.has_truth = sim != nullptr;
-
-  Placement place;
-  if (sim != nullptr) {
-    const host::SimArena a = sim->arena();
-    place = placeRoute(route, a.half_x_m, a.half_y_m, sim->footprintRadiusM());
-    sim->resetPose(Pose2{route.start.x_m + place.offset_x_m, route.start.y_m + place.offset_y_m,
-                         route.start.yaw_rad});
-  }
-  auto truthInRoute = [&]() {
-    const Pose2 w = sim->groundTruth().pose;
-    return Pose2{w.x_m - place.offset_x_m, w.y_m - place.offset_y_m, w.yaw_rad};
-  };
-
-  // The drive loop: standstill calibration, then the route, then a hold of
-  // settle_after_s on the last pose. No velocity commands, so no timeout.
+/// The drive loop: standstill calibration, then the route, then a hold of
+/// settle_after_s on the last pose. No velocity commands, so no timeout.
+host::SupervisorConfig supervisorConfig(const RunOptions& opt) {
   host::SupervisorConfig sc;
   sc.cmd_timeout_s = 0.0;
   sc.route_hold_s = opt.settle_after_s;
   sc.route_time_margin_s =
       kRunTimeMarginS;  // the budget checkRunTime capped when the file was read
   sc.drive_with_paper_estimator = opt.paper_estimator;
-  host::DriveSupervisor sup(opt.host, io, sc, {}, route.start);
+  return sc;
+}
 
-  auto next = [&]() -> const host::DriveStep& {
-    if (!sup.step(2.0)) {
-      sup.stopNow();
-      throw std::runtime_error("omni: no sample from the '" + opt.backend.kind +
-                               "' backend within 2 s: " + io.status().message);
+/// One run: the backend, the supervisor on it, the route's place in the
+/// simulator's arena and the statistics against the ground truth.
+class RouteRun {
+ public:
+  RouteRun(const Route& route, const RunOptions& opt, RunResult& res)
+      : route_(route),
+        opt_(opt),
+        res_(res),
+        backend_(host::openBackend(opt.backend)),
+        sim_(backend_.sim.get()),
+        stats_(referencePolyline(route)) {
+    res_.has_truth = sim_ != nullptr;
+    if (sim_ != nullptr) {
+      const host::SimArena a = sim_->arena();
+      place_ = placeRoute(route, a.half_x_m, a.half_y_m, sim_->footprintRadiusM());
+      sim_->resetPose(Pose2{route.start.x_m + place_.offset_x_m,
+                            route.start.y_m + place_.offset_y_m, route.start.yaw_rad});
     }
-    return sup.lastStep();
-  };
-
-  while (sup.state() == host::DriveState::kCalibrating) {
-    if ((res.stopped_by_signal = host::StopSignals::pending()) != 0) break;
-    if (next().events.calibration_overdue) {
-      sup.stopNow();
-      throw std::runtime_error("omni: " + host::calibrationOverdueMessage(opt.host));
-    }
+    sup_.emplace(opt.host, *backend_.io, supervisorConfig(opt), host::SupervisorClock{},
+                 route.start);
+    loop_.source = "from the '" + opt.backend.kind + "' backend ";
+    loop_.abort = [this] { return (res_.stopped_by_signal = host::StopSignals::pending()) != 0; };
   }
-  const double t0 = sup.baseState().stamp_s;
 
-  TrackStatistics stats(referencePolyline(route));
-  if (res.stopped_by_signal == 0) {
-    const host::CommandResult started =
-        sup.startRoute(route.waypoints, route.start, followerConfigFor(route, opt.host.route));
+  /// Standstill calibration; false after a signal. The run's clock starts
+  /// where it ends.
+  bool calibrate() {
+    const bool done = host::runUntil(
+        *sup_, *backend_.io, opt_.host,
+        [this] { return sup_->state() != host::DriveState::kCalibrating; }, loop_);
+    t0_ = sup_->baseState().stamp_s;
+    return done;
+  }
+
+  void startRoute() {
+    const host::CommandResult started = sup_->startRoute(
+        route_.waypoints, route_.start, followerConfigFor(route_, opt_.host.route));
     if (!started.accepted()) {
-      sup.stopNow();
-      throw std::runtime_error("omni: route " + route.file +
+      sup_->stopNow();
+      throw std::runtime_error("omni: route " + route_.file +
                                " not started: " + toString(started.status) + " " + started.detail);
     }
-    if (res.has_truth) stats.add(truthInRoute());
+    if (res_.has_truth) stats_.add(truthInRoute());
   }
 
-  RunRow row;
-  bool recorded_any = false;
-  // Rows go to the caller's sink as they come (streamed to the CSV), or are
-  // kept in the result when there is none.
-  auto record = [&](const RunRow& r) {
-    recorded_any = true;
-    if (opt.row_sink) {
-      opt.row_sink(r);
+  /// The route until it ends or a signal comes; then the wheels are stopped.
+  void drive() {
+    host::StepLoop loop = loop_;
+    loop.on_step = [this](const SensorSample&, const host::DriveStep& st) { onStep(st); };
+    host::runUntil(
+        *sup_, *backend_.io, opt_.host,
+        [this] { return sup_->state() != host::DriveState::kRoute; }, loop);
+    // A stopped program leaves the robot still: zero set points now (also
+    // after a signal, which cancels the route).
+    sup_->stopNow();
+    if (opt_.record && recorded_any_) {
+      row_.setpoint_rad_s = sup_->lastSetpoints();  // the final stop is part of the record
+      record(row_);
+    }
+  }
+
+  void measure();
+
+ private:
+  Pose2 truthInRoute() const {
+    const Pose2 w = sim_->groundTruth().pose;
+    return Pose2{w.x_m - place_.offset_x_m, w.y_m - place_.offset_y_m, w.yaw_rad};
+  }
+
+  void onStep(const host::DriveStep& st) {
+    const Pose2 truth = res_.has_truth ? truthInRoute() : st.driving_estimate;
+    stats_.add(truth);
+    if (!opt_.record) return;
+    row_.t_s = st.base->stamp_s - t0_;
+    if (st.route_active) row_.reference = st.route.reference;
+    row_.truth = truth;
+    row_.estimate = st.driving_estimate;
+    row_.other_estimate = st.other_estimate;
+    row_.setpoint_rad_s = st.setpoints_rad_s;
+    row_.wheel_speed_rad_s = st.base->wheel_speed_rad_s;
+    record(row_);
+  }
+
+  /// Rows go to the caller's sink as they come (streamed to the CSV), or are
+  /// kept in the result when there is none.
+  void record(const RunRow& r) {
+    recorded_any_ = true;
+    if (opt_.row_sink) {
+      opt_.row_sink(r);
     } else {
-      res.rows.push_back(r);
+      res_.rows.push_back(r);
     }
-  };
-  while (sup.state() == host::DriveState::kRoute) {
-    if ((res.stopped_by_signal = host::StopSignals::pending()) != 0) break;
-    const host::DriveStep& st = next();
-    const Pose2 truth = res.has_truth ? truthInRoute() : st.driving_estimate;
-    stats.add(truth);
-    if (opt.record) {
-      row.t_s = st.base->stamp_s - t0;
-      if (st.route_active) row.reference = st.route.reference;
-      row.truth = truth;
-      row.estimate = st.driving_estimate;
-      row.other_estimate = st.other_estimate;
-      row.setpoint_rad_s = st.setpoints_rad_s;
-      row.wheel_speed_rad_s = st.base->wheel_speed_rad_s;
-      record(row);
-    }
-  }
-  // A stopped program leaves the robot still: zero set points now (also
-  // after a signal, which cancels the route).
-  sup.stopNow();
-  if (opt.record && recorded_any) {
-    row.setpoint_rad_s = sup.lastSetpoints();  // the final stop is part of the record
-    record(row);
   }
 
-  const host::BaseState& st = sup.baseState();
-  res.sim_time_s = st.stamp_s - t0;
-  res.final_estimate = sup.drivingEstimate();
-  const Pose2 other = opt.paper_estimator ? st.estimate.pose : st.paper_pose;
-  res.final_truth = res.has_truth ? truthInRoute() : res.final_estimate;
-  const host::RouteOutcome& outcome = sup.routeOutcome();
-  res.waypoints_reached = outcome.waypoints_reached;
-  res.reached = outcome.reached && res.stopped_by_signal == 0;
-  res.final_position_error_m =
-      std::hypot(res.final_truth.x_m - res.target.x_m, res.final_truth.y_m - res.target.y_m);
-  res.final_heading_error_deg =
-      std::abs(radToDeg(angleDifference(res.final_truth.yaw_rad, res.target.yaw_rad)));
-  res.max_cross_track_error_m = stats.maxM();
-  res.rms_cross_track_error_m = stats.rmsM();
-  res.max_abs_error_x_m = stats.maxAbsXM();
-  res.max_abs_error_y_m = stats.maxAbsYM();
-  res.distance_travelled_m = stats.distanceTravelledM();
-  res.odometry_drift_m = std::hypot(res.final_estimate.x_m - res.final_truth.x_m,
-                                    res.final_estimate.y_m - res.final_truth.y_m);
-  res.odometry_drift_heading_deg =
-      std::abs(radToDeg(angleDifference(res.final_estimate.yaw_rad, res.final_truth.yaw_rad)));
-  res.other_odometry_drift_m =
-      std::hypot(other.x_m - res.final_truth.x_m, other.y_m - res.final_truth.y_m);
-  res.link = io.status();
+  const Route& route_;
+  const RunOptions& opt_;
+  RunResult& res_;
+  host::Backend backend_;
+  host::SimulationView* sim_;
+  Placement place_{};
+  std::optional<host::DriveSupervisor> sup_;
+  host::StepLoop loop_;
+  TrackStatistics stats_;
+  double t0_ = 0.0;
+  RunRow row_{};
+  bool recorded_any_ = false;
+};
+
+void RouteRun::measure() {
+  const host::BaseState& st = sup_->baseState();
+  res_.sim_time_s = st.stamp_s - t0_;
+  res_.final_estimate = sup_->drivingEstimate();
+  const Pose2 other = opt_.paper_estimator ? st.estimate.pose : st.paper_pose;
+  res_.final_truth = res_.has_truth ? truthInRoute() : res_.final_estimate;
+  const host::RouteOutcome& outcome = sup_->routeOutcome();
+  res_.waypoints_reached = outcome.waypoints_reached;
+  res_.reached = outcome.reached && res_.stopped_by_signal == 0;
+  const Pose2& end = res_.final_truth;
+  res_.final_position_error_m = std::hypot(end.x_m - res_.target.x_m, end.y_m - res_.target.y_m);
+  res_.final_heading_error_deg =
+      std::abs(radToDeg(angleDifference(end.yaw_rad, res_.target.yaw_rad)));
+  res_.max_cross_track_error_m = stats_.maxM();
+  res_.rms_cross_track_error_m = stats_.rmsM();
+  res_.max_abs_error_x_m = stats_.maxAbsXM();
+  res_.max_abs_error_y_m = stats_.maxAbsYM();
+  res_.distance_travelled_m = stats_.distanceTravelledM();
+  const Pose2& est = res_.final_estimate;
+  res_.odometry_drift_m = std::hypot(est.x_m - end.x_m, est.y_m - end.y_m);
+  res_.odometry_drift_heading_deg = std::abs(radToDeg(angleDifference(est.yaw_rad, end.yaw_rad)));
+  res_.other_odometry_drift_m = std::hypot(other.x_m - end.x_m, other.y_m - end.y_m);
+  res_.link = backend_.io->status();
+}
+
+}  // namespace
+
+RunResult runRoute(const Route& route, const RunOptions& opt) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunResult res = resultHeader(route, opt);
+  RouteRun run(route, opt, res);
+  if (run.calibrate()) {
+    run.startRoute();
+  }
+  run.drive();
+  run.measure();
   res.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "omni_core/angles.hpp"
@@ -404,6 +405,30 @@ void DriveSupervisor::stopNow() {
   target_ = Twist2{};
   controlDt(now());
   send(base_.stop());
+}
+
+bool runUntil(DriveSupervisor& sup, RobotIO& io, const HostConfig& host,
+              const std::function<bool()>& done, const StepLoop& loop) {
+  while (!done()) {
+    if (loop.before_step) loop.before_step();
+    if (loop.abort && loop.abort()) return false;
+    SensorSample s;
+    if (!io.waitForSample(s, loop.sample_timeout_s)) {
+      sup.onSampleTimeout();
+      sup.stopNow();
+      std::ostringstream timeout;
+      timeout << loop.sample_timeout_s;
+      throw std::runtime_error(loop.who + ": no sample " + loop.source + "within " + timeout.str() +
+                               " s: " + io.status().message);
+    }
+    const DriveStep& st = sup.onSample(s);
+    if (st.events.calibration_overdue) {
+      sup.stopNow();
+      throw std::runtime_error(loop.who + ": " + calibrationOverdueMessage(host));
+    }
+    if (loop.on_step) loop.on_step(s, st);
+  }
+  return true;
 }
 
 }  // namespace host

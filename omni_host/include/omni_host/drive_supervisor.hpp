@@ -326,5 +326,29 @@ class DriveSupervisor {
   std::function<void(const std::array<double, kNumWheels>&)> setpoint_observer_;
 };
 
+/// The sample loop of a front end that drives until something is done (the
+/// CLI's runs, the calibration routine's legs): what it checks every step,
+/// and the words its errors start with.
+struct StepLoop {
+  double sample_timeout_s = 2.0;  ///< wait for each sample at most this long [s]
+  std::string who = "omni";       ///< errors start "WHO: "
+  std::string source;             ///< "no sample SOURCEwithin ...", e.g. "from the 'sim' backend "
+  /// Asked before every step; true ends the loop (a signal). Empty: never.
+  std::function<bool()> abort;
+  /// Called before every step, e.g. to repeat a velocity command. May be empty.
+  std::function<void()> before_step;
+  /// Called after every processed sample with the sample and its step. May be empty.
+  std::function<void(const SensorSample&, const DriveStep&)> on_step;
+};
+
+/// Steps `sup` over `io` (the robot `sup` was built on) until `done()`.
+/// Returns false if loop.abort ended it first (nothing stopped: the caller
+/// decides). Throws std::runtime_error, with the wheels stopped (stopNow),
+/// when no sample arrives within sample_timeout_s ("WHO: no sample SOURCEwithin
+/// T s: <link status>") and when DriveEvents::calibration_overdue fires
+/// ("WHO: " + calibrationOverdueMessage(host)).
+bool runUntil(DriveSupervisor& sup, RobotIO& io, const HostConfig& host,
+              const std::function<bool()>& done, const StepLoop& loop);
+
 }  // namespace host
 }  // namespace omni
