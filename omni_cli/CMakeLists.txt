@@ -1,14 +1,32 @@
-# omni_cli: the `omni` command (no ROS).
+# omni_cli: the `omni` command (no ROS). The library holds what the tests
+# use (routes, metrics, the runner, the report and its artefacts); the
+# executable holds main.cpp (dispatcher and help), one file per command and
+# the option readers they share (options.cpp).
 add_library(omni_cli_lib STATIC
   src/route.cpp
   src/metrics.cpp
   src/runner.cpp
-  src/report.cpp
+  src/report_text.cpp
+  src/report_json.cpp
+  src/artefacts.cpp
   src/output_file.cpp)
 target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_cli_lib PUBLIC omni_host omni_calibration)
 
-add_executable(omni src/main.cpp src/commands.cpp src/probe.cpp src/calibrate.cpp)
+add_executable(omni
+  src/main.cpp
+  src/options.cpp
+  src/run.cpp
+  src/plant_checks.cpp
+  src/ik.cpp
+  src/fk.cpp
+  src/motor_test.cpp
+  src/tune.cpp
+  src/mcu_emulator.cpp
+  src/probe.cpp
+  src/calibrate.cpp
+  src/calibrate_measurements.cpp
+  src/calibration_truth.cpp)
 target_link_libraries(omni PRIVATE omni_cli_lib)
 if(TARGET omni_serial)
   target_link_libraries(omni PRIVATE omni_serial)

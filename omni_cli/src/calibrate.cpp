@@ -8,22 +8,23 @@
 #include <ctime>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 #include <string>
+#include <vector>
 
 #include "args.hpp"
+#include "calibrate_measurements.hpp"
+#include "calibration_truth.hpp"
 #include "commands.hpp"
-#include "omni_cli/output_file.hpp"
-#include "omni_cli/report.hpp"
-#include "omni_config/yaml_file.hpp"
-#include "omni_core/angles.hpp"
-#include "omni_core/imu_attitude.hpp"
-#include "omni_core/se2.hpp"
-#include "omni_host/backend.hpp"
 #include "omni_calibration/calibration.hpp"
 #include "omni_calibration/calibration_fit.hpp"
 #include "omni_calibration/calibration_routine.hpp"
+#include "omni_cli/output_file.hpp"
+#include "omni_cli/report.hpp"
+#include "omni_core/angles.hpp"
+#include "omni_core/se2.hpp"
+#include "omni_host/backend.hpp"
 #include "omni_host/stop_signals.hpp"
+#include "options.hpp"
 
 namespace omni {
 namespace cli {
@@ -64,89 +65,98 @@ constexpr const char* kCalibrateUsage =
     "Exit codes: 0 written, 1 runtime failure, 2 bad input, 130/143 stopped by a signal\n"
     "(robot stopped, nothing written).\n";
 
-/// Offsets of one measurement from its floor mark, start frame.
-struct Offset {
-  double dx_m = 0.0;
-  double dy_m = 0.0;
-  double dyaw_rad = 0.0;
+/// What `omni calibrate` reads and checks before the robot moves.
+struct CalibrateSetup {
+  std::string out_path;
+  host::HostConfig nominal;
+  host::BackendOptions backend;
+  host::RoutineConfig routine;
+  std::vector<host::CalibrationLeg> legs;   ///< the calibration routine
+  std::vector<host::CalibrationLeg> check;  ///< the UMBmark validation after the fit
+  bool from_file = false;                   ///< --measurements
+  std::vector<Offset> offsets;              ///< --measurements' offsets, one per measurement
+  bool ask = false;                         ///< a person answers the prompts
+  std::string source;                       ///< the calibration file's `measurements`
+  int total() const { return static_cast<int>(legs.size() + check.size()); }
 };
 
-Pose2 applyOffset(const Pose2& target, const Offset& o) {
-  return Pose2{target.x_m + o.dx_m, target.y_m + o.dy_m, wrapToPi(target.yaw_rad + o.dyaw_rad)};
-}
-
-std::string legName(const host::MeasurementRequest& r) {
-  return r.leg != nullptr ? r.leg->name : "start";
-}
-
-/// --measurements FILE: `points:` a list of {leg, dx_mm, dy_mm, dyaw_deg},
-/// one per measurement, in the routine's order.
-std::vector<Offset> loadMeasurements(const std::string& path,
-                                     const std::vector<std::string>& legs) {
+/// --side and --validation-runs: the legs of the routine and of the validation.
+void readLegs(const Args& a, CalibrateSetup& s) {
+  if (a.has("side")) s.routine.side_m = Args::number("--side", a.value("side", ""));
+  s.routine.validation_runs =
+      static_cast<int>(Args::count("--validation-runs", a.value("validation-runs", "1"), 1, 10));
   try {
-    config::Section root = config::Section::load(path);
-    root.allowOnly({"points"});
-    std::vector<config::Section> list = root.list("points", legs.size(), legs.size());
-    std::vector<Offset> out;
-    const config::Range offset_mm = config::closed(-500.0, 500.0);
-    const config::Range offset_deg = config::closed(-90.0, 90.0);
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      config::Section& p = list[i];
-      p.allowOnly({"leg", "dx_mm", "dy_mm", "dyaw_deg"});
-      if (p.has("leg")) {  // a file for another routine is refused by name
-        const std::string leg = p.text("leg");
-        if (leg != legs[i])
-          p.fail("leg", "'" + leg + "': measurement " + std::to_string(i + 1) +
-                            " of this routine is after '" + legs[i] + "'");
-      }
-      Offset o;
-      o.dx_m = p.number("dx_mm", offset_mm) * 1e-3;
-      o.dy_m = p.number("dy_mm", offset_mm) * 1e-3;
-      o.dyaw_rad = degToRad(p.number("dyaw_deg", offset_deg));
-      p.finish();
-      out.push_back(o);
-    }
-    root.finish();
-    return out;
-  } catch (const config::ConfigError& e) {
-    throw UsageError(e.what());
+    s.legs = host::calibrationLegs(s.routine);
+    s.check = host::validationLegs(s.routine);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--side: ") + e.what());
   }
 }
 
-/// Reads one number from the person at the terminal; asks again on a bad
-/// answer; end of input aborts the routine (the robot is already still).
-double askNumber(const std::string& question, double lo, double hi) {
-  for (int attempt = 0; attempt < 5; ++attempt) {
-    std::cerr << "  " << question << ": " << std::flush;
-    std::string line;
-    if (!std::getline(std::cin, line)) {
-      throw std::runtime_error("omni calibrate: end of input while waiting for a measurement");
-    }
-    try {
-      const double v = Args::number(question, line.empty() ? std::string("x") : line);
-      if (v >= lo && v <= hi) return v;
-      std::cerr << "  (expected a number in [" << lo << ", " << hi << "])\n";
-    } catch (const UsageError&) {
-      std::cerr << "  (expected a number, e.g. 2.5 or -1)\n";
-    }
-  }
-  throw std::runtime_error("omni calibrate: no valid answer to '" + question + "' after 5 tries");
+/// Measurements: a file, a person, or the simulator's ground truth.
+void readMeasurements(const Args& a, CalibrateSetup& s) {
+  std::vector<std::string> names;
+  names.reserve(s.legs.size() + s.check.size());
+  for (const auto& l : s.legs) names.push_back(l.name);
+  for (const auto& l : s.check) names.push_back(l.name);
+  s.from_file = a.has("measurements");
+  if (s.from_file) s.offsets = loadMeasurements(a.value("measurements", ""), names);
+  s.ask = a.flag("ask") || (s.backend.kind == "serial" && !s.from_file);
+  if (s.ask && s.from_file) throw UsageError("--ask and --measurements exclude each other");
+  s.source = s.from_file ? a.value("measurements", "")
+             : s.ask     ? std::string("typed in")
+                         : std::string("simulator ground truth");
 }
 
-Offset askOffset(const host::MeasurementRequest& r) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(3);
-  s << "\nMeasurement " << r.index << " of " << r.count << ", after '" << legName(r)
-    << "'. The robot is stopped; its floor mark is at x " << r.target.x_m << " m, y "
-    << r.target.y_m << " m, heading " << std::setprecision(1) << radToDeg(r.target.yaw_rad)
-    << " deg from the start mark (x = forward at the start, y = left, heading\n"
-    << "counter-clockwise seen from above). Measure the robot's centre mark from the floor mark:\n";
-  std::cerr << s.str();
-  Offset o;
-  o.dx_m = askNumber("offset along x [mm, + = forward of the mark]", -500, 500) * 1e-3;
-  o.dy_m = askNumber("offset along y [mm, + = left of the mark]", -500, 500) * 1e-3;
-  o.dyaw_rad = degToRad(askNumber("heading offset [deg, + = turned counter-clockwise]", -90, 90));
-  return o;
+CalibrateSetup readSetup(const Args& a) {
+  if (!a.positional().empty()) {
+    throw UsageError("calibrate: unexpected argument '" + a.positional().front() +
+                     "' (see omni calibrate --help)");
+  }
+  if (!a.has("out")) throw UsageError("calibrate: --out FILE is required");
+  CalibrateSetup s;
+  s.out_path = a.value("out", "");
+  s.nominal = hostConfig(a);
+  s.backend = backendOptions(a, s.nominal);
+  readLegs(a, s);
+  readMeasurements(a, s);
+  return s;
+}
+
+/// Puts the simulated robot on the start mark, the routine's square centred
+/// in the arena; returns the start frame in the simulator's world.
+Pose2 placeAtStart(host::SimulationView* sim, const host::RoutineConfig& rc) {
+  if (sim == nullptr) return Pose2{};
+  const host::SimArena arena = sim->arena();
+  const double half = 0.5 * rc.side_m;
+  const double reach = half + sim->footprintRadiusM();
+  if (reach > arena.half_x_m || reach > arena.half_y_m) {
+    throw UsageError("--side " + std::to_string(rc.side_m) +
+                     " m: the routine's square and the chassis do not fit the arena");
+  }
+  const Pose2 frame{-half, -half, 0.0};
+  sim->resetPose(frame);
+  return frame;
+}
+
+/// Where the robot really stopped: the simulator's ground truth (in the
+/// start frame), else the floor mark moved by the file's or the person's offsets.
+host::Measurer measurer(const CalibrateSetup& s, host::SimulationView* sim, const Pose2& frame) {
+  return [&s, sim, frame](const host::MeasurementRequest& r) -> Pose2 {
+    if (sim != nullptr && !s.ask && s.offsets.empty()) {
+      return relativePose(frame, sim->groundTruth().pose);
+    }
+    if (r.leg == nullptr) return r.target;  // the start is where the robot was placed
+    const Offset o =
+        s.offsets.empty() ? askOffset(r) : s.offsets[static_cast<std::size_t>(r.index - 1)];
+    return applyOffset(r.target, o);
+  };
+}
+
+int stoppedBySignal() {
+  std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
+            << " (wheels stopped, nothing written)\n";
+  return host::StopSignals::exitCode();
 }
 
 std::string utcNow() {
@@ -158,275 +168,148 @@ std::string utcNow() {
   return buf;
 }
 
-/// The plant's true values of what the calibration estimates (sim only).
-struct TruthRow {
-  std::string name;
-  std::string unit;
-  double estimate = 0.0;
-  double sigma = 0.0;
-  double truth = 0.0;
+/// The routine's fit with the file's description of how it was made.
+host::FitResult fitRoutine(const CalibrateSetup& s, const host::RoutineResult& run) {
+  host::FitResult fit;
+  try {
+    fit = host::fitCalibration(s.nominal, run.record);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("omni calibrate: ") + e.what());
+  }
+  host::Calibration& cal = fit.calibration;
+  cal.created_utc = utcNow();
+  cal.robot_file = s.nominal.robot_file;
+  cal.backend = s.backend.kind;
+  cal.measurements = s.source;
+  cal.routine_duration_s = run.duration_s;
+  cal.umbmark_before_m = host::umbmarkEmaxSyst(run.squares);
+  return fit;
+}
+
+/// Everything `omni calibrate` reports.
+struct CalibrateOutcome {
+  host::RoutineResult before;  ///< the routine (its squares with robot.yaml's values)
+  host::RoutineResult after;   ///< the validation with the calibrated values
+  host::FitResult fit;
+  host::Calibration cal;
+  std::vector<TruthRow> truth;  ///< sim only
 };
 
-std::vector<TruthRow> truthRows(const host::Calibration& c, const host::Calibration& t) {
-  std::vector<TruthRow> rows;
-  for (int k = 0; k < kNumFollowers; ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    const std::string p = "followers[" + std::to_string(k) + "].";
-    const host::FollowerCalibration& e = c.followers[ku];
-    const host::FollowerCalibration& tv = t.followers[ku];
-    rows.push_back(
-        {p + "diameter_m", "m", e.diameter_m.value, e.diameter_m.sigma, tv.diameter_m.value});
-    rows.push_back({p + "direction_rad", "rad", e.direction_rad.value, e.direction_rad.sigma,
-                    tv.direction_rad.value});
-    rows.push_back(
-        {p + "lever_arm_m", "m", e.lever_arm_m.value, e.lever_arm_m.sigma, tv.lever_arm_m.value});
-  }
-  rows.push_back(
-      {"gyro_z_scale", "-", c.gyro_z_scale.value, c.gyro_z_scale.sigma, t.gyro_z_scale.value});
-  rows.push_back({"accel_roll_rad", "rad", c.accel_roll_rad.value, c.accel_roll_rad.sigma,
-                  t.accel_roll_rad.value});
-  rows.push_back({"accel_pitch_rad", "rad", c.accel_pitch_rad.value, c.accel_pitch_rad.sigma,
-                  t.accel_pitch_rad.value});
-  if (c.mag_calibrated) {
-    for (int k = 0; k < 2; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      rows.push_back({std::string("mag_hard_iron_t.") + (k == 0 ? "x" : "y"), "T",
-                      c.mag_hard_iron_t[ku].value, c.mag_hard_iron_t[ku].sigma,
-                      t.mag_hard_iron_t[ku].value});
+void printSquaresJson(std::ostream& o, const CalibrateOutcome& r) {
+  o << ", \"squares\": [";
+  bool first = true;
+  for (const auto* phase : {&r.before, &r.after}) {
+    for (const host::SquareRun& q : phase->squares) {
+      o << (first ? "" : ", ") << "{\"phase\": \"" << (phase == &r.before ? "before" : "after")
+        << "\", \"direction\": \""
+        << (q.direction == host::SquareDirection::kClockwise ? "cw" : "ccw") << "\"";
+      o << ", \"error_x_m\": " << jsonNumber(q.error_x_m);
+      o << ", \"error_y_m\": " << jsonNumber(q.error_y_m);
+      o << "}";
+      first = false;
     }
   }
-  return rows;
+  o << "]";
+}
+
+void printCalibrateJson(std::ostream& o, const CalibrateSetup& s, const CalibrateOutcome& r) {
+  auto number = [&o](const char* key, double v) {
+    o << ", " << jsonString(key) << ": " << jsonNumber(v);
+  };
+  const host::Calibration& cal = r.cal;
+  o << "{\"file\": " << jsonString(s.out_path) << ", \"backend\": " << jsonString(s.backend.kind)
+    << ", \"seed\": " << s.backend.seed;
+  number("routine_s", cal.routine_duration_s);
+  number("validation_s", cal.validation_duration_s);
+  number("umbmark_before_m", cal.umbmark_before_m);
+  number("umbmark_after_m", cal.umbmark_after_m);
+  number("residual_position_rms_m", cal.residual_position_rms_m);
+  number("residual_heading_rms_rad", cal.residual_heading_rms_rad);
+  printSquaresJson(o, r);
+  o << ", \"fit_iterations\": " << r.fit.iterations
+    << ", \"converged\": " << (r.fit.converged ? "true" : "false") << ", \"parameters\": [";
+  for (std::size_t i = 0; i < r.truth.size(); ++i) {
+    const TruthRow& t = r.truth[i];
+    o << (i ? ", " : "") << "{\"name\": " << jsonString(t.name)
+      << ", \"unit\": " << jsonString(t.unit);
+    number("estimate", t.estimate);
+    number("sigma", t.sigma);
+    number("true", t.truth);
+    number("z", t.sigma > 0.0 ? (t.estimate - t.truth) / t.sigma : NAN);
+    o << "}";
+  }
+  o << "]}\n";
+}
+
+void printCalibrateText(std::ostream& o, const CalibrateSetup& s, const CalibrateOutcome& r) {
+  const host::Calibration& cal = r.cal;
+  o << std::fixed << std::setprecision(2);
+  o << "omni calibrate: wrote " << s.out_path << "\n"
+    << "  routine " << cal.routine_duration_s << " s, validation " << cal.validation_duration_s
+    << " s of robot time\n"
+    << "  UMBmark E_max,syst: " << cal.umbmark_before_m * 1000.0 << " mm with "
+    << s.nominal.robot_file << "'s values, " << cal.umbmark_after_m * 1000.0 << " mm calibrated\n"
+    << std::setprecision(3) << "  residuals at the measured poses: position "
+    << cal.residual_position_rms_m * 1000.0 << " mm rms, heading "
+    << radToDeg(cal.residual_heading_rms_rad) << " deg rms\n";
+  if (r.truth.empty()) return;
+  o << "  simulator truth (estimate +- 1 sigma, true value, z):\n";
+  for (const TruthRow& t : r.truth) {
+    o << "    " << std::left << std::setw(28) << t.name << std::right << std::setprecision(7)
+      << std::setw(14) << t.estimate << " +- " << std::setprecision(2) << std::scientific << t.sigma
+      << std::fixed << std::setprecision(7) << std::setw(14) << t.truth << std::setprecision(2)
+      << std::setw(8) << (t.sigma > 0.0 ? (t.estimate - t.truth) / t.sigma : NAN) << "  " << t.unit
+      << "\n";
+  }
 }
 
 }  // namespace
 
-host::Calibration calibrationFromTruth(const host::SimSensorTruth& t,
-                                       const host::HostConfig& nominal) {
-  host::Calibration c = host::nominalCalibration(nominal);
-  for (int k = 0; k < kNumFollowers; ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    const host::SimFollowerTruth& f = t.followers[ku];
-    FollowerEncoderGeometry g = nominal.followers[ku];
-    g.position_m = {f.position_m[0], f.position_m[1]};
-    g.rolling_direction = {f.rolling_direction[0], f.rolling_direction[1]};
-    g.wheel_diameter_m = f.effective_diameter_m;
-    c.followers[ku] = host::observableFollower(g);
-  }
-  c.gyro_z_scale.value = t.gyro_matrix[8];
-  // At rest on the level floor the accelerometer reads M_a (0, 0, g) + bias.
-  const Eigen::Vector3d f(t.accel_matrix[2] * t.gravity_m_s2 + t.accel_bias_m_s2[0],
-                          t.accel_matrix[5] * t.gravity_m_s2 + t.accel_bias_m_s2[1],
-                          t.accel_matrix[8] * t.gravity_m_s2 + t.accel_bias_m_s2[2]);
-  const TiltAngles level = tiltFromAccel(f);
-  c.accel_roll_rad.value = level.roll_rad;
-  c.accel_pitch_rad.value = level.pitch_rad;
-  // A level spin sees the hard iron plus the soft iron's z column times the
-  // vertical field as one offset.
-  const double bz = t.magnetic_field_world_t[2];
-  for (std::size_t k = 0; k < 2; ++k) {
-    c.mag_hard_iron_t[k].value = t.mag_hard_iron_t[k] + t.mag_soft_iron[3 * k + 2] * bz;
-  }
-  c.mag_calibrated = true;
-  return c;
-}
-
 int cmdCalibrate(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json", "ask"},
-               {"backend", "port", "baud", "config", "control", "noise", "seed", "plant", "out",
-                "measurements", "side", "validation-runs"});
+               withBackendOptions({"out", "measurements", "side", "validation-runs"}));
   if (a.flag("help")) {
     std::cout << kCalibrateUsage;
     return 0;
   }
-  if (!a.positional().empty()) {
-    throw UsageError("calibrate: unexpected argument '" + a.positional().front() +
-                     "' (see omni calibrate --help)");
-  }
-  if (!a.has("out")) throw UsageError("calibrate: --out FILE is required");
-  const std::string out_path = a.value("out", "");
-  const host::HostConfig nominal = hostConfig(a);
+  const CalibrateSetup s = readSetup(a);
+  { OutputFile probe(s.out_path); }  // nothing is driven before the output can be written
 
-  host::BackendOptions bo;
-  bo.kind = a.value("backend", "sim");
-  if (bo.kind != "sim" && bo.kind != "serial") {
-    throw UsageError("--backend: expected sim or serial, got '" + bo.kind + "'");
-  }
-  bo.robot_yaml = nominal.robot_file;
-  bo.plant_yaml = a.value("plant", "");
-  bo.noise = a.value("noise", "realistic");
-  bo.seed = Args::count("--seed", a.value("seed", "1"), 0, UINT64_MAX / 2);
-  bo.port = a.value("port", "");
-  bo.baud = static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
-  if (bo.kind == "serial" && bo.port.empty()) throw UsageError("--backend serial needs --port DEV");
-  if (bo.kind == "serial" && a.has("plant")) {
-    throw UsageError(
-        "--plant describes a simulated robot; it has no meaning with --backend serial");
-  }
-
-  host::RoutineConfig rc;
-  if (a.has("side")) rc.side_m = Args::number("--side", a.value("side", ""));
-  rc.validation_runs =
-      static_cast<int>(Args::count("--validation-runs", a.value("validation-runs", "1"), 1, 10));
-  std::vector<host::CalibrationLeg> legs;
-  std::vector<host::CalibrationLeg> check;
-  try {
-    legs = host::calibrationLegs(rc);
-    check = host::validationLegs(rc);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--side: ") + e.what());
-  }
-  const int total = static_cast<int>(legs.size() + check.size());
-  std::vector<std::string> names;
-  names.reserve(legs.size() + check.size());
-  for (const auto& l : legs) names.push_back(l.name);
-  for (const auto& l : check) names.push_back(l.name);
-
-  // Measurements: a file, a person, or the simulator's ground truth.
-  std::vector<Offset> offsets;
-  if (a.has("measurements")) offsets = loadMeasurements(a.value("measurements", ""), names);
-  const bool ask = a.flag("ask") || (bo.kind == "serial" && !a.has("measurements"));
-  if (ask && a.has("measurements")) throw UsageError("--ask and --measurements exclude each other");
-
-  // Nothing is driven before the output can be written.
-  { OutputFile probe(out_path); }
-
-  host::Backend backend = host::openBackend(bo);
+  host::Backend backend = host::openBackend(s.backend);
   host::SimulationView* sim = backend.sim.get();
-  Pose2 frame{};  // the start frame in the simulator's world
-  if (sim != nullptr) {
-    const host::SimArena arena = sim->arena();
-    const double half = 0.5 * rc.side_m;
-    const double reach = half + sim->footprintRadiusM();
-    if (reach > arena.half_x_m || reach > arena.half_y_m) {
-      throw UsageError("--side " + std::to_string(rc.side_m) +
-                       " m: the routine's square and the chassis do not fit the arena");
-    }
-    frame = Pose2{-half, -half, 0.0};
-    sim->resetPose(frame);
-  }
-  const std::string source = a.has("measurements") ? a.value("measurements", "")
-                             : ask                 ? std::string("typed in")
-                                                   : std::string("simulator ground truth");
-  if (!ask && !a.has("measurements") && sim == nullptr) {
+  const Pose2 frame = placeAtStart(sim, s.routine);
+  if (!s.ask && !s.from_file && sim == nullptr) {
     throw UsageError("calibrate: no measurements: give --measurements FILE or answer the prompts");
   }
-
   const host::StopSignals stop_signals;
   auto aborted = [] { return host::StopSignals::pending() != 0; };
-  auto measure = [&](const host::MeasurementRequest& r) -> Pose2 {
-    if (sim != nullptr && !ask && offsets.empty()) {
-      const Pose2 truth = relativePose(frame, sim->groundTruth().pose);
-      return truth;
-    }
-    if (r.leg == nullptr) return r.target;  // the start is where the robot was placed
-    const Offset o =
-        offsets.empty() ? askOffset(r) : offsets[static_cast<std::size_t>(r.index - 1)];
-    return applyOffset(r.target, o);
-  };
+  const host::Measurer measure = measurer(s, sim, frame);
 
-  host::RoutineResult cal_run =
-      host::runCalibrationLegs(nominal, *backend.io, legs, Pose2{}, 1, total, measure, aborted);
-  if (cal_run.aborted) {
-    std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
-              << " (wheels stopped, nothing written)\n";
-    return host::StopSignals::exitCode();
-  }
-  host::FitResult fit;
-  try {
-    fit = host::fitCalibration(nominal, cal_run.record);
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("omni calibrate: ") + e.what());
-  }
-  host::Calibration cal = fit.calibration;
-  cal.created_utc = utcNow();
-  cal.robot_file = nominal.robot_file;
-  cal.backend = bo.kind;
-  cal.measurements = source;
-  cal.routine_duration_s = cal_run.duration_s;
-  cal.umbmark_before_m = host::umbmarkEmaxSyst(cal_run.squares);
+  CalibrateOutcome r;
+  r.before = host::runCalibrationLegs(s.nominal, *backend.io, s.legs, Pose2{}, 1, s.total(),
+                                      measure, aborted);
+  if (r.before.aborted) return stoppedBySignal();
+  r.fit = fitRoutine(s, r.before);
+  r.cal = r.fit.calibration;
+  host::HostConfig calibrated = s.nominal;
+  host::applyCalibration(r.cal, calibrated);
+  r.after =
+      host::runCalibrationLegs(calibrated, *backend.io, s.check, r.before.final_pose,
+                               static_cast<int>(s.legs.size()) + 1, s.total(), measure, aborted);
+  if (r.after.aborted) return stoppedBySignal();
+  r.cal.validation_duration_s = r.after.duration_s;
+  r.cal.umbmark_after_m = host::umbmarkEmaxSyst(r.after.squares);
 
-  host::HostConfig calibrated = nominal;
-  host::applyCalibration(cal, calibrated);
-  host::RoutineResult check_run =
-      host::runCalibrationLegs(calibrated, *backend.io, check, cal_run.final_pose,
-                               static_cast<int>(legs.size()) + 1, total, measure, aborted);
-  if (check_run.aborted) {
-    std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
-              << " (wheels stopped, nothing written)\n";
-    return host::StopSignals::exitCode();
-  }
-  cal.validation_duration_s = check_run.duration_s;
-  cal.umbmark_after_m = host::umbmarkEmaxSyst(check_run.squares);
-
-  OutputFile out(out_path);
-  out.write(host::formatCalibration(cal));
+  OutputFile out(s.out_path);
+  out.write(host::formatCalibration(r.cal));
   out.commit();
 
-  const std::vector<TruthRow> rows =
-      sim != nullptr ? truthRows(cal, calibrationFromTruth(sim->sensorTruth(), nominal))
-                     : std::vector<TruthRow>{};
+  if (sim != nullptr)
+    r.truth = truthRows(r.cal, calibrationFromTruth(sim->sensorTruth(), s.nominal));
   if (a.flag("json")) {
-    std::ostream& o = std::cout;
-    auto number = [&o](const char* key, double v) {
-      o << ", " << jsonString(key) << ": " << jsonNumber(v);
-    };
-    o << "{\"file\": " << jsonString(out_path) << ", \"backend\": " << jsonString(bo.kind)
-      << ", \"seed\": " << bo.seed;
-    number("routine_s", cal.routine_duration_s);
-    number("validation_s", cal.validation_duration_s);
-    number("umbmark_before_m", cal.umbmark_before_m);
-    number("umbmark_after_m", cal.umbmark_after_m);
-    number("residual_position_rms_m", cal.residual_position_rms_m);
-    number("residual_heading_rms_rad", cal.residual_heading_rms_rad);
-    o << ", \"squares\": [";
-    bool first = true;
-    for (const auto* phase : {&cal_run, &check_run}) {
-      for (const host::SquareRun& q : phase->squares) {
-        o << (first ? "" : ", ") << "{\"phase\": \"" << (phase == &cal_run ? "before" : "after")
-          << "\", \"direction\": \""
-          << (q.direction == host::SquareDirection::kClockwise ? "cw" : "ccw") << "\"";
-        number("error_x_m", q.error_x_m);
-        number("error_y_m", q.error_y_m);
-        o << "}";
-        first = false;
-      }
-    }
-    o << "]";
-    o << ", \"fit_iterations\": " << fit.iterations
-      << ", \"converged\": " << (fit.converged ? "true" : "false") << ", \"parameters\": [";
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const TruthRow& r = rows[i];
-      o << (i ? ", " : "") << "{\"name\": " << jsonString(r.name)
-        << ", \"unit\": " << jsonString(r.unit);
-      number("estimate", r.estimate);
-      number("sigma", r.sigma);
-      number("true", r.truth);
-      number("z", r.sigma > 0.0 ? (r.estimate - r.truth) / r.sigma : NAN);
-      o << "}";
-    }
-    o << "]}\n";
-    return 0;
-  }
-  std::cout << std::fixed << std::setprecision(2);
-  std::cout << "omni calibrate: wrote " << out_path << "\n"
-            << "  routine " << cal.routine_duration_s << " s, validation "
-            << cal.validation_duration_s << " s of robot time\n"
-            << "  UMBmark E_max,syst: " << cal.umbmark_before_m * 1000.0 << " mm with "
-            << nominal.robot_file << "'s values, " << cal.umbmark_after_m * 1000.0
-            << " mm calibrated\n"
-            << std::setprecision(3) << "  residuals at the measured poses: position "
-            << cal.residual_position_rms_m * 1000.0 << " mm rms, heading "
-            << radToDeg(cal.residual_heading_rms_rad) << " deg rms\n";
-  if (!rows.empty()) {
-    std::cout << "  simulator truth (estimate +- 1 sigma, true value, z):\n";
-    for (const TruthRow& r : rows) {
-      std::cout << "    " << std::left << std::setw(28) << r.name << std::right
-                << std::setprecision(7) << std::setw(14) << r.estimate << " +- "
-                << std::setprecision(2) << std::scientific << r.sigma << std::fixed
-                << std::setprecision(7) << std::setw(14) << r.truth << std::setprecision(2)
-                << std::setw(8) << (r.sigma > 0.0 ? (r.estimate - r.truth) / r.sigma : NAN) << "  "
-                << r.unit << "\n";
-    }
+    printCalibrateJson(std::cout, s, r);
+  } else {
+    printCalibrateText(std::cout, s, r);
   }
   return 0;
 }

@@ -1,6 +1,7 @@
 /// @file report.hpp
-/// @brief The run report: a table beside the paper's published numbers, JSON,
-///        and the CSV/plot artefacts of --out.
+/// @brief The run report: a table beside the paper's published numbers
+///        (report_text.cpp), JSON (report_json.cpp), and the CSV/plot
+///        artefacts of --out (artefacts.cpp).
 #pragma once
 
 #include <iosfwd>
@@ -70,6 +71,8 @@ std::string writeSvgPlot(const std::string& path, const RunResult& run,
 std::string jsonNumber(double v);
 /// A JSON string literal of `v`: quotes, backslashes and control characters escaped.
 std::string jsonString(const std::string& v);
+/// A JSON array of the `n` numbers at `v` (each as jsonNumber).
+std::string jsonArray(const double* v, int n);
 
 }  // namespace cli
 }  // namespace omni

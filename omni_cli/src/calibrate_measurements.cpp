@@ -1,0 +1,95 @@
+#include "calibrate_measurements.hpp"
+
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "args.hpp"
+#include "omni_config/yaml_file.hpp"
+#include "omni_core/angles.hpp"
+
+namespace omni {
+namespace cli {
+namespace {
+
+std::string legName(const host::MeasurementRequest& r) {
+  return r.leg != nullptr ? r.leg->name : "start";
+}
+
+/// Reads one number from the person at the terminal; asks again on a bad
+/// answer; end of input aborts the routine (the robot is already still).
+double askNumber(const std::string& question, double lo, double hi) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    std::cerr << "  " << question << ": " << std::flush;
+    std::string line;
+    if (!std::getline(std::cin, line)) {
+      throw std::runtime_error("omni calibrate: end of input while waiting for a measurement");
+    }
+    try {
+      const double v = Args::number(question, line.empty() ? std::string("x") : line);
+      if (v >= lo && v <= hi) return v;
+      std::cerr << "  (expected a number in [" << lo << ", " << hi << "])\n";
+    } catch (const UsageError&) {
+      std::cerr << "  (expected a number, e.g. 2.5 or -1)\n";
+    }
+  }
+  throw std::runtime_error("omni calibrate: no valid answer to '" + question + "' after 5 tries");
+}
+
+}  // namespace
+
+Pose2 applyOffset(const Pose2& target, const Offset& o) {
+  return Pose2{target.x_m + o.dx_m, target.y_m + o.dy_m, wrapToPi(target.yaw_rad + o.dyaw_rad)};
+}
+
+std::vector<Offset> loadMeasurements(const std::string& path,
+                                     const std::vector<std::string>& legs) {
+  try {
+    config::Section root = config::Section::load(path);
+    root.allowOnly({"points"});
+    std::vector<config::Section> list = root.list("points", legs.size(), legs.size());
+    std::vector<Offset> out;
+    const config::Range offset_mm = config::closed(-500.0, 500.0);
+    const config::Range offset_deg = config::closed(-90.0, 90.0);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      config::Section& p = list[i];
+      p.allowOnly({"leg", "dx_mm", "dy_mm", "dyaw_deg"});
+      if (p.has("leg")) {  // a file for another routine is refused by name
+        const std::string leg = p.text("leg");
+        if (leg != legs[i])
+          p.fail("leg", "'" + leg + "': measurement " + std::to_string(i + 1) +
+                            " of this routine is after '" + legs[i] + "'");
+      }
+      Offset o;
+      o.dx_m = p.number("dx_mm", offset_mm) * 1e-3;
+      o.dy_m = p.number("dy_mm", offset_mm) * 1e-3;
+      o.dyaw_rad = degToRad(p.number("dyaw_deg", offset_deg));
+      p.finish();
+      out.push_back(o);
+    }
+    root.finish();
+    return out;
+  } catch (const config::ConfigError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+Offset askOffset(const host::MeasurementRequest& r) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3);
+  s << "\nMeasurement " << r.index << " of " << r.count << ", after '" << legName(r)
+    << "'. The robot is stopped; its floor mark is at x " << r.target.x_m << " m, y "
+    << r.target.y_m << " m, heading " << std::setprecision(1) << radToDeg(r.target.yaw_rad)
+    << " deg from the start mark (x = forward at the start, y = left, heading\n"
+    << "counter-clockwise seen from above). Measure the robot's centre mark from the floor mark:\n";
+  std::cerr << s.str();
+  Offset o;
+  o.dx_m = askNumber("offset along x [mm, + = forward of the mark]", -500, 500) * 1e-3;
+  o.dy_m = askNumber("offset along y [mm, + = left of the mark]", -500, 500) * 1e-3;
+  o.dyaw_rad = degToRad(askNumber("heading offset [deg, + = turned counter-clockwise]", -90, 90));
+  return o;
+}
+
+}  // namespace cli
+}  // namespace omni

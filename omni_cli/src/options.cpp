@@ -1,0 +1,72 @@
+#include "options.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "args.hpp"
+
+namespace omni {
+namespace cli {
+
+std::set<std::string> withBackendOptions(std::set<std::string> own) {
+  own.insert({"backend", "port", "baud", "config", "control", "noise", "seed", "plant"});
+  return own;
+}
+
+std::string configPath(const Args& a, const char* key, const char* file) {
+  if (a.has(key)) return a.value(key, "");
+  return (std::filesystem::path(host::defaultConfigDir()) / file).string();
+}
+
+host::HostConfig hostConfig(const Args& a) {
+  try {
+    return host::loadHostConfig(configPath(a, "config", "robot.yaml"),
+                                configPath(a, "control", "control.yaml"));
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+host::WheelGeometry wheelGeometry(const Args& a) {
+  try {
+    return host::loadWheelGeometry(configPath(a, "config", "robot.yaml"));
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+sim::SimConfig simConfig(const Args& a, const std::string& noise) {
+  try {
+    return sim::loadSimConfig(configPath(a, "config", "robot.yaml"), noise);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::string noiseOption(const Args& a) { return a.value("noise", "realistic"); }
+
+std::uint64_t seedOption(const Args& a) {
+  return Args::count("--seed", a.value("seed", "1"), 0, UINT64_MAX / 2);
+}
+
+host::BackendOptions backendOptions(const Args& a, const host::HostConfig& host) {
+  host::BackendOptions bo;
+  bo.kind = a.value("backend", "sim");
+  if (bo.kind != "sim" && bo.kind != "serial") {
+    throw UsageError("--backend: expected sim or serial, got '" + bo.kind + "'");
+  }
+  bo.robot_yaml = host.robot_file;
+  bo.noise = noiseOption(a);
+  bo.plant_yaml = a.value("plant", "");
+  if (a.has("plant") && bo.kind != "sim") {
+    throw UsageError("--plant: only with --backend sim (the serial backend's plant is the robot)");
+  }
+  bo.port = a.value("port", "");
+  if (bo.kind == "serial" && bo.port.empty()) throw UsageError("--backend serial needs --port DEV");
+  bo.baud = static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
+  bo.seed = seedOption(a);
+  return bo;
+}
+
+}  // namespace cli
+}  // namespace omni

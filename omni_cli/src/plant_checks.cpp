@@ -1,0 +1,30 @@
+#include "plant_checks.hpp"
+
+#include <stdexcept>
+
+#include "args.hpp"
+#include "omni_cli/runner.hpp"
+#include "omni_sim/sim_config.hpp"
+
+namespace omni {
+namespace cli {
+
+void checkRoutesRunTime(const std::vector<Route>& routes, const host::HostConfig& host) {
+  for (const Route& r : routes) checkRunTime(r, host.route);
+}
+
+void checkRoutesFit(const std::vector<Route>& routes, const host::BackendOptions& backend) {
+  sim::SimConfig c;
+  try {
+    // The arena and the footprint are the plant's (--plant), not the host's belief.
+    c = sim::loadPlantConfig(host::plantYaml(backend), backend.robot_yaml, backend.noise);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  for (const Route& r : routes) {
+    placeRoute(r, 0.5 * c.arena.size_x_m, 0.5 * c.arena.size_y_m, footprintRadiusM(c));
+  }
+}
+
+}  // namespace cli
+}  // namespace omni

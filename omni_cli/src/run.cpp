@@ -1,0 +1,201 @@
+// `omni run FILE...`: executes waypoint files and reports how well they were
+// followed (omni_cli/runner.hpp drives, omni_cli/report.hpp writes).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "omni_calibration/calibration.hpp"
+#include "omni_cli/output_file.hpp"
+#include "omni_cli/report.hpp"
+#include "omni_cli/route.hpp"
+#include "omni_cli/runner.hpp"
+#include "omni_host/stop_signals.hpp"
+#include "options.hpp"
+#include "plant_checks.hpp"
+
+namespace omni {
+namespace cli {
+namespace {
+
+constexpr const char* kRunUsage =
+    "usage: omni run FILE... [options]\n"
+    "\n"
+    "Executes waypoint files (YAML; see config/waypoints/*.yaml) and reports, against\n"
+    "the simulator's ground truth, whether every waypoint was reached, the final\n"
+    "position and heading error, the cross-track error to the reference polyline,\n"
+    "the odometry drift, distance and time, beside the paper's published numbers.\n"
+    "\n"
+    "options:\n"
+    "  --backend sim|serial   robot I/O backend (default sim)\n"
+    "  --port DEV             serial device (with --backend serial)\n"
+    "  --baud N               serial line rate (default 115200)\n"
+    "  --config FILE          robot parameters (default <config>/robot.yaml)\n"
+    "  --control FILE         control parameters (default <config>/control.yaml)\n"
+    "  --calibration FILE     this robot's calibration (omni calibrate --out): follower\n"
+    "                         diameters, directions, lever arms, gyro scale, accelerometer\n"
+    "                         level, magnetometer; refused if made for another robot.yaml\n"
+    "  --noise PROFILE        ideal | realistic | paper-like | FILE (default realistic)\n"
+    "  --plant FILE           robot.yaml of the robot the simulator builds (same schema and\n"
+    "                         checks as --config), while the host believes --config's\n"
+    "                         (default: --config's file)\n"
+    "  --seed N               seed of every random source (default 1)\n"
+    "  --trials N             Monte Carlo over seeds N, N+1, ... (default 1)\n"
+    "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
+    "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg (checked before\n"
+    "                         the runs; an unwritable DIR is exit 1)\n"
+    "  --json                 print one JSON object per file (an array for several)\n"
+    "  --quiet                no progress bar\n"
+    "\n"
+    "<config> is $OMNI_ROBOT_CONFIG_DIR, else the installed share/omni_robot/config.\n";
+
+void progress(bool show, int done, int total) {
+  if (!show) return;
+  const int width = 30;
+  const int filled = total > 0 ? width * done / total : width;
+  std::fprintf(stderr, "\r[%.*s%*s] %d/%d runs", filled, "##############################",
+               width - filled, "", done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+/// The trials of every file and where their artefacts go.
+struct RunPlan {
+  std::uint64_t first_seed = 1;
+  int trials = 1;
+  std::string out_dir;  ///< empty: no artefacts
+  bool bar = false;     ///< progress bar on standard error
+  int done = 0;         ///< runs finished, for the bar
+  int total = 0;
+  std::vector<std::string> written;  ///< artefacts, in the order written
+};
+
+RunOptions readRunOptions(const Args& a) {
+  RunOptions opt;
+  opt.host = hostConfig(a);
+  try {
+    host::applyCalibrationFile(a.value("calibration", ""), opt.host);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  opt.paper_estimator = a.flag("paper-estimator");
+  opt.backend = backendOptions(a, opt.host);
+  opt.record = !a.value("out", "").empty();
+  return opt;
+}
+
+/// Parses, places and times every file before running anything: a bad file writes nothing.
+std::vector<Route> loadRoutes(const Args& a, const RunOptions& opt) {
+  std::vector<Route> routes;
+  try {
+    for (const std::string& f : a.positional()) routes.push_back(loadRoute(f));
+    checkRoutesRunTime(routes, opt.host);
+    if (opt.backend.kind == "sim") checkRoutesFit(routes, opt.backend);
+  } catch (const RouteError& e) {
+    throw UsageError(e.what());
+  }
+  return routes;
+}
+
+/// One trial of `r` (seed first_seed + t), streamed to DIR/<name>.csv with --out;
+/// the first trial's rows are kept for the plot.
+RunResult runTrial(const Route& r, RunOptions& opt, RunPlan& plan, int t,
+                   std::vector<RunRow>& plotted) {
+  opt.backend.seed = plan.first_seed + static_cast<std::uint64_t>(t);
+  std::optional<CsvArtefact> csv;
+  if (opt.record) {
+    RunResult header;
+    header.name = r.name;
+    header.mode = r.mode_name;
+    header.noise = opt.backend.kind == "sim" ? opt.backend.noise : "n/a";
+    header.seed = opt.backend.seed;
+    header.estimator = opt.paper_estimator ? "paper" : "omni";
+    const std::string stem = artefactStem(r.name);
+    const std::string name = plan.trials > 1 ? stem + "-seed" + std::to_string(header.seed) : stem;
+    csv.emplace((std::filesystem::path(plan.out_dir) / (name + ".csv")).string(), header);
+    opt.row_sink = [&csv, &plotted, t](const RunRow& row) {
+      csv->add(row);
+      if (t == 0) plotted.push_back(row);
+    };
+  }
+  RunResult result = runRoute(r, opt);
+  if (csv) plan.written.push_back(csv->close());
+  progress(plan.bar, ++plan.done, plan.total);
+  return result;
+}
+
+/// Every trial of one file (until a signal), and its plot with --out.
+FileResults runFile(const Route& r, RunOptions& opt, RunPlan& plan) {
+  FileResults fr;
+  std::vector<RunRow> plotted;  // the first trial's rows, for the plot
+  for (int t = 0; t < plan.trials && host::StopSignals::pending() == 0; ++t) {
+    fr.trials.push_back(runTrial(r, opt, plan, t, plotted));
+  }
+  if (opt.record && !fr.trials.empty()) {
+    const std::string svg = artefactStem(r.name) + ".svg";
+    plan.written.push_back(
+        writeSvgPlot((std::filesystem::path(plan.out_dir) / svg).string(), fr.first(), plotted));
+  }
+  return fr;
+}
+
+/// 0, 3 if a waypoint was not reached, 130/143 after a signal.
+int runExitCode(const std::vector<FileResults>& results) {
+  if (host::StopSignals::pending() != 0) {
+    std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
+              << " (wheels stopped)\n";
+    return host::StopSignals::exitCode();
+  }
+  for (const FileResults& fr : results) {
+    for (const RunResult& r : fr.trials) {
+      if (!r.reached) return 3;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int cmdRun(int argc, char** argv) {
+  const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
+               withBackendOptions({"calibration", "trials", "out"}));
+  if (a.flag("help")) {
+    std::cout << kRunUsage;
+    return 0;
+  }
+  if (a.positional().empty()) throw UsageError("run: no waypoint file given (see omni run --help)");
+  RunOptions opt = readRunOptions(a);
+  RunPlan plan;
+  plan.first_seed = opt.backend.seed;
+  plan.trials = static_cast<int>(Args::count("--trials", a.value("trials", "1"), 1, 100000));
+  plan.out_dir = a.value("out", "");
+  const std::vector<Route> routes = loadRoutes(a, opt);
+  // An unwritable --out fails now, not after the runs (exit 1, WriteError).
+  if (!plan.out_dir.empty()) checkOutputDirectory(plan.out_dir);
+
+  plan.bar = !a.flag("quiet") && isatty(STDERR_FILENO) && plan.trials > 1;
+  plan.total = plan.trials * static_cast<int>(routes.size());
+  std::vector<FileResults> results;
+  const host::StopSignals stop_signals;  // Ctrl-C: wheels stopped, outputs written, exit 130/143
+  for (const Route& r : routes) {
+    FileResults fr = runFile(r, opt, plan);
+    if (!fr.trials.empty()) results.push_back(std::move(fr));
+    if (host::StopSignals::pending() != 0) break;
+  }
+  if (a.flag("json")) {
+    printJson(std::cout, results);
+  } else {
+    printReport(std::cout, results);
+    for (const std::string& f : plan.written) std::cout << "  wrote " << f << "\n";
+  }
+  return runExitCode(results);
+}
+
+}  // namespace cli
+}  // namespace omni
