@@ -2,7 +2,8 @@
 # (config loading, backend selection, estimators, the drive loop). No ROS.
 # The backends are optional: each one left out of the build
 # (OMNI_BUILD_OMNI_SIM / OMNI_BUILD_OMNI_SERIAL = OFF) is refused by name at
-# run time.
+# run time. They are linked PRIVATE: omni_host's headers show neither (a
+# target that includes omni_sim or omni_serial headers links them itself).
 find_package(yaml-cpp REQUIRED)
 
 add_library(omni_host STATIC
@@ -10,6 +11,7 @@ add_library(omni_host STATIC
   src/base_controller.cpp
   src/calibration.cpp
   src/backend.cpp
+  src/paced_robot_io.cpp
   src/drive_supervisor.cpp
   src/stop_signals.cpp
   src/calibration_fit.cpp
@@ -18,11 +20,11 @@ target_include_directories(omni_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_host PUBLIC omni_core omni_io omni_config)
 if(TARGET omni_sim)
-  target_link_libraries(omni_host PUBLIC omni_sim)
+  target_link_libraries(omni_host PRIVATE omni_sim)
   target_compile_definitions(omni_host PRIVATE OMNI_HOST_HAVE_SIM=1)
 endif()
 if(TARGET omni_serial)
-  target_link_libraries(omni_host PUBLIC omni_serial)
+  target_link_libraries(omni_host PRIVATE omni_serial)
   target_compile_definitions(omni_host PRIVATE OMNI_HOST_HAVE_SERIAL=1)
 endif()
 target_compile_definitions(omni_host PRIVATE

@@ -247,9 +247,10 @@ int cmdCalibrate(int argc, char** argv) {
   const host::HostConfig nominal = hostConfig(a);
 
   host::BackendOptions bo;
-  bo.kind = a.value("backend", "sim");
-  if (bo.kind != "sim" && bo.kind != "serial") {
-    throw UsageError("--backend: expected sim or serial, got '" + bo.kind + "'");
+  try {
+    bo.kind = host::parseBackendKind(a.value("backend", "sim"), "--backend");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
   bo.robot_yaml = nominal.robot_file;
   bo.plant_yaml = a.value("plant", "");
@@ -257,8 +258,9 @@ int cmdCalibrate(int argc, char** argv) {
   bo.seed = Args::count("--seed", a.value("seed", "1"), 0, UINT64_MAX / 2);
   bo.port = a.value("port", "");
   bo.baud = static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
-  if (bo.kind == "serial" && bo.port.empty()) throw UsageError("--backend serial needs --port DEV");
-  if (bo.kind == "serial" && a.has("plant")) {
+  if (bo.kind == host::BackendKind::Serial && bo.port.empty())
+    throw UsageError("--backend serial needs --port DEV");
+  if (bo.kind == host::BackendKind::Serial && a.has("plant")) {
     throw UsageError(
         "--plant describes a simulated robot; it has no meaning with --backend serial");
   }
@@ -284,7 +286,8 @@ int cmdCalibrate(int argc, char** argv) {
   // Measurements: a file, a person, or the simulator's ground truth.
   std::vector<Offset> offsets;
   if (a.has("measurements")) offsets = loadMeasurements(a.value("measurements", ""), names);
-  const bool ask = a.flag("ask") || (bo.kind == "serial" && !a.has("measurements"));
+  const bool ask =
+      a.flag("ask") || (bo.kind == host::BackendKind::Serial && !a.has("measurements"));
   if (ask && a.has("measurements")) throw UsageError("--ask and --measurements exclude each other");
 
   // Nothing is driven before the output can be written.
@@ -340,7 +343,7 @@ int cmdCalibrate(int argc, char** argv) {
   host::Calibration cal = fit.calibration;
   cal.created_utc = utcNow();
   cal.robot_file = nominal.robot_file;
-  cal.backend = bo.kind;
+  cal.backend = host::toString(bo.kind);
   cal.measurements = source;
   cal.routine_duration_s = cal_run.duration_s;
   cal.umbmark_before_m = host::umbmarkEmaxSyst(cal_run.squares);
@@ -370,8 +373,8 @@ int cmdCalibrate(int argc, char** argv) {
     auto number = [&o](const char* key, double v) {
       o << ", " << jsonString(key) << ": " << jsonNumber(v);
     };
-    o << "{\"file\": " << jsonString(out_path) << ", \"backend\": " << jsonString(bo.kind)
-      << ", \"seed\": " << bo.seed;
+    o << "{\"file\": " << jsonString(out_path)
+      << ", \"backend\": " << jsonString(host::toString(bo.kind)) << ", \"seed\": " << bo.seed;
     number("routine_s", cal.routine_duration_s);
     number("validation_s", cal.validation_duration_s);
     number("umbmark_before_m", cal.umbmark_before_m);

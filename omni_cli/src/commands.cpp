@@ -417,7 +417,7 @@ int cmdMcuEmulator(int argc, char** argv) {
       args.push_back(nullptr);
       if (sim::parseEmulatorArgs(static_cast<int>(args.size()) - 1, args.data(), eo) == 0) {
         host::BackendOptions bo;
-        bo.kind = "sim";
+        bo.kind = host::BackendKind::Sim;
         bo.robot_yaml = h.robot_file;
         bo.plant_yaml = eo.plant_yaml;
         bo.noise = eo.noise;

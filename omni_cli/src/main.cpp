@@ -103,18 +103,19 @@ int cmdRun(int argc, char** argv) {
     throw UsageError(e.what());
   }
   opt.paper_estimator = a.flag("paper-estimator");
-  opt.backend.kind = a.value("backend", "sim");
-  if (opt.backend.kind != "sim" && opt.backend.kind != "serial") {
-    throw UsageError("--backend: expected sim or serial, got '" + opt.backend.kind + "'");
+  try {
+    opt.backend.kind = host::parseBackendKind(a.value("backend", "sim"), "--backend");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
   opt.backend.robot_yaml = opt.host.robot_file;
   opt.backend.noise = a.value("noise", "realistic");
   opt.backend.plant_yaml = a.value("plant", "");
-  if (!opt.backend.plant_yaml.empty() && opt.backend.kind != "sim") {
+  if (!opt.backend.plant_yaml.empty() && opt.backend.kind != host::BackendKind::Sim) {
     throw UsageError("--plant: only with --backend sim (the serial backend's plant is the robot)");
   }
   opt.backend.port = a.value("port", "");
-  if (opt.backend.kind == "serial" && opt.backend.port.empty()) {
+  if (opt.backend.kind == host::BackendKind::Serial && opt.backend.port.empty()) {
     throw UsageError("--backend serial needs --port DEV");
   }
   opt.backend.baud =
@@ -129,7 +130,7 @@ int cmdRun(int argc, char** argv) {
   try {
     for (const std::string& f : a.positional()) routes.push_back(loadRoute(f));
     checkRoutesRunTime(routes, opt.host);
-    if (opt.backend.kind == "sim") checkRoutesFit(routes, opt.backend);
+    if (opt.backend.kind == host::BackendKind::Sim) checkRoutesFit(routes, opt.backend);
   } catch (const RouteError& e) {
     throw UsageError(e.what());
   }
@@ -153,7 +154,7 @@ int cmdRun(int argc, char** argv) {
         RunResult header;
         header.name = r.name;
         header.mode = r.mode_name;
-        header.noise = opt.backend.kind == "sim" ? opt.backend.noise : "n/a";
+        header.noise = opt.backend.kind == host::BackendKind::Sim ? opt.backend.noise : "n/a";
         header.seed = opt.backend.seed;
         header.estimator = opt.paper_estimator ? "paper" : "omni";
         const std::string name = trials > 1 ? stem + "-seed" + std::to_string(header.seed) : stem;

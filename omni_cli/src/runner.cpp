@@ -27,9 +27,10 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   res.file = route.file;
   res.name = route.name;
   res.mode = route.mode_name;
-  res.noise = opt.backend.kind == "sim" ? opt.backend.noise : "n/a (not simulated here)";
+  res.noise =
+      opt.backend.kind == host::BackendKind::Sim ? opt.backend.noise : "n/a (not simulated here)";
   res.seed = opt.backend.seed;
-  res.backend = opt.backend.kind;
+  res.backend = host::toString(opt.backend.kind);
   res.estimator = opt.paper_estimator ? "paper" : "omni";
   res.waypoints = static_cast<int>(route.waypoints.size());
   res.target = finalTarget(route);
@@ -64,7 +65,8 @@ RunResult runRoute(const Route& route, const RunOptions& opt) {
   auto next = [&]() -> const host::DriveStep& {
     if (!sup.step(2.0)) {
       sup.stopNow();
-      throw std::runtime_error("omni: no sample from the '" + opt.backend.kind +
+      throw std::runtime_error("omni: no sample from the '" +
+                               std::string(host::toString(opt.backend.kind)) +
                                "' backend within 2 s: " + io.status().message);
     }
     return sup.lastStep();

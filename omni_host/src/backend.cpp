@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "omni_host/paced_robot_io.hpp"
+
 #ifdef OMNI_HOST_HAVE_SERIAL
 #include "omni_serial/serial_robot.hpp"
 #endif
@@ -18,21 +20,28 @@ namespace host {
 namespace {
 
 #ifdef OMNI_HOST_HAVE_SIM
+/// Every call under the PacedRobotIO's lock: the simulator is not thread-safe.
 class SimRobotView final : public SimulationView {
  public:
-  explicit SimRobotView(sim::SimRobot& robot) : robot_(robot) {}
+  SimRobotView(sim::SimRobot& robot, PacedRobotIO& io) : robot_(robot), io_(io) {}
   SimTruth groundTruth() const override {
+    const auto lock = io_.lock();
     const sim::GroundTruth g = robot_.groundTruth();
     return SimTruth{g.sim_time_s, g.pose, g.twist_world, g.twist_body};
   }
-  void resetPose(const Pose2& world_pose) override { robot_.resetPose(world_pose); }
-  void setPacing(bool realtime) override { robot_.setPacing(realtime); }
+  void resetPose(const Pose2& world_pose) override {
+    const auto lock = io_.lock();
+    robot_.resetPose(world_pose);
+  }
+  void setPacing(bool realtime) override { io_.setPacing(realtime); }
   SimArena arena() const override {
+    const auto lock = io_.lock();
     const sim::ArenaBounds a = robot_.arena();
     return SimArena{a.half_x_m, a.half_y_m};
   }
   double footprintRadiusM() const override { return sim::footprintRadiusM(robot_.config()); }
   SimSensorTruth sensorTruth() const override {
+    const auto lock = io_.lock();
     const sim::SensorTruth& t = robot_.sensorTruth();
     SimSensorTruth out;
     for (std::size_t k = 0; k < out.followers.size(); ++k) {
@@ -55,15 +64,25 @@ class SimRobotView final : public SimulationView {
 
  private:
   sim::SimRobot& robot_;
+  PacedRobotIO& io_;
 };
 #endif
 
-[[noreturn]] [[maybe_unused]] void notBuilt(const std::string& kind, const char* option) {
-  throw std::runtime_error("omni: backend '" + kind +
+[[noreturn]] [[maybe_unused]] void notBuilt(BackendKind kind, const char* option) {
+  throw std::runtime_error(std::string("omni: backend '") + toString(kind) +
                            "' is not part of this build (configured with " + option + "=OFF)");
 }
 
 }  // namespace
+
+const char* toString(BackendKind kind) { return kind == BackendKind::Serial ? "serial" : "sim"; }
+
+BackendKind parseBackendKind(const std::string& text, const std::string& option) {
+  for (const BackendKind k : {BackendKind::Sim, BackendKind::Serial}) {
+    if (text == toString(k)) return k;
+  }
+  throw std::invalid_argument(option + " = '" + text + "': allowed values: sim, serial");
+}
 
 std::string plantYaml(const BackendOptions& options) {
   return options.plant_yaml.empty() ? options.robot_yaml : options.plant_yaml;
@@ -71,20 +90,22 @@ std::string plantYaml(const BackendOptions& options) {
 
 Backend openBackend(const BackendOptions& o) {
   Backend b;
-  if (o.kind == "sim") {
+  if (o.kind == BackendKind::Sim) {
 #ifdef OMNI_HOST_HAVE_SIM
     // The robot the simulator builds: --plant's robot.yaml, else the configured one.
     const sim::SimConfig cfg = sim::loadPlantConfig(plantYaml(o), o.robot_yaml, o.noise);
     auto robot = std::make_unique<sim::SimRobot>(cfg, o.seed);
-    robot->setPacing(o.realtime);
-    b.sim = std::make_unique<SimRobotView>(*robot);
-    b.io = std::move(robot);
+    robot->setPacing(false);  // PacedRobotIO paces it, outside its lock
+    sim::SimRobot& plant = *robot;
+    auto io = std::make_unique<PacedRobotIO>(std::move(robot), o.realtime, o.wait_margin_s);
+    b.sim = std::make_unique<SimRobotView>(plant, *io);
+    b.io = std::move(io);
     return b;
 #else
     notBuilt(o.kind, "OMNI_BUILD_OMNI_SIM");
 #endif
   }
-  if (o.kind == "serial") {
+  if (o.kind == BackendKind::Serial) {
 #ifdef OMNI_HOST_HAVE_SERIAL
     // The master microcontroller (or `omni mcu-emulator`) on a serial port:
     // omni_serial/serial_robot.hpp, docs/serial_protocol.md.
@@ -99,7 +120,7 @@ Backend openBackend(const BackendOptions& o) {
     notBuilt(o.kind, "OMNI_BUILD_OMNI_SERIAL");
 #endif
   }
-  throw std::runtime_error("omni: unknown backend '" + o.kind + "' (expected sim or serial)");
+  throw std::runtime_error("omni: unknown backend kind");
 }
 
 }  // namespace host

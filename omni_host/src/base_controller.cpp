@@ -75,6 +75,19 @@ BaseController::BaseController(const HostConfig& config, const RobotInfo& info)
   }
 }
 
+void StandstillGyroMean::update(const ImuReading& imu, bool imu_valid, bool held_still) {
+  if (known_) return;
+  if (held_still) {
+    if (!imu_valid) return;
+    for (std::size_t i = 0; i < sum_rad_s_.size(); ++i) sum_rad_s_[i] += imu.gyro_rad_s[i];
+    ++samples_;
+  } else if (samples_ > 0) {
+    for (std::size_t i = 0; i < sum_rad_s_.size(); ++i)
+      bias_rad_s_[i] = sum_rad_s_[i] / static_cast<double>(samples_);
+    known_ = true;
+  }
+}
+
 const BaseState& BaseController::update(const SensorSample& sample, bool held_still) {
   BaseState& s = state_;
   s.dt_s = have_stamp_ ? sample.stamp_s - s.stamp_s : 0.0;
@@ -115,6 +128,8 @@ const BaseState& BaseController::update(const SensorSample& sample, bool held_st
       if (cfg_.use_magnetometer) absolute_yaw = s.compass_yaw_rad;
     }
   }
+
+  gyro_mean_.update(sample.imu, sample.imu_valid, held_still);
 
   const double dt = first ? 0.0 : s.dt_s;
   s.estimate = estimator_.update(sample.follower_counts,

@@ -23,7 +23,7 @@ const std::string kConfig = OMNI_TEST_CONFIG_DIR;
 RunOptions options(const std::string& noise, std::uint64_t seed, bool paper = false) {
   RunOptions o;
   o.host = host::loadHostConfig(kConfig + "/robot.yaml", kConfig + "/control.yaml");
-  o.backend.kind = "sim";
+  o.backend.kind = host::BackendKind::Sim;
   o.backend.robot_yaml = kConfig + "/robot.yaml";
   o.backend.noise = noise;
   o.backend.seed = seed;

@@ -31,7 +31,7 @@ struct SimSession {
   Pose2 frame{-0.5, -0.5, 0.0};
   explicit SimSession(std::uint64_t seed, const std::string& noise = "realistic") {
     BackendOptions o;
-    o.kind = "sim";
+    o.kind = host::BackendKind::Sim;
     o.robot_yaml = kConfig + "/robot.yaml";
     o.noise = noise;
     o.seed = seed;

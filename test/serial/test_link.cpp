@@ -71,7 +71,7 @@ TEST(SerialLink, HandshakeInfoAndCleanTelemetry) {
 TEST(SerialLink, BackendFactoryOpensSerial) {
   EmulatorProcess emu({"--speed", "4"});
   omni::host::BackendOptions o;
-  o.kind = "serial";
+  o.kind = omni::host::BackendKind::Serial;
   o.port = emu.pty();
   omni::host::Backend b = omni::host::openBackend(o);
   auto& io = b.io;

@@ -1,6 +1,11 @@
 /// @file backend.hpp
-/// @brief Opens the robot I/O backend by name: the Bullet simulator ("sim")
+/// @brief Opens the robot I/O backend by kind: the Bullet simulator ("sim")
 ///        or the serial link to the master microcontroller ("serial").
+///
+/// Both backends returned are thread-safe: the serial one by itself, the
+/// simulator behind a PacedRobotIO (paced_robot_io.hpp), which also paces it
+/// to the wall clock when `realtime` is set. One thread may wait for samples
+/// while others send set points or ask the SimulationView.
 ///
 /// The factory returns the RobotIO and, for a simulator only, a
 /// SimulationView: what evaluation and visualisation code may ask of a
@@ -20,17 +25,32 @@
 namespace omni {
 namespace host {
 
+enum class BackendKind { Sim, Serial };
+
+/// "sim" or "serial".
+const char* toString(BackendKind kind);
+
+/// The kind named `text` ("sim" or "serial"). Throws std::invalid_argument
+/// "<option> = '<text>': allowed values: sim, serial", `option` being how the
+/// caller names it (e.g. "--backend", "parameter '~backend'").
+BackendKind parseBackendKind(const std::string& text, const std::string& option);
+
 struct BackendOptions {
-  std::string kind = "sim";  ///< "sim" or "serial"
-  std::string robot_yaml;    ///< robot.yaml (sim: the whole model)
+  BackendKind kind = BackendKind::Sim;
+  std::string robot_yaml;  ///< robot.yaml (sim: the whole model)
   /// sim: robot.yaml of the robot the simulator builds (`--plant`), while
   /// the host keeps believing robot_yaml; empty = robot_yaml.
   std::string plant_yaml;
   std::string noise = "realistic";  ///< sim: profile name or file
   std::uint64_t seed = 1;           ///< sim: seed of every random source
-  bool realtime = false;            ///< sim: pace to the wall clock
-  std::string port;                 ///< serial: device path
-  int baud = 115200;                ///< serial: line rate [baud]
+  /// sim: waitForSample() paced on a fixed grid of sample periods against
+  /// the wall clock (false: as fast as possible).
+  bool realtime = false;
+  /// sim, realtime: waitForSample() returns this long before each grid
+  /// point [s], so that the caller's publishing lands on the grid.
+  double wait_margin_s = 0.0;
+  std::string port;   ///< serial: device path
+  int baud = 115200;  ///< serial: line rate [baud]
 };
 
 /// The simulator's truth (evaluation only: estimators and controllers use
@@ -85,7 +105,7 @@ class SimulationView {
   virtual SimTruth groundTruth() const = 0;
   /// Places the robot at `world_pose`, at rest (encoder counters keep counting).
   virtual void resetPose(const Pose2& world_pose) = 0;
-  /// true: waitForSample() paced to the wall clock; false: as fast as possible.
+  /// true: waitForSample() paced to the wall clock (BackendOptions::realtime).
   virtual void setPacing(bool realtime) = 0;
   virtual SimArena arena() const = 0;
   /// Radius of the circle about base_link that holds the chassis [m].
@@ -97,7 +117,7 @@ class SimulationView {
 /// An opened backend. `sim` is declared after `io`, so it is destroyed first.
 struct Backend {
   std::unique_ptr<RobotIO> io;
-  std::unique_ptr<SimulationView> sim;  ///< nullptr unless kind == "sim"
+  std::unique_ptr<SimulationView> sim;  ///< nullptr unless kind == BackendKind::Sim
 };
 
 /// The robot.yaml the simulator builds: plant_yaml if set, else robot_yaml.

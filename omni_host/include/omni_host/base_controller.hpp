@@ -73,6 +73,29 @@ struct BaseState {
   std::uint64_t samples = 0;  ///< samples processed since reset
 };
 
+/// Per-axis gyro bias: the mean rate over the first stretch of samples the
+/// robot is held still (the standstill calibration), known once that
+/// stretch ends. PoseEstimator's own bias is the yaw axis only; this one is
+/// what a full bias-corrected IMU reading (ROS imu/data) subtracts.
+class StandstillGyroMean {
+ public:
+  /// One sample: counted while held still with a valid IMU reading, until
+  /// the first sample that is not held still closes the stretch.
+  void update(const ImuReading& imu, bool imu_valid, bool held_still);
+  /// Whether the stretch has ended with at least one sample in it.
+  bool known() const { return known_; }
+  /// The mean per axis (x, y, z) [rad/s]; zero until known().
+  const std::array<double, 3>& biasRadS() const { return bias_rad_s_; }
+  /// Samples in the mean (so far, while the stretch lasts).
+  std::uint64_t samples() const { return samples_; }
+
+ private:
+  std::array<double, 3> sum_rad_s_{};
+  std::array<double, 3> bias_rad_s_{};
+  std::uint64_t samples_ = 0;
+  bool known_ = false;
+};
+
 class BaseController {
  public:
   BaseController(const HostConfig& config, const RobotInfo& info);
@@ -85,6 +108,9 @@ class BaseController {
 
   /// Whether the gyro bias estimate is valid (after enough standstill).
   bool gyroBiasValid() const { return estimator_.gyroBias().valid; }
+  /// The per-axis gyro mean over the standstill calibration (kept across
+  /// reset(): it belongs to the sensor, not to the odometry).
+  const StandstillGyroMean& standstillGyroMean() const { return gyro_mean_; }
 
   /// Body twist command -> wheel set points [rad/s]: per-axis limits (with
   /// acceleration limits over dt_s), IK, saturation keeping the direction.
@@ -129,6 +155,7 @@ class BaseController {
   bool have_compass_offset_ = false;
   double compass_offset_rad_ = 0.0;
   Pose2 start_{};
+  StandstillGyroMean gyro_mean_;
 };
 
 }  // namespace host
