@@ -34,10 +34,17 @@ target_include_directories(omni_ros_edge SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
 add_dependencies(omni_ros_edge omni_driver_config_h ${PROJECT_NAME}_generate_messages_cpp)
 target_link_libraries(omni_ros_edge PUBLIC omni_host ${catkin_LIBRARIES})
 
-add_executable(omni_driver
+# The driver: wiring and the loop, commands, publishing, diagnostics. A
+# library, so that a test can run several drivers in one process.
+add_library(omni_ros_driver STATIC
   src/omni_driver.cpp
-  src/omni_driver_node.cpp)
-target_link_libraries(omni_driver PRIVATE omni_ros_edge)
+  src/driver_commands.cpp
+  src/driver_publisher.cpp
+  src/driver_diagnostics.cpp)
+target_link_libraries(omni_ros_driver PUBLIC omni_ros_edge)
+
+add_executable(omni_driver src/omni_driver_node.cpp)
+target_link_libraries(omni_driver PRIVATE omni_ros_driver)
 
 # Benchmark node: odom/tf rates and cmd_vel -> wheel set point latency
 # (omni_ros/scripts/bench_driver.sh runs it next to the driver).

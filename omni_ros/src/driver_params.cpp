@@ -84,7 +84,6 @@ void requireFrameId(const std::string& name, const std::string& value) {
 }
 
 void validate(const DriverParams& p) {
-  requireOneOf("backend", p.backend, {"sim", "serial"});
   requireFrameId("odom_frame", p.odom_frame);
   requireFrameId("base_frame", p.base_frame);
   requireFrameId("imu_frame", p.imu_frame);
@@ -114,7 +113,7 @@ void validate(const DriverParams& p) {
   requireRange("sim/initial_pose[0]", p.sim_initial_pose[0], -100.0, 100.0);
   requireRange("sim/initial_pose[1]", p.sim_initial_pose[1], -100.0, 100.0);
   requireRange("sim/initial_pose[2]", p.sim_initial_pose[2], -kPi, kPi);
-  if (p.backend == "serial") {
+  if (p.backend == host::BackendKind::Serial) {
     if (p.serial_port.empty())
       fail("serial/port", "''", "expected a device path such as /dev/ttyUSB0");
     bool standard = false;
@@ -132,7 +131,13 @@ void validate(const DriverParams& p) {
 
 DriverParams readDriverParams(const ros::NodeHandle& pnh) {
   DriverParams p;
-  readString(pnh, "backend", p.backend);
+  std::string backend = host::toString(p.backend);
+  readString(pnh, "backend", backend);
+  try {
+    p.backend = host::parseBackendKind(backend, "parameter '~backend'");
+  } catch (const std::invalid_argument& e) {
+    throw ParameterError(e.what());
+  }
   readString(pnh, "robot_config", p.robot_config);
   readString(pnh, "control_config", p.control_config);
   readString(pnh, "calibration_file", p.calibration_file);
@@ -159,8 +164,8 @@ DriverParams readDriverParams(const ros::NodeHandle& pnh) {
   readInt(pnh, "serial/baud", p.serial_baud);
   ros::NodeHandle global;
   global.param("/use_sim_time", p.sim_publish_clock, false);
-  if (p.sim_publish_clock && p.backend != "sim") {
-    fail("backend", "'" + p.backend + "'",
+  if (p.sim_publish_clock && p.backend != host::BackendKind::Sim) {
+    fail("backend", std::string("'") + host::toString(p.backend) + "'",
          "/use_sim_time is set but only the sim backend can publish /clock");
   }
   validate(p);

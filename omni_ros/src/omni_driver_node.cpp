@@ -1,4 +1,4 @@
-// omni_driver: thin main. All behaviour is in OmniDriver (omni_driver.cpp).
+// omni_driver: thin main. All behaviour is in OmniDriver (omni_driver.hpp and its parts).
 #include <ros/ros.h>
 
 #include <csignal>

@@ -28,4 +28,11 @@ target_compile_definitions(ros_test_driver_shutdown PRIVATE OMNI_DRIVER_EXECUTAB
 add_dependencies(ros_test_driver_shutdown omni_mcu_emulator)
 # omni_teleop through a real terminal (tmux) against the sim driver.
 target_compile_definitions(ros_test_teleop PRIVATE OMNI_TELEOP="${PROJECT_SOURCE_DIR}/omni_ros/scripts/omni_teleop")
+# Two drivers in this one process: the test links the driver itself.
+add_rostest_gtest(ros_test_two_drivers_in_process two_drivers_in_process.test
+  test_two_drivers_in_process.cpp)
+target_include_directories(ros_test_two_drivers_in_process PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ros_test_two_drivers_in_process omni_ros_driver GTest::gtest)
+target_compile_definitions(ros_test_two_drivers_in_process PRIVATE
+  OMNI_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_compile_definitions(ros_test_bad_param PRIVATE OMNI_DRIVER_EXECUTABLE="$<TARGET_FILE:omni_driver>")

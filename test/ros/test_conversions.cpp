@@ -227,7 +227,7 @@ TEST(Parameters, MessagesNameParameterValueAndRange) {
   p.base_frame = "odom";
   EXPECT_THROW(validate(p), ParameterError);
   p = DriverParams{};
-  p.backend = "serial";
+  p.backend = host::BackendKind::Serial;
   p.serial_baud = 12345;
   EXPECT_THROW(validate(p), ParameterError);
   p.serial_baud = 115200;

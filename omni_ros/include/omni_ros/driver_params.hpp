@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "omni_core/limits.hpp"
+#include "omni_host/backend.hpp"
 
 namespace ros {
 class NodeHandle;
@@ -29,9 +30,9 @@ class ParameterError : public std::runtime_error {
 
 struct DriverParams {
   // Backend and configuration files
-  std::string backend = "sim";  ///< ~backend: "sim" or "serial"
-  std::string robot_config;     ///< ~robot_config: robot.yaml path ("" = package default)
-  std::string control_config;   ///< ~control_config: control.yaml path ("" = package default)
+  host::BackendKind backend = host::BackendKind::Sim;  ///< ~backend: "sim" or "serial"
+  std::string robot_config;    ///< ~robot_config: robot.yaml path ("" = package default)
+  std::string control_config;  ///< ~control_config: control.yaml path ("" = package default)
   /// ~calibration_file: an `omni calibrate` file applied to robot.yaml ("" = none)
   std::string calibration_file;
 

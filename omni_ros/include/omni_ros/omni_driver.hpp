@@ -6,46 +6,51 @@
 ///        and omni structs; all estimation, limiting, kinematics and drive
 ///        rules live in omni_host / omni_core.
 ///
+/// Parts: this class reads the parameters and wires the rest (construction,
+/// backend, the sample loop: omni_driver.cpp) and takes the commands
+/// (cmd_vel, goals, services, dynamic_reconfigure: driver_commands.cpp);
+/// DriverPublisher publishes, DriverDiagnostics reports.
+///
 /// Threads: the sample loop runs in run() (the caller's thread); callbacks
-/// (cmd_vel, goals, services) run on one AsyncSpinner thread. One mutex
-/// guards the supervisor. The loop waits for each sample *outside* that
-/// mutex, so a cmd_vel callback waits at most for one supervisor step
-/// before its set points reach the backend. The simulator is not
-/// thread-safe and unpaced here: the driver wraps it in a locking RobotIO
-/// and paces the loop itself on a fixed grid of sample periods.
+/// run on one AsyncSpinner thread over this driver's own callback queue, so
+/// that several drivers, each with its own namespace and backend, can run
+/// in one process. One mutex guards the supervisor. The loop waits for each
+/// sample *outside* that mutex (both backends are thread-safe, the
+/// simulator paced on a wall-clock grid by omni_host), so a cmd_vel
+/// callback waits at most for one supervisor step before its set points
+/// reach the backend.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
-#include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <omni_robot/SetPose.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
-#include <sensor_msgs/Imu.h>
-#include <sensor_msgs/JointState.h>
-#include <sensor_msgs/MagneticField.h>
 #include <std_srvs/Empty.h>
 #include <std_srvs/SetBool.h>
-#include <tf2_ros/static_transform_broadcaster.h>
-#include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include "omni_core/waypoint_follower.hpp"
 #include "omni_host/backend.hpp"
 #include "omni_host/drive_supervisor.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_io/robot_io.hpp"
-#include "omni_ros/conversions.hpp"
+#include "omni_ros/driver_diagnostics.hpp"
 #include "omni_ros/driver_params.hpp"
+#include "omni_ros/driver_publisher.hpp"
+#include "omni_ros/log_throttle.hpp"
 
 namespace omni {
 namespace ros_driver {
@@ -55,20 +60,64 @@ class OmniDriver {
   static constexpr int kMaxWaypoints = host::DriveSupervisor::kMaxWaypoints;
   using Clock = std::chrono::steady_clock;
 
-  /// Reads and validates the parameters, opens the backend, advertises.
-  /// Throws ParameterError (bad parameter) or std::runtime_error (config
-  /// files, backend).
+  /// Reads and validates the parameters (from `pnh`), opens the backend,
+  /// advertises (on `nh` and `pnh`). Throws ParameterError (bad parameter)
+  /// or std::runtime_error (config files, backend).
   OmniDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   ~OmniDriver();
   OmniDriver(const OmniDriver&) = delete;
   OmniDriver& operator=(const OmniDriver&) = delete;
 
-  /// The sample loop; returns when ROS shuts down.
+  /// The sample loop; returns when ROS shuts down or after requestStop(),
+  /// leaving the wheels stopped.
   void run();
+  /// Ends run() after its current sample (any thread).
+  void requestStop() { stop_requested_ = true; }
 
   const DriverParams& params() const { return params_; }
 
  private:
+  /// Under mutex_: what the callbacks hand to the loop and the diagnostics.
+  struct Shared {
+    RuntimeParams runtime{};          // dynamic_reconfigure's values
+    bool runtime_dirty = true;        // the loop hands runtime to the publisher
+    bool markers_dirty = false;       // the route changed: the loop republishes its markers
+    bool odom_reset_pending = false;  // the loop re-anchors world -> odom (simulation)
+    bool watchdog_tripped = false;    // since the last accepted cmd_vel
+    std::uint64_t rejected_commands = 0;
+    std::uint64_t service_calls = 0;
+    LinkStatus link{};
+  };
+  /// What one pass of the loop publishes, copied under mutex_.
+  struct LoopStep {
+    host::BaseState state{};
+    host::StandstillGyroMean gyro{};
+    host::SimTruth truth{};
+    bool reset_anchor = false;
+    std::optional<RuntimeParams> runtime;
+    std::optional<visualization_msgs::MarkerArray> markers;
+  };
+  /// Where the commands arrive.
+  struct Inputs {
+    ros::Subscriber cmd_vel, goal, path, initialpose;
+    ros::ServiceServer reset_odometry, emergency_stop, set_pose, reconfigure;
+    ros::Publisher reconfigure_descriptions, reconfigure_updates;
+  };
+
+  // Construction and the loop (omni_driver.cpp).
+  void loadConfig();
+  void openBackend(const std::string& robot_yaml);
+  void startSupervisor();
+  void subscribe();
+  void startDiagnostics();
+  void loopOnce();
+  LoopStep stepLocked(bool got, const SensorSample& sample);
+  void publishSample(const SensorSample& sample, const LoopStep& step);
+  /// Logs the events of one supervisor step (calibration, watchdog, route end).
+  void logEventsLocked(const host::DriveStep& step);
+  DriveSnapshot snapshot();
+
+  // Commands (driver_commands.cpp; spinner thread).
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
   void onPath(const nav_msgs::Path::ConstPtr& msg);
@@ -79,80 +128,28 @@ class OmniDriver {
   /// dynamic_reconfigure's ~set_parameters (reconfigure.hpp: why not the stock server).
   bool onReconfigure(dynamic_reconfigure::Reconfigure::Request& req,
                      dynamic_reconfigure::Reconfigure::Response& res);
-
   // With mutex_ held:
   void startRouteLocked(const std::vector<Waypoint>& waypoints, const char* what);
   /// Odometry restarts at `pose` (odom frame); the loop re-anchors world -> odom.
   void setPoseLocked(const Pose2& pose, const char* why);
   /// Applies run-time parameters to the supervisor (limits, timeout, watchdog deceleration).
   void applyRuntimeLocked(const RuntimeParams& r);
-  /// Logs the events of one supervisor step (calibration, watchdog, route end).
-  void logEventsLocked(const host::DriveStep& step);
-  void publishSetpoints(const std::array<double, kNumWheels>& wheels);
 
-  void publish(const host::BaseState& state, const ros::Time& stamp);
-  void diagLink(diagnostic_updater::DiagnosticStatusWrapper& stat);
-  void diagLoop(diagnostic_updater::DiagnosticStatusWrapper& stat);
-  void diagCommand(diagnostic_updater::DiagnosticStatusWrapper& stat);
-  void diagImu(diagnostic_updater::DiagnosticStatusWrapper& stat);
-  void diagMotors(diagnostic_updater::DiagnosticStatusWrapper& stat);
-  void publishWorldToOdom(const Pose2& world_pose_of_odom);
-
+  // Declared first, destroyed last: the subscriptions refer to it.
+  ros::CallbackQueue callbacks_;
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   DriverParams params_;
   host::HostConfig config_;
-  host::Backend backend_;           // io (and sim view: ground truth, placing, arena)
-  std::unique_ptr<RobotIO> io_;     // what the supervisor drives (the simulator behind a lock)
-  bool pace_on_wall_grid_ = false;  // the backend does not pace itself (the unpaced simulator)
-  std::unique_ptr<host::DriveSupervisor> sup_;
-  double period_s_ = 0.01;
-  Clock::time_point epoch_{};  // the supervisor's clock: seconds since epoch_
-
-  // Guarded by mutex_.
+  host::Backend backend_;                       // io (and sim view: ground truth, placing, arena)
+  std::unique_ptr<DriverPublisher> publisher_;  // outlives sup_ (its set point observer)
   std::mutex mutex_;
-  RuntimeParams runtime_{};    // dynamic_reconfigure's values
-  bool runtime_dirty_ = true;  // the loop copies runtime_ into published_
-  std::uint64_t service_calls_ = 0;
-  bool watchdog_tripped_ = false;  // since the last accepted cmd_vel (diagnostics)
-  std::uint64_t rejected_commands_ = 0;
-  bool markers_dirty_ = false;
-  bool odom_reset_pending_ = false;
-  LinkStatus link_{};
-
-  // Loop-thread only.
-  std::uint64_t diag_samples_ = 0;
-  Clock::time_point diag_since_{};
-  double max_loop_s_ = 0.0;
-  double diag_max_loop_s_ = 0.0;
-  double diag_rate_hz_ = 0.0;
-  RuntimeParams published_{};               // covariances and publish_tf the publishers use
-  std::array<double, 3> gyro_sum_rad_s_{};  // gyro sum over the standstill calibration
-  std::uint64_t gyro_samples_ = 0;
-  std::array<double, 3> gyro_bias_rad_s_{};  // per-axis bias subtracted in imu/data
-  bool gyro_bias_known_ = false;
-  host::BaseState last_state_{};  // for the IMU and motor diagnostics
-
-  // ROS interfaces
-  ros::Subscriber cmd_vel_sub_, goal_sub_, path_sub_, initialpose_sub_;
-  ros::Publisher odom_pub_, imu_pub_, imu_raw_pub_, mag_pub_, joint_pub_, ground_truth_pub_,
-      clock_pub_;
-  ros::Publisher markers_pub_, arena_pub_, setpoints_pub_;
-  ros::Publisher reconfigure_descriptions_pub_, reconfigure_updates_pub_;
-  ros::ServiceServer reset_srv_, estop_srv_, set_pose_srv_, reconfigure_srv_;
-  tf2_ros::TransformBroadcaster tf_;
-  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
-  diagnostic_updater::Updater updater_;
-
-  // Preallocated messages (reused every sample).
-  boost::array<double, 36> pose_cov_{}, twist_cov_{};
-  ImuNoise imu_noise_{};
-  nav_msgs::Odometry odom_msg_, truth_msg_;
-  geometry_msgs::TransformStamped tf_msg_;
-  sensor_msgs::Imu imu_msg_, imu_raw_msg_;
-  sensor_msgs::MagneticField mag_msg_;
-  sensor_msgs::JointState joint_msg_;
-  sensor_msgs::JointState setpoint_msg_;
+  Shared shared_;                               // guarded by mutex_
+  std::unique_ptr<host::DriveSupervisor> sup_;  // guarded by mutex_
+  std::unique_ptr<DriverDiagnostics> diagnostics_;
+  Inputs inputs_;
+  LogThrottle log_throttle_;
+  std::atomic<bool> stop_requested_{false};
 };
 
 }  // namespace ros_driver

@@ -1,0 +1,136 @@
+#include "omni_ros/driver_diagnostics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace omni {
+namespace ros_driver {
+
+using diagnostic_msgs::DiagnosticStatus;
+using diagnostic_updater::DiagnosticStatusWrapper;
+
+DriverDiagnostics::DriverDiagnostics(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
+                                     Setup setup, std::function<DriveSnapshot()> snapshot)
+    : setup_(std::move(setup)), snapshot_(std::move(snapshot)), updater_(nh, pnh) {
+  loop_.since = Clock::now();
+  updater_.setHardwareID(setup_.hardware_id);
+  updater_.add("backend link", this, &DriverDiagnostics::link);
+  updater_.add("sample loop", this, &DriverDiagnostics::loop);
+  updater_.add("command", this, &DriverDiagnostics::command);
+  updater_.add("imu", this, &DriverDiagnostics::imu);
+  updater_.add("motors", this, &DriverDiagnostics::motors);
+}
+
+void DriverDiagnostics::onLoop(bool got, const host::BaseState& state, double loop_s) {
+  if (got) {
+    ++loop_.samples;
+    last_state_ = state;
+  }
+  loop_.max_loop_s = std::max(loop_.max_loop_s, loop_s);
+}
+
+void DriverDiagnostics::link(DiagnosticStatusWrapper& stat) {
+  const DriveSnapshot d = snapshot_();
+  const LinkStatus& link = d.link;
+  if (!link.connected) {
+    stat.summary(DiagnosticStatus::ERROR,
+                 "disconnected" + (link.message.empty() ? "" : ": " + link.message));
+  } else if (link.fault) {
+    stat.summary(DiagnosticStatus::ERROR, "fault: " + link.message);
+  } else if (!link.message.empty()) {
+    stat.summary(DiagnosticStatus::WARN, link.message);
+  } else {
+    stat.summary(DiagnosticStatus::OK, "connected");
+  }
+  stat.add("backend", setup_.backend);
+  stat.add("samples received", link.samples_received);
+  stat.add("samples lost", link.samples_lost);
+  stat.add("sample timeouts", d.sample_timeouts);
+  for (int i = 0; i < link.num_counters; ++i)
+    stat.add(link.counters[i].name, link.counters[i].value);
+}
+
+void DriverDiagnostics::loop(DiagnosticStatusWrapper& stat) {
+  const Clock::time_point now = Clock::now();
+  const double window_s = std::chrono::duration<double>(now - loop_.since).count();
+  const double rate_hz = window_s > 0.0 ? static_cast<double>(loop_.samples) / window_s : 0.0;
+  const double max_loop_s = loop_.max_loop_s;
+  loop_ = LoopStats{0, now, 0.0};
+  const double expected = 1.0 / setup_.sample_period_s;
+  if (rate_hz < 0.9 * expected) {
+    stat.summaryf(DiagnosticStatus::WARN, "sample rate %.1f Hz, expected %.1f Hz", rate_hz,
+                  expected);
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "%.1f Hz", rate_hz);
+  }
+  stat.add("expected rate [Hz]", expected);
+  stat.add("measured rate [Hz]", rate_hz);
+  stat.add("max publish time [ms]", max_loop_s * 1e3);
+}
+
+void DriverDiagnostics::command(DiagnosticStatusWrapper& stat) {
+  const DriveSnapshot d = snapshot_();
+  const char* mode = host::toString(d.state);
+  if (d.state == host::DriveState::kEmergencyStop) {
+    stat.summary(DiagnosticStatus::WARN, "emergency stop set");
+  } else if (d.state == host::DriveState::kCalibrating) {
+    stat.summary(DiagnosticStatus::OK, "learning the gyro bias at standstill");
+  } else if (d.watchdog_tripped) {
+    stat.summary(DiagnosticStatus::WARN, "cmd_vel watchdog tripped: wheels ramped to zero");
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "%s", mode);
+  }
+  const host::Deceleration& dec = d.watchdog_deceleration;
+  stat.add("mode", mode);
+  stat.add("emergency stop", d.emergency_stop);
+  stat.add("calibrating", d.state == host::DriveState::kCalibrating);
+  stat.add("cmd_vel timeout [s]", d.cmd_vel_timeout_s);
+  stat.addf("watchdog deceleration [m/s^2, m/s^2, rad/s^2]", "%g, %g, %g", dec.ax_m_s2, dec.ay_m_s2,
+            dec.alpha_rad_s2);
+  stat.add("watchdog tripped", d.watchdog_tripped);
+  stat.add("watchdog trips", d.watchdog_trips);
+  stat.add("rejected non-finite commands", d.rejected_commands);
+  if (d.route_active) stat.add("route waypoints", d.route_waypoints);
+}
+
+void DriverDiagnostics::imu(DiagnosticStatusWrapper& stat) {
+  const host::StandstillGyroMean gyro = snapshot_().gyro;
+  const host::BaseState& s = last_state_;
+  if (!s.imu_valid) {
+    stat.summary(DiagnosticStatus::WARN, "no IMU reading yet");
+  } else if (!gyro.known()) {
+    stat.summary(DiagnosticStatus::OK,
+                 "learning the gyro bias at standstill (imu/data starts after it)");
+  } else {
+    stat.summary(DiagnosticStatus::OK, "bias-corrected rates on imu/data");
+  }
+  constexpr std::array<const char*, 3> kAxis{"x", "y", "z"};
+  for (std::size_t i = 0; i < kAxis.size(); ++i) {
+    stat.add(std::string("gyro bias ") + kAxis[i] + " [rad/s]", gyro.biasRadS()[i]);
+    stat.add(std::string("accel ") + kAxis[i] + " [m/s^2]", s.imu.accel_m_s2[i]);
+  }
+  stat.add("calibration samples", gyro.samples());
+}
+
+void DriverDiagnostics::motors(DiagnosticStatusWrapper& stat) {
+  const std::array<double, kNumWheels> setpoints = snapshot_().setpoints_rad_s;
+  const double limit = setup_.max_wheel_speed_rad_s;
+  double worst = 0.0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    worst = std::max(worst, std::abs(setpoints[i]) / limit);
+    stat.add("wheel " + std::to_string(i + 1) + " set point [rad/s]", setpoints[i]);
+    stat.add("wheel " + std::to_string(i + 1) + " measured [rad/s]",
+             last_state_.wheel_speed_rad_s[i]);
+  }
+  stat.add("max wheel speed [rad/s]", limit);
+  if (worst >= 0.999) {
+    stat.summary(DiagnosticStatus::WARN,
+                 "a wheel set point is at the speed limit (commands are scaled down)");
+  } else {
+    stat.summaryf(DiagnosticStatus::OK, "peak set point %.0f %% of the limit", worst * 100.0);
+  }
+}
+
+}  // namespace ros_driver
+}  // namespace omni
