@@ -101,7 +101,7 @@ void readMeasurements(const Args& a, CalibrateSetup& s) {
   for (const auto& l : s.check) names.push_back(l.name);
   s.from_file = a.has("measurements");
   if (s.from_file) s.offsets = loadMeasurements(a.value("measurements", ""), names);
-  s.ask = a.flag("ask") || (s.backend.kind == "serial" && !s.from_file);
+  s.ask = a.flag("ask") || (s.backend.kind == host::BackendKind::Serial && !s.from_file);
   if (s.ask && s.from_file) throw UsageError("--ask and --measurements exclude each other");
   s.source = s.from_file ? a.value("measurements", "")
              : s.ask     ? std::string("typed in")
@@ -179,7 +179,7 @@ host::FitResult fitRoutine(const CalibrateSetup& s, const host::RoutineResult& r
   host::Calibration& cal = fit.calibration;
   cal.created_utc = utcNow();
   cal.robot_file = s.nominal.robot_file;
-  cal.backend = s.backend.kind;
+  cal.backend = host::toString(s.backend.kind);
   cal.measurements = s.source;
   cal.routine_duration_s = run.duration_s;
   cal.umbmark_before_m = host::umbmarkEmaxSyst(run.squares);
@@ -217,7 +217,8 @@ void printCalibrateJson(std::ostream& o, const CalibrateSetup& s, const Calibrat
     o << ", " << jsonString(key) << ": " << jsonNumber(v);
   };
   const host::Calibration& cal = r.cal;
-  o << "{\"file\": " << jsonString(s.out_path) << ", \"backend\": " << jsonString(s.backend.kind)
+  o << "{\"file\": " << jsonString(s.out_path)
+    << ", \"backend\": " << jsonString(host::toString(s.backend.kind))
     << ", \"seed\": " << s.backend.seed;
   number("routine_s", cal.routine_duration_s);
   number("validation_s", cal.validation_duration_s);

@@ -108,7 +108,7 @@ std::optional<host::Calibration> emulatedTruth(std::vector<char*> args, const ho
     return std::nullopt;
   }
   host::BackendOptions bo;
-  bo.kind = "sim";
+  bo.kind = host::BackendKind::Sim;
   bo.robot_yaml = h.robot_file;
   bo.plant_yaml = eo.plant_yaml;
   bo.noise = eo.noise;

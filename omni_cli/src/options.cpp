@@ -51,18 +51,20 @@ std::uint64_t seedOption(const Args& a) {
 
 host::BackendOptions backendOptions(const Args& a, const host::HostConfig& host) {
   host::BackendOptions bo;
-  bo.kind = a.value("backend", "sim");
-  if (bo.kind != "sim" && bo.kind != "serial") {
-    throw UsageError("--backend: expected sim or serial, got '" + bo.kind + "'");
+  try {
+    bo.kind = host::parseBackendKind(a.value("backend", "sim"), "--backend");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
   bo.robot_yaml = host.robot_file;
   bo.noise = noiseOption(a);
   bo.plant_yaml = a.value("plant", "");
-  if (a.has("plant") && bo.kind != "sim") {
+  if (a.has("plant") && bo.kind != host::BackendKind::Sim) {
     throw UsageError("--plant: only with --backend sim (the serial backend's plant is the robot)");
   }
   bo.port = a.value("port", "");
-  if (bo.kind == "serial" && bo.port.empty()) throw UsageError("--backend serial needs --port DEV");
+  if (bo.kind == host::BackendKind::Serial && bo.port.empty())
+    throw UsageError("--backend serial needs --port DEV");
   bo.baud = static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
   bo.seed = seedOption(a);
   return bo;

@@ -96,7 +96,7 @@ std::vector<Route> loadRoutes(const Args& a, const RunOptions& opt) {
   try {
     for (const std::string& f : a.positional()) routes.push_back(loadRoute(f));
     checkRoutesRunTime(routes, opt.host);
-    if (opt.backend.kind == "sim") checkRoutesFit(routes, opt.backend);
+    if (opt.backend.kind == host::BackendKind::Sim) checkRoutesFit(routes, opt.backend);
   } catch (const RouteError& e) {
     throw UsageError(e.what());
   }
@@ -113,7 +113,7 @@ RunResult runTrial(const Route& r, RunOptions& opt, RunPlan& plan, int t,
     RunResult header;
     header.name = r.name;
     header.mode = r.mode_name;
-    header.noise = opt.backend.kind == "sim" ? opt.backend.noise : "n/a";
+    header.noise = opt.backend.kind == host::BackendKind::Sim ? opt.backend.noise : "n/a";
     header.seed = opt.backend.seed;
     header.estimator = opt.paper_estimator ? "paper" : "omni";
     const std::string stem = artefactStem(r.name);

@@ -21,9 +21,10 @@ RunResult resultHeader(const Route& route, const RunOptions& opt) {
   res.file = route.file;
   res.name = route.name;
   res.mode = route.mode_name;
-  res.noise = opt.backend.kind == "sim" ? opt.backend.noise : "n/a (not simulated here)";
+  res.noise =
+      opt.backend.kind == host::BackendKind::Sim ? opt.backend.noise : "n/a (not simulated here)";
   res.seed = opt.backend.seed;
-  res.backend = opt.backend.kind;
+  res.backend = host::toString(opt.backend.kind);
   res.estimator = opt.paper_estimator ? "paper" : "omni";
   res.waypoints = static_cast<int>(route.waypoints.size());
   res.target = referencePolyline(route).back();
@@ -62,7 +63,7 @@ class RouteRun {
     }
     sup_.emplace(opt.host, *backend_.io, supervisorConfig(opt), host::SupervisorClock{},
                  route.start);
-    loop_.source = "from the '" + opt.backend.kind + "' backend ";
+    loop_.source = std::string("from the '") + host::toString(opt.backend.kind) + "' backend ";
     loop_.abort = [this] { return (res_.stopped_by_signal = host::StopSignals::pending()) != 0; };
   }
 
