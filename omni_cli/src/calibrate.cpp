@@ -21,6 +21,7 @@
 #include "omni_cli/report.hpp"
 #include "omni_config/args.hpp"
 #include "omni_core/angles.hpp"
+#include "omni_core/arena.hpp"
 #include "omni_core/se2.hpp"
 #include "omni_host/backend.hpp"
 #include "omni_host/stop_signals.hpp"
@@ -127,10 +128,9 @@ CalibrateSetup readSetup(const Args& a) {
 /// in the arena; returns the start frame in the simulator's world.
 Pose2 placeAtStart(host::SimulationView* sim, const host::RoutineConfig& rc) {
   if (sim == nullptr) return Pose2{};
-  const host::SimArena arena = sim->arena();
   const double half = 0.5 * rc.side_m;
-  const double reach = half + sim->footprintRadiusM();
-  if (reach > arena.half_x_m || reach > arena.half_y_m) {
+  // The square's far corner is the extreme the chassis reaches.
+  if (!footprintFits(sim->arena(), sim->footprintRadiusM(), half, half)) {
     throw UsageError("--side " + std::to_string(rc.side_m) +
                      " m: the routine's square and the chassis do not fit the arena");
   }
@@ -269,10 +269,7 @@ void printCalibrateText(std::ostream& o, const CalibrateSetup& s, const Calibrat
 int cmdCalibrate(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json", "ask"},
                withBackendOptions({"out", "measurements", "side", "validation-runs"}));
-  if (a.flag("help")) {
-    std::cout << kCalibrateUsage;
-    return 0;
-  }
+  if (printedHelp(a, kCalibrateUsage)) return 0;
   const CalibrateSetup s = readSetup(a);
   { OutputFile probe(s.out_path); }  // nothing is driven before the output can be written
 

@@ -84,10 +84,7 @@ WheelVector<4> wheelSpeedsFromStdin() {
 
 int cmdFk(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config"});
-  if (a.flag("help")) {
-    std::cout << kFkUsage;
-    return 0;
-  }
+  if (printedHelp(a, kFkUsage)) return 0;
   WheelVector<4> w;
   if (a.positional().size() == 1 && a.positional()[0] == "-") {
     w = wheelSpeedsFromStdin();

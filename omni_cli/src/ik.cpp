@@ -44,10 +44,7 @@ void printIkText(const Twist2& t, const double* rads, const double* rpm,
 
 int cmdIk(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config"});
-  if (a.flag("help")) {
-    std::cout << kIkUsage;
-    return 0;
-  }
+  if (printedHelp(a, kIkUsage)) return 0;
   if (a.positional().size() != 3) throw UsageError("ik: expected VX VY WZ (m/s, m/s, rad/s)");
   const Twist2 t{Args::number("VX", a.positional()[0]), Args::number("VY", a.positional()[1]),
                  Args::number("WZ", a.positional()[2])};

@@ -1,6 +1,7 @@
 #include "options.hpp"
 
 #include <filesystem>
+#include <iostream>
 #include <stdexcept>
 
 #include "omni_config/args.hpp"
@@ -41,6 +42,12 @@ sim::SimConfig simConfig(const Args& a, const std::string& noise) {
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
+}
+
+bool printedHelp(const Args& a, const char* usage) {
+  if (!a.flag("help")) return false;
+  std::cout << usage;
+  return true;
 }
 
 std::string noiseOption(const Args& a) { return a.value("noise", "realistic"); }

@@ -18,6 +18,10 @@ namespace cli {
 
 class Args;
 
+/// true after printing `usage` to stdout if --help (or -h) was given: the
+/// command then returns 0.
+bool printedHelp(const Args& a, const char* usage);
+
 /// `own` and the options hostConfig() and backendOptions() read, for a
 /// command's Args.
 std::set<std::string> withBackendOptions(std::set<std::string> own);

@@ -24,6 +24,7 @@
 #include "omni_protocol/protocol.hpp"
 #include "omni_serial/link_session.hpp"
 #include "omni_serial/serial_port.hpp"
+#include "options.hpp"
 
 namespace omni {
 namespace cli {
@@ -281,10 +282,7 @@ void printJson(std::ostream& os, const ProbeResult& r) {
 
 int cmdProbe(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"port", "baud", "seconds", "hello-version"});
-  if (a.flag("help")) {
-    std::cout << kProbeUsage;
-    return 0;
-  }
+  if (printedHelp(a, kProbeUsage)) return 0;
   if (!a.positional().empty())
     throw UsageError("probe: unexpected argument '" + a.positional()[0] + "'");
   const std::string port = a.value("port", "");

@@ -7,6 +7,7 @@
 
 #include "omni_config/yaml_file.hpp"
 #include "omni_core/angles.hpp"
+#include "omni_core/arena.hpp"
 #include "omni_host/host_config.hpp"
 
 namespace omni {
@@ -155,20 +156,19 @@ Placement placeRoute(const Route& route, double half_x_m, double half_y_m,
   Placement pl;
   pl.offset_x_m = -0.5 * (min_x + max_x);
   pl.offset_y_m = -0.5 * (min_y + max_y);
-  const double room_x = half_x_m - footprint_radius_m;
-  const double room_y = half_y_m - footprint_radius_m;
+  const Arena arena{half_x_m, half_y_m};
+  const ArenaRoom room = arenaRoom(arena, footprint_radius_m);
   for (std::size_t i = 0; i < route.waypoints.size(); ++i) {
     const Waypoint& w = route.waypoints[i];
-    const double wx = w.x_m + pl.offset_x_m;
-    const double wy = w.y_m + pl.offset_y_m;
-    if (std::abs(wx) > room_x + 1e-9 || std::abs(wy) > room_y + 1e-9) {
+    if (!footprintFits(arena, footprint_radius_m, w.x_m + pl.offset_x_m, w.y_m + pl.offset_y_m)) {
       std::ostringstream s;
       s.precision(4);
       s << route.file << ":" << route.waypoint_marks[i].line << ":"
         << route.waypoint_marks[i].column << ": waypoints[" << i
         << "] lies outside the arena: the route spans " << (max_x - min_x) << " x "
         << (max_y - min_y) << " m, and the robot (footprint radius " << footprint_radius_m
-        << " m) fits a route of at most " << 2.0 * room_x << " x " << 2.0 * room_y << " m";
+        << " m) fits a route of at most " << 2.0 * room.half_x_m << " x " << 2.0 * room.half_y_m
+        << " m";
       throw RouteError(s.str());
     }
   }

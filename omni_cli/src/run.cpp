@@ -165,10 +165,7 @@ int runExitCode(const std::vector<FileResults>& results) {
 int cmdRun(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
                withBackendOptions({"calibration", "trials", "out"}));
-  if (a.flag("help")) {
-    std::cout << kRunUsage;
-    return 0;
-  }
+  if (printedHelp(a, kRunUsage)) return 0;
   if (a.positional().empty()) throw UsageError("run: no waypoint file given (see omni run --help)");
   RunOptions opt = readRunOptions(a);
   RunPlan plan;

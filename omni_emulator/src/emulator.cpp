@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "omni_core/arena.hpp"
 #include "omni_fw/firmware.hpp"
 
 namespace omni {
@@ -31,16 +32,18 @@ SimConfig loadConfig(const EmulatorOptions& o) {
 
 /// --start must put the whole robot inside the arena (its footprint radius
 /// from the walls), else the plant would start inside a wall.
-void checkStart(const EmulatorOptions& o, const ArenaBounds& arena, double footprint_m) {
-  const double room_x = arena.half_x_m - footprint_m, room_y = arena.half_y_m - footprint_m;
-  if (!(std::abs(o.start_x_m) <= room_x) || !(std::abs(o.start_y_m) <= room_y) ||
+void checkStart(const EmulatorOptions& o, const ArenaBounds& bounds, double footprint_m) {
+  const Arena arena{bounds.half_x_m, bounds.half_y_m};
+  const ArenaRoom room = arenaRoom(arena, footprint_m);
+  if (!footprintFits(arena, footprint_m, o.start_x_m, o.start_y_m) ||
       !std::isfinite(o.start_yaw_rad)) {
     char msg[320];
     std::snprintf(
         msg, sizeof msg,
         "--start %g,%g: the robot (footprint radius %.3f m) does not fit the arena there; "
         "allowed x in [%.3f, %.3f] m, y in [%.3f, %.3f] m",
-        o.start_x_m, o.start_y_m, footprint_m, -room_x, room_x, -room_y, room_y);
+        o.start_x_m, o.start_y_m, footprint_m, -room.half_x_m, room.half_x_m, -room.half_y_m,
+        room.half_y_m);
     throw std::runtime_error(msg);
   }
 }

@@ -1,5 +1,7 @@
 #include "omni_ros/conversions.hpp"
 
+#include <array>
+
 #include <cmath>
 #include <sstream>
 
@@ -289,6 +291,28 @@ bool pathToWaypoints(const nav_msgs::Path& path, const std::string& odom_frame, 
   return true;
 }
 
+namespace {
+
+/// A LINE_STRIP in `frame_id` with no points yet: `width_m` wide, colour (r, g, b, a).
+visualization_msgs::Marker lineStrip(const std::string& frame_id, const std::string& ns,
+                                     double width_m, std::array<float, 4> rgba) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = frame_id;
+  m.ns = ns;
+  m.id = 0;
+  m.type = visualization_msgs::Marker::LINE_STRIP;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.scale.x = width_m;
+  m.color.r = rgba[0];
+  m.color.g = rgba[1];
+  m.color.b = rgba[2];
+  m.color.a = rgba[3];
+  return m;
+}
+
+}  // namespace
+
 visualization_msgs::MarkerArray waypointMarkers(const Pose2& start,
                                                 const std::vector<Waypoint>& wps,
                                                 const std::string& frame_id) {
@@ -299,18 +323,7 @@ visualization_msgs::MarkerArray waypointMarkers(const Pose2& start,
   arr.markers.push_back(clear);
   if (wps.empty()) return arr;
 
-  visualization_msgs::Marker line;
-  line.header.frame_id = frame_id;
-  line.ns = "route";
-  line.id = 0;
-  line.type = visualization_msgs::Marker::LINE_STRIP;
-  line.action = visualization_msgs::Marker::ADD;
-  line.pose.orientation.w = 1.0;
-  line.scale.x = 0.01;
-  line.color.r = 1.0f;
-  line.color.g = 0.6f;
-  line.color.b = 0.0f;
-  line.color.a = 0.9f;
+  visualization_msgs::Marker line = lineStrip(frame_id, "route", 0.01, {1.0f, 0.6f, 0.0f, 0.9f});
   geometry_msgs::Point p;
   p.x = start.x_m;
   p.y = start.y_m;
@@ -351,16 +364,7 @@ visualization_msgs::MarkerArray waypointMarkers(const Pose2& start,
 }
 
 visualization_msgs::Marker arenaMarker(double hx, double hy, const std::string& frame_id) {
-  visualization_msgs::Marker m;
-  m.header.frame_id = frame_id;
-  m.ns = "arena";
-  m.id = 0;
-  m.type = visualization_msgs::Marker::LINE_STRIP;
-  m.action = visualization_msgs::Marker::ADD;
-  m.pose.orientation.w = 1.0;
-  m.scale.x = 0.02;
-  m.color.r = m.color.g = m.color.b = 0.8f;
-  m.color.a = 1.0f;
+  visualization_msgs::Marker m = lineStrip(frame_id, "arena", 0.02, {0.8f, 0.8f, 0.8f, 1.0f});
   const double xs[5] = {hx, -hx, -hx, hx, hx};
   const double ys[5] = {hy, hy, -hy, -hy, hy};
   for (int i = 0; i < 5; ++i) {

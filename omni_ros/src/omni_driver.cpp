@@ -4,8 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "omni_core/angles.hpp"
 #include "omni_calibration/calibration.hpp"
+#include "omni_core/angles.hpp"
+#include "omni_core/arena.hpp"
 #include "omni_ros/reconfigure.hpp"
 
 namespace omni {
@@ -37,14 +38,16 @@ void warnUnknownParameters(const ros::NodeHandle& pnh) {
   }
 }
 
-void requireInsideArena(const Pose2& initial, const host::SimArena& a) {
-  if (std::abs(initial.x_m) <= a.half_x_m && std::abs(initial.y_m) <= a.half_y_m) return;
-  throw ParameterError("parameter '~sim/initial_pose' = [" + std::to_string(initial.x_m) + ", " +
-                       std::to_string(initial.y_m) + ", " + std::to_string(initial.yaw_rad) +
-                       "]: the position must lie inside the arena, x in [" +
-                       std::to_string(-a.half_x_m) + ", " + std::to_string(a.half_x_m) +
-                       "], y in [" + std::to_string(-a.half_y_m) + ", " +
-                       std::to_string(a.half_y_m) + "]");
+void requireInsideArena(const Pose2& initial, const host::SimulationView& sim) {
+  const double footprint_m = sim.footprintRadiusM();
+  if (footprintFits(sim.arena(), footprint_m, initial.x_m, initial.y_m)) return;
+  const ArenaRoom room = arenaRoom(sim.arena(), footprint_m);
+  auto num = [](double v) { return std::to_string(v); };
+  throw ParameterError(
+      "parameter '~sim/initial_pose' = [" + num(initial.x_m) + ", " + num(initial.y_m) + ", " +
+      num(initial.yaw_rad) + "]: the robot (footprint radius " + num(footprint_m) +
+      " m) must lie inside the arena, x in [" + num(-room.half_x_m) + ", " + num(room.half_x_m) +
+      "], y in [" + num(-room.half_y_m) + ", " + num(room.half_y_m) + "] m");
 }
 
 }  // namespace
@@ -108,7 +111,7 @@ void OmniDriver::openBackend(const std::string& robot_yaml) {
   options.baud = params_.serial_baud;
   backend_ = host::openBackend(options);
   if (backend_.sim) {
-    requireInsideArena(initialPose(params_), backend_.sim->arena());
+    requireInsideArena(initialPose(params_), *backend_.sim);
     backend_.sim->resetPose(initialPose(params_));
   }
 }

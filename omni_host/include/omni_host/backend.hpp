@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 
+#include "omni_core/arena.hpp"
 #include "omni_core/se2.hpp"
 #include "omni_io/robot_io.hpp"
 
@@ -91,11 +92,8 @@ struct SimSensorTruth {
   double gravity_m_s2 = 9.80665;
 };
 
-/// Arena extent, world frame: x in [-half_x, half_x], y in [-half_y, half_y].
-struct SimArena {
-  double half_x_m = 1.2;
-  double half_y_m = 1.2;
-};
+/// The simulated arena (omni_core/arena.hpp: its extent and the fit rule).
+using SimArena = Arena;
 
 /// What a simulated backend offers beyond RobotIO. It refers to the
 /// backend's RobotIO and must not outlive it.
