@@ -1,7 +1,8 @@
-// libFuzzer target: robot.yaml, read by both of its readers (the simulator's
-// and the host's wheel geometry) with the shipped noise profile and
-// control.yaml. Fails only with a std::runtime_error (config::ConfigError);
-// an accepted config passes validateSimConfig again.
+// libFuzzer target: robot.yaml, read by its one schema (omni_config's
+// readRobotSpec) and through the two configs mapped from it (the simulator's,
+// with the shipped noise profile, and the host's, with control.yaml). Fails
+// only with a config::ConfigError; an accepted spec passes the schema again
+// as a spec built in code (checkRobotSpec, validateSimConfig).
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -9,6 +10,7 @@
 
 #include "fuzz_util.hpp"
 #include "omni_config/config_error.hpp"
+#include "omni_config/robot_spec.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_sim/sim_config.hpp"
 
@@ -27,6 +29,17 @@ const std::string& controlText() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const config::RobotSpec spec = config::parseRobotSpec(text, "robot.yaml");
+    try {
+      config::checkRobotSpec(spec, "(accepted spec)");
+    } catch (const std::exception& e) {
+      fuzz::unexpected(e.what());  // accepted once, refused the second time
+    }
+  } catch (const config::ConfigError&) {
+  } catch (const std::exception& e) {
+    fuzz::unexpected(e.what());
+  }
   try {
     const sim::SimConfig c = sim::parseSimConfig(text, "robot.yaml", noiseText(), "realistic.yaml");
     try {

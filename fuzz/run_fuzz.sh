@@ -16,6 +16,7 @@ mkdir -p "$out"
 flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined,float-cast-overflow -fno-sanitize-recover=all
        -I"$src/omni_core/include" -I"$src/omni_io/include" -I"$src/omni_config/include"
        -I"$src/omni_host/include" -I"$src/omni_sim/include" -I"$src/omni_cli/include" -I/usr/include/eigen3
+       -I"$src/firmware/core/include"
        -DOMNI_FUZZ_CONFIG_DIR="\"$src/config\"")
 # The protocol code is moving from omni_serial/ to omni_protocol/: use whichever holds it.
 proto_inc=$src/omni_serial/include
@@ -24,7 +25,7 @@ if [[ -d $src/omni_protocol ]]; then
   proto_inc=$src/omni_protocol/include
   mapfile -t proto_src < <(ls "$src"/omni_protocol/src/*.cpp)
 fi
-config_src=("$src/omni_config/src/yaml_file.cpp")
+config_src=("$src/omni_config/src/yaml_file.cpp" "$src/omni_config/src/robot_spec.cpp")
 declare -A sources=(
   [fuzz_frame_parser]="${proto_src[*]}"
   [fuzz_waypoint_file]="${config_src[*]} $src/omni_cli/src/route.cpp"

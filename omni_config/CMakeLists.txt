@@ -5,11 +5,14 @@
 # load. Below the simulator and the host layer; no ROS, no Bullet.
 find_package(yaml-cpp REQUIRED)
 
-add_library(omni_config src/yaml_file.cpp)
+add_library(omni_config src/yaml_file.cpp src/robot_spec.cpp)
 target_include_directories(omni_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(omni_config PUBLIC omni_core yaml-cpp)
+# The robot schema checks what the firmware derives against the firmware's own
+# ranges (omni_fw/config.hpp, constants only: no link to the firmware core).
+target_include_directories(omni_config PRIVATE ${PROJECT_SOURCE_DIR}/firmware/core/include)
+target_link_libraries(omni_config PUBLIC omni_core omni_io yaml-cpp)
 set_target_properties(omni_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS omni_config
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -20,6 +20,7 @@ set(OMNI_SIM_BULLET_LIBRARIES BulletDynamics BulletCollision LinearMath)
 add_library(omni_sim
   src/sim_config.cpp
   src/plant.cpp
+  src/bullet_world.cpp
   src/sitl.cpp
   src/sim_robot.cpp
   src/tuning.cpp
@@ -31,8 +32,8 @@ target_include_directories(omni_sim SYSTEM PRIVATE ${OMNI_SIM_BULLET_INCLUDE_DIR
 target_link_directories(omni_sim PUBLIC ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
 find_package(Threads REQUIRED)
 target_link_libraries(omni_sim
-  PUBLIC omni_core omni_io omni_fw_sim
-  PRIVATE omni_config ${OMNI_SIM_BULLET_LIBRARIES} Threads::Threads util)
+  PUBLIC omni_core omni_io omni_fw_sim omni_config
+  PRIVATE ${OMNI_SIM_BULLET_LIBRARIES} Threads::Threads util)
 target_compile_definitions(omni_sim PUBLIC
   OMNI_SIM_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 set_target_properties(omni_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -201,8 +201,8 @@ std::optional<Section> Section::optionalSection(const std::string& k) {
   return section(k);
 }
 
-double Section::toNumber(const YAML::Node& n, const std::string& full_key,
-                         const Range& range) const {
+double Section::toNumber(const YAML::Node& n, const std::string& full_key, const Range& range,
+                         Shown shown) const {
   const std::string at = where(file(), markOfNode(n).line > 0 ? markOfNode(n) : mark());
   if (!n.IsScalar()) {
     throw ConfigError(at + ": key '" + full_key + "': expected a number in " + range.text() +
@@ -219,13 +219,14 @@ double Section::toNumber(const YAML::Node& n, const std::string& full_key,
   if (!range.contains(v) ||
       (std::isinf(v) && !(v > 0 ? range.hi_kind == Bound::kClosed && std::isinf(range.hi)
                                 : range.lo_kind == Bound::kClosed && std::isinf(range.lo)))) {
-    throw ConfigError(rangeMessage(at, full_key, n.Scalar(), range.text()));
+    throw ConfigError(rangeMessage(
+        at, full_key, shown == Shown::kAsWritten ? n.Scalar() : formatNumber(v), range.text()));
   }
   return v;
 }
 
-double Section::number(const std::string& k, const Range& range) {
-  return toNumber(value(k), key(k), range);
+double Section::number(const std::string& k, const Range& range, Shown shown) {
+  return toNumber(value(k), key(k), range, shown);
 }
 
 std::optional<double> Section::optionalNumber(const std::string& k, const Range& range) {
@@ -238,7 +239,7 @@ std::optional<double> Section::optionalNumber(const std::string& k, const Range&
 
 int Section::integer(const std::string& k, int lo, int hi) {
   const YAML::Node n = value(k);
-  const std::string allowed = "integers [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  const std::string allowed = integersText(lo, hi);
   long long v = 0;
   try {
     if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");

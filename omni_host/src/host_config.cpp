@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <limits>
 
+#include "omni_config/robot_spec.hpp"
 #include "omni_config/yaml_file.hpp"
 #include "omni_core/angles.hpp"
-#include "omni_io/robot_io.hpp"
 
 namespace omni {
 namespace host {
@@ -30,33 +30,14 @@ constexpr config::Range kGainPerS =
 constexpr config::Range kIntegralTimeS = aboveUpTo(0.0, kInf);  // .inf disables the I term
 constexpr config::Range kTimeS = closed(0.0, 600.0);            // standstill and settle times [s]
 
-void readGeometry(Section& root, WheelGeometry& g) {
-  Section wheels = root.section("wheels");
-  g.radius_m = wheels.number("radius_m", aboveUpTo(0.0, 1.0));
-  g.distance_m = wheels.number("distance_m", aboveUpTo(0.0, 10.0));
-}
-
-void readGeometry(Section& root, HostConfig& c) {
-  WheelGeometry g;
-  readGeometry(root, g);
-  c.wheel_radius_m = g.radius_m;
-  c.wheel_distance_m = g.distance_m;
-  Section motor = root.section("motor");
-  c.motor_counts_per_wheel_rev = motor.number("encoder_counts_per_wheel_rev", closed(1.0, 1e9));
-  c.motor_counter_bits = motor.integer("counter_bits", 8, 32);
-  Section fol = root.section("followers");
-  c.follower_counter_bits = fol.integer("counter_bits", 8, 32);
-  std::vector<Section> list = fol.list("list", kNumFollowers, kNumFollowers);
-  for (int k = 0; k < kNumFollowers; ++k) {
-    Section& f = list[static_cast<std::size_t>(k)];
-    const auto pos = f.numbers<2>("position_m", closed(-10.0, 10.0));
-    const auto dir = f.numbers<2>("rolling_direction", closed(-1.0, 1.0));
-    c.followers[k].position_m = {pos[0], pos[1]};
-    c.followers[k].rolling_direction = {dir[0], dir[1]};
-    c.followers[k].wheel_diameter_m = f.number("wheel_diameter_m", aboveUpTo(0.0, 1.0));
-    c.followers[k].counts_per_rev = f.number("counts_per_rev", closed(1.0, 1e9));
-  }
-  fol.validated([&] { return FollowerOdometry(c.followers), 0; });
+/// The geometry the host needs, mapped from robot.yaml's one schema.
+void mapGeometry(const config::RobotSpec& robot, HostConfig& c) {
+  c.wheel_radius_m = robot.wheels.radius_m;
+  c.wheel_distance_m = robot.wheels.distance_m;
+  c.motor_counts_per_wheel_rev = robot.motor.encoder_counts_per_wheel_rev;
+  c.motor_counter_bits = robot.motor.counter_bits;
+  c.follower_counter_bits = robot.followers.counter_bits;
+  c.followers = config::followerLayout(robot.followers);
 }
 
 void readControl(Section& root, HostConfig& c) {
@@ -124,18 +105,15 @@ void readControl(Section& root, HostConfig& c) {
 }  // namespace
 
 WheelGeometry loadWheelGeometry(const std::string& robot_yaml) {
-  Section root = Section::load(robot_yaml);
-  WheelGeometry g;
-  readGeometry(root, g);
-  return g;
+  const config::RobotSpec robot = config::readRobotSpec(robot_yaml);
+  return WheelGeometry{robot.wheels.radius_m, robot.wheels.distance_m};
 }
 
 HostConfig loadHostConfig(const std::string& robot_yaml, const std::string& control_yaml) {
   HostConfig c;
   c.robot_file = robot_yaml;
   c.control_file = control_yaml;
-  Section robot = Section::load(robot_yaml);
-  readGeometry(robot, c);
+  mapGeometry(config::readRobotSpec(robot_yaml), c);
   Section control = Section::load(control_yaml);
   readControl(control, c);
   return c;
@@ -146,8 +124,7 @@ HostConfig parseHostConfig(const std::string& robot_text, const std::string& rob
   HostConfig c;
   c.robot_file = robot_name;
   c.control_file = control_name;
-  Section robot = Section::parse(robot_text, robot_name);
-  readGeometry(robot, c);
+  mapGeometry(config::parseRobotSpec(robot_text, robot_name), c);
   Section control = Section::parse(control_text, control_name);
   readControl(control, c);
   return c;

@@ -1,6 +1,7 @@
 /// @file plant.cpp
-/// @brief Bullet world, motors and sensor models of omni::sim::Plant (the
-///        wheel loops are the firmware's: firmware/core, run by Sitl).
+/// @brief Motors and sensor models of omni::sim::Plant on its Bullet world
+///        (bullet_world.cpp); the wheel loops are the firmware's
+///        (firmware/core, run by Sitl).
 ///
 /// Wheel model (docs/simulator.md): each omni wheel is a sphere of the wheel
 /// radius, hinged to the chassis about its axle and driven by a DC motor
@@ -11,14 +12,12 @@
 /// passive rollers' effect without simulating them.
 #include "omni_sim/plant.hpp"
 
-#include <btBulletDynamicsCommon.h>
+#include "bullet_world.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <vector>
 
 #include "omni_core/angles.hpp"
-#include "omni_core/presets.hpp"
 #include "omni_protocol/protocol.hpp"
 #include "omni_sim/dc_motor.hpp"
 #include "omni_sim/rng.hpp"
@@ -26,59 +25,6 @@
 namespace omni {
 namespace sim {
 namespace {
-
-constexpr int kChassisUserIndex = 50;
-constexpr int kFloorUserIndex = 100;
-constexpr int kWallUserIndex = 200;
-
-/// Discrete dynamics world that steers the friction of wheel-floor contacts
-/// after collision detection and before the constraint solver.
-class OmniWorld : public btDiscreteDynamicsWorld {
- public:
-  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
-
-  btRigidBody* chassis = nullptr;
-  std::array<btVector3, kNumWheels> rolling_body{};
-
- protected:
-  void solveConstraints(btContactSolverInfo& info) override {
-    steerWheelFriction();
-    btDiscreteDynamicsWorld::solveConstraints(info);
-  }
-
- private:
-  void steerWheelFriction() {
-    const btMatrix3x3& basis = chassis->getWorldTransform().getBasis();
-    btDispatcher* d = getDispatcher();
-    const int n = d->getNumManifolds();
-    for (int m = 0; m < n; ++m) {
-      btPersistentManifold* pm = d->getManifoldByIndexInternal(m);
-      const int a = pm->getBody0()->getUserIndex();
-      const int b = pm->getBody1()->getUserIndex();
-      int wheel = -1;
-      if (a >= 0 && a < kNumWheels && b == kFloorUserIndex) wheel = a;
-      if (b >= 0 && b < kNumWheels && a == kFloorUserIndex) wheel = b;
-      if (wheel < 0) continue;
-      const btVector3 roll = basis * rolling_body[wheel];
-      for (int k = 0; k < pm->getNumContacts(); ++k) {
-        btManifoldPoint& cp = pm->getContactPoint(k);
-        const btVector3& normal = cp.m_normalWorldOnB;
-        btVector3 dir = roll - normal * roll.dot(normal);
-        const btScalar len = dir.length();
-        if (len < btScalar(1e-6)) continue;
-        dir /= len;
-        cp.m_lateralFrictionDir1 = dir;
-        cp.m_lateralFrictionDir2 = dir.cross(normal);
-        cp.m_contactMotion1 = 0;
-        cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
-      }
-    }
-  }
-};
-
-btVector3 toBt(double x, double y, double z) {
-  return btVector3(static_cast<btScalar>(x), static_cast<btScalar>(y), static_cast<btScalar>(z));
-}
 
 using Mat3 = std::array<double, 9>;  // row-major
 
@@ -118,21 +64,15 @@ struct Plant::Impl {
   double dt = 0.001;
   int imu_div = 10;
 
-  // Bullet. Destroyed in reverse order by ~Impl.
-  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
-  std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
-  std::unique_ptr<OmniWorld> world;
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::vector<std::unique_ptr<btRigidBody>> static_bodies;
-  std::unique_ptr<btRigidBody> chassis;
-  std::array<std::unique_ptr<btRigidBody>, kNumWheels> wheels;
-  std::array<std::unique_ptr<btHingeConstraint>, kNumWheels> hinges;
-
-  // Geometry (body frame).
-  std::array<btVector3, kNumWheels> wheel_pos{};
+  // Bullet (bullet_world.hpp), and shortcuts to what each step uses.
+  std::unique_ptr<BulletWorld> bullet;
+  OmniWorld* world = nullptr;
+  btRigidBody* chassis = nullptr;
+  std::array<btRigidBody*, kNumWheels> wheels{};
+  std::array<btVector3, kNumWheels> wheel_pos{};  // body frame
   std::array<btVector3, kNumWheels> axle{};
+
+  // Followers as built (body frame).
   std::array<btVector3, kNumFollowers> follower_pos{};  // contact point on the floor
   std::array<btVector3, kNumFollowers> follower_dir{};
 
@@ -167,14 +107,6 @@ struct Plant::Impl {
         rng_follower(seed, 4),
         rng_init(seed, 5) {
     validateSimConfig(cfg);
-    for (int k = 1; k < kNumFollowers; ++k) {
-      if (cfg.followers.followers[k].counts_per_rev != cfg.followers.followers[0].counts_per_rev) {
-        throw std::runtime_error(
-            "omni_sim: config key 'followers.list[" + std::to_string(k) +
-            "].counts_per_rev' differs from follower 0; RobotInfo carries one value" +
-            (cfg.robot_file.empty() ? std::string() : " (file " + cfg.robot_file + ")"));
-      }
-    }
     const auto& s = cfg.simulation;
     dt = 1.0 / s.physics_rate_hz;
     imu_div = static_cast<int>(std::lround(s.physics_rate_hz / cfg.imu.rate_hz));
@@ -188,126 +120,13 @@ struct Plant::Impl {
     resetPose(Pose2{});
   }
 
-  ~Impl() {
-    if (world) {
-      for (auto& h : hinges)
-        if (h) world->removeConstraint(h.get());
-      for (auto& w : wheels)
-        if (w) world->removeRigidBody(w.get());
-      if (chassis) world->removeRigidBody(chassis.get());
-      for (auto& b : static_bodies) world->removeRigidBody(b.get());
-    }
-    hinges = {};
-    wheels = {};
-    chassis.reset();
-    static_bodies.clear();
-    world.reset();
-    shapes.clear();
-    solver.reset();
-    broadphase.reset();
-    dispatcher.reset();
-    collision_config.reset();
-  }
-
-  btRigidBody* addStatic(btCollisionShape* shape, const btVector3& origin, double friction,
-                         int user_index) {
-    btRigidBody::btRigidBodyConstructionInfo ci(0, nullptr, shape, btVector3(0, 0, 0));
-    ci.m_startWorldTransform.setIdentity();
-    ci.m_startWorldTransform.setOrigin(origin);
-    ci.m_friction = static_cast<btScalar>(friction);
-    ci.m_restitution = 0;
-    static_bodies.push_back(std::make_unique<btRigidBody>(ci));
-    btRigidBody* b = static_bodies.back().get();
-    b->setUserIndex(user_index);
-    world->addRigidBody(b);
-    return b;
-  }
-
   void buildWorld() {
-    collision_config = std::make_unique<btDefaultCollisionConfiguration>();
-    dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
-    broadphase = std::make_unique<btDbvtBroadphase>();
-    solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-    world = std::make_unique<OmniWorld>(dispatcher.get(), broadphase.get(), solver.get(),
-                                        collision_config.get());
-    world->setGravity(toBt(0, 0, -cfg.simulation.gravity_m_s2));
-    btContactSolverInfo& si = world->getSolverInfo();
-    si.m_numIterations = cfg.simulation.solver_iterations;
-    // One friction row per contact, taken from m_lateralFrictionDir1 when the
-    // contact is flagged: the wheel contacts are flagged in OmniWorld.
-    si.m_solverMode =
-        SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
-
-    // Floor and walls.
-    const auto& a = cfg.arena;
-    shapes.push_back(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0));
-    addStatic(shapes.back().get(), btVector3(0, 0, 0), a.floor_friction, kFloorUserIndex);
-    const double hx = 0.5 * a.size_x_m, hy = 0.5 * a.size_y_m, t = a.wall_thickness_m,
-                 h = a.wall_height_m;
-    shapes.push_back(std::make_unique<btBoxShape>(toBt(0.5 * t, hy + t, 0.5 * h)));
-    btCollisionShape* wall_x = shapes.back().get();
-    shapes.push_back(std::make_unique<btBoxShape>(toBt(hx + t, 0.5 * t, 0.5 * h)));
-    btCollisionShape* wall_y = shapes.back().get();
-    addStatic(wall_x, toBt(hx + 0.5 * t, 0, 0.5 * h), a.wall_friction, kWallUserIndex);
-    addStatic(wall_x, toBt(-hx - 0.5 * t, 0, 0.5 * h), a.wall_friction, kWallUserIndex);
-    addStatic(wall_y, toBt(0, hy + 0.5 * t, 0.5 * h), a.wall_friction, kWallUserIndex);
-    addStatic(wall_y, toBt(0, -hy - 0.5 * t, 0.5 * h), a.wall_friction, kWallUserIndex);
-
-    // Chassis: octagonal prism; its origin (= COM = base_link) at wheel-axle height.
-    const auto& c = cfg.chassis;
-    const double R = cfg.wheels.radius_m;
-    auto hull = std::make_unique<btConvexHullShape>();
-    const double lx = 0.5 * c.length_m, ly = 0.5 * c.width_m, cut = c.corner_cut_m;
-    const double z0 = c.ground_clearance_m - R, z1 = z0 + c.height_m;
-    const double pts[8][2] = {{lx, ly - cut},   {lx - cut, ly},   {-lx + cut, ly}, {-lx, ly - cut},
-                              {-lx, -ly + cut}, {-lx + cut, -ly}, {lx - cut, -ly}, {lx, -ly + cut}};
-    for (const auto& p : pts) {
-      hull->addPoint(toBt(p[0], p[1], z0), false);
-      hull->addPoint(toBt(p[0], p[1], z1), false);
-    }
-    hull->recalcLocalAabb();
-    hull->setMargin(btScalar(0.001));
-    btRigidBody::btRigidBodyConstructionInfo cci(
-        static_cast<btScalar>(c.mass_kg), nullptr, hull.get(),
-        toBt(c.inertia_kg_m2[0], c.inertia_kg_m2[1], c.inertia_kg_m2[2]));
-    cci.m_friction = static_cast<btScalar>(c.friction);
-    cci.m_restitution = 0;
-    chassis = std::make_unique<btRigidBody>(cci);
-    chassis->setUserIndex(kChassisUserIndex);
-    chassis->setActivationState(DISABLE_DEACTIVATION);
-    shapes.push_back(std::move(hull));
-    world->addRigidBody(chassis.get());
-    world->chassis = chassis.get();
-
-    // Wheels: spheres hinged about the axle z x rolling_direction.
-    const auto geometry = presets::paperXBase(R, cfg.wheels.distance_m);
-    shapes.push_back(std::make_unique<btSphereShape>(static_cast<btScalar>(R)));
-    btCollisionShape* sphere = shapes.back().get();
-    const DcMotor probe(cfg.motor);
-    const double wheel_inertia = 0.4 * cfg.wheels.mass_kg * R * R + probe.reflectedInertia();
-    for (int i = 0; i < kNumWheels; ++i) {
-      const auto& g = geometry[i];
-      wheel_pos[i] = toBt(g.position_m.x(), g.position_m.y(), 0);
-      const btVector3 roll = toBt(g.rolling_direction.x(), g.rolling_direction.y(), 0);
-      world->rolling_body[i] = roll;
-      axle[i] =
-          btVector3(0, 0, 1).cross(roll);  // +w about this axle drives the contact along +roll
-      btRigidBody::btRigidBodyConstructionInfo wci(
-          static_cast<btScalar>(cfg.wheels.mass_kg), nullptr, sphere,
-          toBt(wheel_inertia, wheel_inertia, wheel_inertia));
-      wci.m_friction = static_cast<btScalar>(cfg.wheels.friction);
-      wci.m_restitution = 0;
-      wheels[i] = std::make_unique<btRigidBody>(wci);
-      wheels[i]->setUserIndex(i);
-      wheels[i]->setActivationState(DISABLE_DEACTIVATION);
-      wheels[i]->setFlags(0);  // isotropic inertia: the gyroscopic term is zero, skip it
-      world->addRigidBody(wheels[i].get());
-      hinges[i] = std::make_unique<btHingeConstraint>(*chassis, *wheels[i], wheel_pos[i],
-                                                      btVector3(0, 0, 0), axle[i], axle[i]);
-      world->addConstraint(hinges[i].get(), true);
-    }
-
-    // Follower contact points and rolling directions: drawSystematicTerms.
+    bullet = std::make_unique<BulletWorld>(cfg);
+    world = bullet->world.get();
+    chassis = bullet->chassis.get();
+    for (int i = 0; i < kNumWheels; ++i) wheels[i] = bullet->wheels[i].get();
+    wheel_pos = bullet->wheel_pos;
+    axle = bullet->axle;
   }
 
   void initNoise() {
@@ -380,14 +199,14 @@ struct Plant::Impl {
       b->clearForces();
       if (b->getBroadphaseHandle() != nullptr) {
         world->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
-            b->getBroadphaseHandle(), dispatcher.get());
+            b->getBroadphaseHandle(), bullet->dispatcher.get());
       }
     };
-    place(chassis.get(), tf);
+    place(chassis, tf);
     for (int i = 0; i < kNumWheels; ++i) {
       btTransform wt = tf;
       wt.setOrigin(tf * wheel_pos[i]);
-      place(wheels[i].get(), wt);
+      place(wheels[i], wt);
     }
     for (int i = 0; i < kNumWheels; ++i) {
       wheel_rate[i] = 0.0;

@@ -1,6 +1,7 @@
 #include "omni_sim/sitl.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -9,51 +10,28 @@ namespace sim {
 
 namespace {
 
-std::string where(const SimConfig& c) {
-  return c.robot_file.empty() ? std::string() : " (file " + c.robot_file + ")";
-}
-
-std::uint32_t wholeRatio(const SimConfig& c, const char* key, double a, double b, std::uint32_t lo,
-                         std::uint32_t hi) {
-  const double r = a / b;
-  const long n = std::lround(r);
-  if (std::abs(r - static_cast<double>(n)) > 1e-9 * std::max(1.0, r) || n < static_cast<long>(lo) ||
-      n > static_cast<long>(hi)) {
-    throw std::runtime_error(
-        "omni_sim: config key '" + std::string(key) + "' = " + std::to_string(a) +
-        " must be a whole number of firmware ticks (" + std::to_string(b) + " s) in [" +
-        std::to_string(lo) + ", " + std::to_string(hi) + "]" + where(c));
-  }
-  return static_cast<std::uint32_t>(n);
-}
+/// a / b, a whole number by robot.yaml's schema (validateSimConfig).
+std::uint32_t ticks(double a, double b) { return static_cast<std::uint32_t>(std::lround(a / b)); }
 
 }  // namespace
 
 omni_fw::Config firmwareConfig(const SimConfig& c, std::uint16_t watchdog_ms,
                                std::uint32_t boot_id) {
   using omni_fw::Real;
+  // The schema checks every setting derived below against the firmware's ranges.
   validateSimConfig(c);
   const double tick_s = 1.0 / c.simulation.control_rate_hz;
   omni_fw::Config f;
   f.boot_id = boot_id;
-  f.tick_period_us = static_cast<std::uint32_t>(std::lround(tick_s * 1e6));
-  if (std::abs(f.tick_period_us * 1e-6 - tick_s) > 1e-12 || f.tick_period_us < 100 ||
-      f.tick_period_us > 10000)
-    throw std::runtime_error(
-        "omni_sim: config key 'simulation.control_rate_hz' = " +
-        std::to_string(c.simulation.control_rate_hz) +
-        ": the firmware tick must be a whole number of microseconds in [100, 10000]" + where(c));
-  f.telemetry_period_ticks =
-      wholeRatio(c, "simulation.sample_period_s", c.simulation.sample_period_s, tick_s, 1, 1000);
-  f.status_period_ticks =
-      wholeRatio(c, "simulation.control_rate_hz (STATUS every 0.5 s)", 0.5, tick_s, 1, 60000);
+  f.tick_period_us = ticks(1e6, c.simulation.control_rate_hz);
+  f.telemetry_period_ticks = ticks(c.simulation.sample_period_s, tick_s);
+  f.status_period_ticks = ticks(omni_fw::kStatusPeriodS, tick_s);
   f.watchdog_ms = watchdog_ms;
   f.kp_v_per_rad_s = static_cast<Real>(c.wheel_pid.kp_v_per_rad_s);
   f.ti_s = static_cast<Real>(c.wheel_pid.ti_s);
   f.td_s = static_cast<Real>(c.wheel_pid.td_s);
   f.derivative_filter_tau_s = static_cast<Real>(c.wheel_pid.derivative_filter_tau_s);
-  f.speed_window_ticks =
-      wholeRatio(c, "wheel_pid.speed_window_s", c.wheel_pid.speed_window_s, tick_s, 1, 64);
+  f.speed_window_ticks = ticks(c.wheel_pid.speed_window_s, tick_s);
   f.supply_voltage_v = static_cast<Real>(c.motor.supply_voltage_v);
   f.voltage_limit_v = static_cast<Real>(c.motor.voltage_limit_v);
   // The set-point limit: the motors' no-load wheel speed at the voltage limit.
@@ -65,16 +43,11 @@ omni_fw::Config firmwareConfig(const SimConfig& c, std::uint16_t watchdog_ms,
       static_cast<std::uint32_t>(std::lround(c.followers.followers[0].counts_per_rev));
   f.motor_counter_bits = static_cast<std::uint8_t>(c.motor.counter_bits);
   f.follower_counter_bits = static_cast<std::uint8_t>(c.followers.counter_bits);
-  if (c.followers.counter_bits > 16)
-    throw std::runtime_error(
-        "omni_sim: config key 'followers.counter_bits' = " +
-        std::to_string(c.followers.counter_bits) +
-        ": the microcontroller's protocol carries follower counters of at most 16 bits" + where(c));
+  // Only the board's own settings (watchdog_ms, boot_id) can fail here.
   const omni_fw::ConfigError e = omni_fw::validate(f);
   if (e != omni_fw::ConfigError::kNone)
-    throw std::runtime_error(
-        std::string("omni_sim: robot.yaml gives the firmware an invalid setting: ") +
-        omni_fw::describe(e) + where(c));
+    throw std::runtime_error(std::string("omni_sim: invalid firmware setting: ") +
+                             omni_fw::describe(e));
   return f;
 }
 

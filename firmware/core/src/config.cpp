@@ -9,27 +9,32 @@ namespace omni_fw {
 ConfigError validate(const Config& c) {
   const auto positive = [](Real v) { return v > Real(0) && std::isfinite(v); };
   if (c.boot_id == 0) return ConfigError::kBootId;
-  if (c.tick_period_us < 100 || c.tick_period_us > 10000) return ConfigError::kTickPeriod;
-  if (c.telemetry_period_ticks < 1 || c.telemetry_period_ticks > 1000)
+  if (c.tick_period_us < kMinTickPeriodUs || c.tick_period_us > kMaxTickPeriodUs)
+    return ConfigError::kTickPeriod;
+  if (c.telemetry_period_ticks < 1 || c.telemetry_period_ticks > kMaxTelemetryPeriodTicks)
     return ConfigError::kTelemetryPeriod;
-  if (c.status_period_ticks < 1 || c.status_period_ticks > 60000) return ConfigError::kStatusPeriod;
+  if (c.status_period_ticks < 1 || c.status_period_ticks > kMaxStatusPeriodTicks)
+    return ConfigError::kStatusPeriod;
   if (c.watchdog_ms < 1 || c.watchdog_ms > 60000) return ConfigError::kWatchdog;
   const omni::BasicPidIdealGains<Real> gains{c.kp_v_per_rad_s, c.ti_s, c.td_s};
   if (omni::checkPidGains(gains) != omni::PidParam::kNone || !(c.kp_v_per_rad_s > Real(0)))
     return ConfigError::kGains;
   if (!(c.derivative_filter_tau_s >= Real(0)) || !std::isfinite(c.derivative_filter_tau_s))
     return ConfigError::kDerivativeFilter;
-  if (c.speed_window_ticks < 1 || c.speed_window_ticks > 64) return ConfigError::kSpeedWindow;
+  if (c.speed_window_ticks < 1 || c.speed_window_ticks > kMaxSpeedWindowTicks)
+    return ConfigError::kSpeedWindow;
   if (!positive(c.supply_voltage_v)) return ConfigError::kSupplyVoltage;
   if (!positive(c.voltage_limit_v) || c.voltage_limit_v > c.supply_voltage_v)
     return ConfigError::kVoltageLimit;
-  if (!positive(c.max_wheel_speed_rad_s) || c.max_wheel_speed_rad_s > Real(65.5))
+  if (!positive(c.max_wheel_speed_rad_s) || c.max_wheel_speed_rad_s > kMaxWheelSpeedLimitRadS)
     return ConfigError::kMaxWheelSpeed;
   if (!positive(c.at_rest_rad_s)) return ConfigError::kAtRest;
   if (c.motor_counts_per_rev == 0) return ConfigError::kMotorCountsPerRev;
   if (c.follower_counts_per_rev == 0) return ConfigError::kFollowerCountsPerRev;
-  if (c.motor_counter_bits < 8 || c.motor_counter_bits > 32) return ConfigError::kMotorCounterBits;
-  if (c.follower_counter_bits < 8 || c.follower_counter_bits > 16)
+  if (c.motor_counter_bits < kMinCounterBits || c.motor_counter_bits > kMaxMotorCounterBits)
+    return ConfigError::kMotorCounterBits;
+  if (c.follower_counter_bits < kMinCounterBits ||
+      c.follower_counter_bits > kMaxFollowerCounterBits)
     return ConfigError::kFollowerCounterBits;
   return ConfigError::kNone;
 }

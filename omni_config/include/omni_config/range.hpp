@@ -37,5 +37,10 @@ constexpr Range finite() {
           std::numeric_limits<double>::infinity(), Bound::kOpen};
 }
 
+/// "integers [lo, hi]", the allowed range of an integer key.
+inline std::string integersText(long long lo, long long hi) {
+  return "integers [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+
 }  // namespace config
 }  // namespace omni

@@ -44,6 +44,11 @@ class KeyMarks {
   std::map<std::string, Mark> marks_;
 };
 
+/// How an out-of-range number is printed in the message: as written in the
+/// file, or as the double it reads as (formatNumber: round-trip digits) for a
+/// schema that prints values alike whether they came from a file or from code.
+enum class Shown { kAsWritten, kAsRead };
+
 /// One map of a YAML file, and the dotted path that leads to it.
 class Section {
  public:
@@ -68,7 +73,8 @@ class Section {
   Section section(const std::string& k);
   std::optional<Section> optionalSection(const std::string& k);
   /// A finite number in `range`.
-  double number(const std::string& k, const Range& range = finite());
+  double number(const std::string& k, const Range& range = finite(),
+                Shown shown = Shown::kAsWritten);
   std::optional<double> optionalNumber(const std::string& k, const Range& range = finite());
   int integer(const std::string& k, int lo, int hi);
   bool boolean(const std::string& k);
@@ -76,13 +82,14 @@ class Section {
   /// One of `allowed`.
   std::string choice(const std::string& k, std::initializer_list<const char*> allowed);
   template <std::size_t N>
-  std::array<double, N> numbers(const std::string& k, const Range& range = finite()) {
+  std::array<double, N> numbers(const std::string& k, const Range& range = finite(),
+                                Shown shown = Shown::kAsWritten) {
     const YAML::Node n = value(k);
     if (!n.IsSequence() || n.size() != N)
       fail(k, "expected a list of " + std::to_string(N) + " numbers");
     std::array<double, N> out{};
     for (std::size_t i = 0; i < N; ++i) {
-      out[i] = toNumber(n[i], key(k) + "[" + std::to_string(i) + "]", range);
+      out[i] = toNumber(n[i], key(k) + "[" + std::to_string(i) + "]", range, shown);
     }
     return out;
   }
@@ -112,7 +119,8 @@ class Section {
   Section(const YAML::Node& node, std::string path, std::shared_ptr<KeyMarks> marks);
   YAML::Node get(const std::string& k) const;
   YAML::Node value(const std::string& k);  // required, marks it used
-  double toNumber(const YAML::Node& n, const std::string& full_key, const Range& range) const;
+  double toNumber(const YAML::Node& n, const std::string& full_key, const Range& range,
+                  Shown shown = Shown::kAsWritten) const;
 
   YAML::Node node_;
   std::string path_;

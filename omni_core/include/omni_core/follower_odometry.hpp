@@ -78,8 +78,9 @@ class FollowerOdometry {
       const FollowerEncoderGeometry& f = layout_[k];
       requireFinite(p + "position_m.x", f.position_m.x());
       requireFinite(p + "position_m.y", f.position_m.y());
-      requireInRange(p + "rolling_direction.norm", f.rolling_direction.norm(), 1.0 - 1e-9,
-                     Bound::kClosed, 1.0 + 1e-9, Bound::kClosed);
+      requireInRange(p + "rolling_direction.norm", f.rolling_direction.norm(),
+                     1.0 - kUnitNormTolerance, Bound::kClosed, 1.0 + kUnitNormTolerance,
+                     Bound::kClosed);
       requirePositive(p + "wheel_diameter_m", f.wheel_diameter_m);
       requirePositive(p + "counts_per_rev", f.counts_per_rev);
       const Eigen::Vector2d& u = f.rolling_direction;

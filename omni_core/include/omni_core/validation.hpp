@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -18,6 +20,21 @@ namespace omni {
 /// Closed or open interval bound used in messages.
 enum class Bound { kClosed, kOpen };
 
+/// Tolerance of a unit vector's norm (rolling directions): |norm - 1| <= this.
+inline constexpr double kUnitNormTolerance = 1e-9;
+
+/// `v` with the fewest significant digits (at least 6, the stream default)
+/// that read back as the same double, so that a message never shows a value
+/// next to a bound it only seems to equal (0.9999996 is not printed "1").
+inline std::string formatNumber(double v) {
+  char buf[32];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (!std::isfinite(v) || std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
 namespace detail {
 inline std::string formatRange(double lo, Bound lo_kind, double hi, Bound hi_kind) {
   std::ostringstream s;
@@ -25,12 +42,12 @@ inline std::string formatRange(double lo, Bound lo_kind, double hi, Bound hi_kin
   if (std::isinf(lo))
     s << "-inf";
   else
-    s << lo;
+    s << formatNumber(lo);
   s << ", ";
   if (std::isinf(hi))
     s << "inf";
   else
-    s << hi;
+    s << formatNumber(hi);
   s << (hi_kind == Bound::kClosed ? ']' : ')');
   return s.str();
 }
@@ -44,8 +61,8 @@ inline void requireInRange(const std::string& name, double value, double lo, Bou
   const bool hi_ok = hi_kind == Bound::kClosed ? value <= hi : value < hi;
   if (std::isnan(value) || !lo_ok || !hi_ok) {
     std::ostringstream s;
-    s << "omni: parameter '" << name << "' = " << value << " is outside the allowed range "
-      << detail::formatRange(lo, lo_kind, hi, hi_kind);
+    s << "omni: parameter '" << name << "' = " << formatNumber(value)
+      << " is outside the allowed range " << detail::formatRange(lo, lo_kind, hi, hi_kind);
     throw std::invalid_argument(s.str());
   }
 }

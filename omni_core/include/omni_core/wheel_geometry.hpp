@@ -38,8 +38,9 @@ inline void validateWheel(const WheelGeometry& w, int index) {
   const std::string prefix = "wheels[" + std::to_string(index) + "].";
   requireFinite(prefix + "position_m.x", w.position_m.x());
   requireFinite(prefix + "position_m.y", w.position_m.y());
-  requireInRange(prefix + "rolling_direction.norm", w.rolling_direction.norm(), 1.0 - 1e-9,
-                 Bound::kClosed, 1.0 + 1e-9, Bound::kClosed);
+  requireInRange(prefix + "rolling_direction.norm", w.rolling_direction.norm(),
+                 1.0 - kUnitNormTolerance, Bound::kClosed, 1.0 + kUnitNormTolerance,
+                 Bound::kClosed);
   requirePositive(prefix + "radius_m", w.radius_m);
   requireFinite(prefix + "radius_m", w.radius_m);
   requireInRange(prefix + "roller_angle_rad", w.roller_angle_rad, -kMaxRollerAngleRad,

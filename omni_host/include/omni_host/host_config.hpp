@@ -1,7 +1,8 @@
 /// @file host_config.hpp
 /// @brief Host-side configuration: the robot geometry the host needs (from
-///        config/robot.yaml) and the control parameters (config/control.yaml),
-///        turned into omni_core configuration structs. No ROS.
+///        config/robot.yaml, mapped from omni_config's robot schema) and the
+///        control parameters (config/control.yaml, read here), turned into
+///        omni_core configuration structs. No ROS.
 #pragma once
 
 #include <string>
@@ -55,14 +56,13 @@ struct HostConfig {
   std::string calibration_file;       ///< the calibration applied, empty if none
 };
 
-/// Reads only wheels.radius_m and wheels.distance_m of robot.yaml (for omni ik/fk).
-/// Throws config::ConfigError.
+/// The wheel geometry of robot.yaml (for omni ik/fk), read by its one
+/// schema (omni_config/robot_spec.hpp). Throws config::ConfigError.
 WheelGeometry loadWheelGeometry(const std::string& robot_yaml);
 
 /// Loads both files. Throws config::ConfigError (a std::runtime_error)
 /// "FILE:LINE:COL: key 'a.b' = VALUE: allowed RANGE": missing files or keys,
-/// unknown or duplicate keys in control.yaml, wrong types, non-finite or
-/// out-of-range values.
+/// unknown or duplicate keys, wrong types, non-finite or out-of-range values.
 HostConfig loadHostConfig(const std::string& robot_yaml, const std::string& control_yaml);
 /// The same for the files' text (the names stand for the files in messages).
 HostConfig parseHostConfig(const std::string& robot_text, const std::string& robot_name,

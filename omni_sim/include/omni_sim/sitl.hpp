@@ -20,9 +20,9 @@ namespace sim {
 
 /// The firmware settings the simulated board boots with (robot.yaml's
 /// simulation, motor, wheel_pid and encoder sections). `watchdog_ms` and
-/// `boot_id` are the board's. Throws std::runtime_error naming the key when
-/// robot.yaml asks for something the firmware cannot do (e.g. follower
-/// counters wider than the protocol's 16 bits).
+/// `boot_id` are the board's. What robot.yaml asks of the firmware is checked
+/// by its schema (validateSimConfig: config::ConfigError naming the key);
+/// a bad board setting throws std::runtime_error.
 omni_fw::Config firmwareConfig(const SimConfig& config, std::uint16_t watchdog_ms,
                                std::uint32_t boot_id);
 

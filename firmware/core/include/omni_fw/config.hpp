@@ -21,6 +21,20 @@ using Real = float;
 inline constexpr std::uint8_t kFirmwareVersionMajor = 1;
 inline constexpr std::uint8_t kFirmwareVersionMinor = 0;
 
+/// The ranges validate() enforces, named so that the host's reader of
+/// robot.yaml (omni_config's robot schema) refuses what the firmware would.
+inline constexpr std::uint32_t kMinTickPeriodUs = 100;
+inline constexpr std::uint32_t kMaxTickPeriodUs = 10000;
+inline constexpr std::uint32_t kMaxTelemetryPeriodTicks = 1000;
+inline constexpr std::uint32_t kMaxStatusPeriodTicks = 60000;
+inline constexpr std::uint32_t kMaxSpeedWindowTicks = 64;
+inline constexpr Real kMaxWheelSpeedLimitRadS = Real(65.5);  ///< set-point limit, protocol range
+inline constexpr std::uint8_t kMinCounterBits = 8;
+inline constexpr std::uint8_t kMaxMotorCounterBits = 32;
+inline constexpr std::uint8_t kMaxFollowerCounterBits = 16;  ///< the protocol carries 16
+/// STATUS period of the simulated board [s] (status_period_ticks = this / tick).
+inline constexpr double kStatusPeriodS = 0.5;
+
 /// Everything the core needs to run; the board's main() (or the simulated
 /// board) fills it from its build constants or robot.yaml.
 struct Config {

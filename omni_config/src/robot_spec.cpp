@@ -1,0 +1,256 @@
+/// @file robot_spec.cpp
+/// @brief The schema of robot.yaml: every key with its allowed range, once.
+///        robotKeys() runs over a file (FileKeys: read and check) or over a
+///        spec built in code (CodeKeys: check); the ranges of what the
+///        firmware derives are the firmware's own (omni_fw/config.hpp).
+#include "omni_config/robot_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "omni_config/schema.hpp"
+#include "omni_fw/config.hpp"
+
+namespace omni {
+namespace config {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr Range kPositive{0.0, Bound::kOpen, kInf, Bound::kOpen};
+constexpr Range kNonNegative{0.0, Bound::kClosed, kInf, Bound::kOpen};
+/// The firmware holds its loop settings in single precision: larger values
+/// would be infinite there.
+constexpr double kRealMax = static_cast<double>(std::numeric_limits<omni_fw::Real>::max());
+constexpr Range kPositiveReal{0.0, Bound::kOpen, kRealMax, Bound::kClosed};
+constexpr Range kNonNegativeReal{0.0, Bound::kClosed, kRealMax, Bound::kClosed};
+
+/// a / b as a whole number in [lo, hi] (within kWholeRatioTolerance), if it is one.
+std::optional<long long> wholeRatio(double a, double b, long long lo, long long hi) {
+  const double r = a / b;
+  if (!std::isfinite(r)) return std::nullopt;
+  const double n = std::round(r);
+  if (std::abs(r - n) > kWholeRatioTolerance * std::max(1.0, r) || n < static_cast<double>(lo) ||
+      n > static_cast<double>(hi)) {
+    return std::nullopt;
+  }
+  return static_cast<long long>(n);
+}
+
+template <class K>
+void simulationKeys(K& k, SimulationSpec& s) {
+  // Below 1 kHz the wheel contacts are not resolved; above 100 kHz a
+  // simulated second costs minutes.
+  k.number("physics_rate_hz", s.physics_rate_hz, closed(1000.0, 1e5));
+  // The control rate is the firmware's tick rate: its period lies in the
+  // firmware's [kMinTickPeriodUs, kMaxTickPeriodUs].
+  const double max_rate_hz = std::min(s.physics_rate_hz, 1e6 / omni_fw::kMinTickPeriodUs);
+  k.number("control_rate_hz", s.control_rate_hz,
+           closed(1e6 / omni_fw::kMaxTickPeriodUs, max_rate_hz));
+  const std::string rate = formatNumber(s.control_rate_hz);
+  if (!wholeRatio(s.physics_rate_hz, s.control_rate_hz, 1, 100000)) {
+    k.reject("control_rate_hz", rate,
+             "rates that divide simulation.physics_rate_hz = " + formatNumber(s.physics_rate_hz));
+  }
+  if (!wholeRatio(1e6, s.control_rate_hz, omni_fw::kMinTickPeriodUs, omni_fw::kMaxTickPeriodUs)) {
+    k.reject("control_rate_hz", rate,
+             "rates whose period (the firmware tick) is a whole number of microseconds; 1e6 / " +
+                 rate + " = " + formatNumber(1e6 / s.control_rate_hz) + " us");
+  }
+  const double tick_s = 1.0 / s.control_rate_hz;
+  if (!wholeRatio(omni_fw::kStatusPeriodS, tick_s, 1, omni_fw::kMaxStatusPeriodTicks)) {
+    k.reject("control_rate_hz", rate,
+             "rates that give a whole number of firmware ticks per STATUS period (" +
+                 formatNumber(omni_fw::kStatusPeriodS) + " s)");
+  }
+  k.number("sample_period_s", s.sample_period_s, closed(1e-3, 1.0));
+  if (!wholeRatio(s.sample_period_s, tick_s, 1, omni_fw::kMaxTelemetryPeriodTicks)) {
+    k.reject("sample_period_s", formatNumber(s.sample_period_s),
+             "whole numbers of firmware ticks (1 / control_rate_hz = " + formatNumber(tick_s) +
+                 " s), 1 to " + std::to_string(omni_fw::kMaxTelemetryPeriodTicks));
+  }
+  k.integer("solver_iterations", s.solver_iterations, 1, 1000);
+  k.number("gravity_m_s2", s.gravity_m_s2, kNonNegative);
+}
+
+template <class K>
+void arenaKeys(K& k, ArenaSpec& a) {
+  k.number("size_x_m", a.size_x_m, kPositive);
+  k.number("size_y_m", a.size_y_m, kPositive);
+  k.number("wall_height_m", a.wall_height_m, kPositive);
+  k.number("wall_thickness_m", a.wall_thickness_m, kPositive);
+  k.number("floor_friction", a.floor_friction, kNonNegative);
+  k.number("wall_friction", a.wall_friction, kNonNegative);
+}
+
+template <class K>
+void chassisKeys(K& k, ChassisSpec& c) {
+  k.number("mass_kg", c.mass_kg, kPositive);
+  k.numbers("inertia_kg_m2", c.inertia_kg_m2, kPositive);
+  k.number("length_m", c.length_m, kPositive);
+  k.number("width_m", c.width_m, kPositive);
+  k.number("corner_cut_m", c.corner_cut_m,
+           closed(0.0, 0.5 * std::min(c.length_m, c.width_m) - 1e-3));
+  k.number("height_m", c.height_m, kPositive);
+  k.number("ground_clearance_m", c.ground_clearance_m, kPositive);
+  k.number("friction", c.friction, kNonNegative);
+}
+
+template <class K>
+void wheelsKeys(K& k, WheelsSpec& w) {
+  k.number("radius_m", w.radius_m, aboveUpTo(0.0, 1.0));
+  k.number("distance_m", w.distance_m, aboveUpTo(0.0, 10.0));
+  k.number("mass_kg", w.mass_kg, kPositive);
+  k.number("friction", w.friction, kPositive);
+}
+
+template <class K>
+void motorKeys(K& k, MotorSpec& m) {
+  k.number("supply_voltage_v", m.supply_voltage_v, kPositiveReal);
+  k.number("voltage_limit_v", m.voltage_limit_v, closed(1e-6, m.supply_voltage_v));
+  k.number("torque_constant_nm_per_a", m.torque_constant_nm_per_a, kPositive);
+  k.number("back_emf_v_s_per_rad", m.back_emf_v_s_per_rad, kPositive);
+  k.number("winding_resistance_ohm", m.winding_resistance_ohm, kPositive);
+  k.number("winding_inductance_h", m.winding_inductance_h, kNonNegative);
+  k.number("gear_ratio", m.gear_ratio, kPositive);
+  k.number("gear_efficiency", m.gear_efficiency, closed(1e-3, 1.0));
+  k.number("rotor_inertia_kg_m2", m.rotor_inertia_kg_m2, kNonNegative);
+  k.number("coulomb_friction_nm", m.coulomb_friction_nm, kNonNegative);
+  k.number("viscous_friction_nm_s_per_rad", m.viscous_friction_nm_s_per_rad, kNonNegative);
+  k.number("current_limit_a", m.current_limit_a, kPositive);
+  k.number("encoder_counts_per_wheel_rev", m.encoder_counts_per_wheel_rev, closed(1.0, 1e9));
+  k.integer("counter_bits", m.counter_bits, omni_fw::kMinCounterBits,
+            omni_fw::kMaxMotorCounterBits);
+  // The firmware's set-point limit: the no-load wheel speed at the voltage limit.
+  const auto max_speed =
+      static_cast<omni_fw::Real>(m.voltage_limit_v / (m.back_emf_v_s_per_rad * m.gear_ratio));
+  if (!(max_speed > omni_fw::Real(0) && max_speed <= omni_fw::kMaxWheelSpeedLimitRadS)) {
+    k.reject("voltage_limit_v", formatNumber(m.voltage_limit_v),
+             "values whose no-load wheel speed voltage_limit_v / (back_emf_v_s_per_rad * "
+             "gear_ratio) = " +
+                 formatNumber(static_cast<double>(max_speed)) +
+                 " rad/s lies in the firmware's (0, " +
+                 formatNumber(static_cast<double>(omni_fw::kMaxWheelSpeedLimitRadS)) + "] rad/s");
+  }
+}
+
+template <class K>
+void wheelPidKeys(K& k, WheelPidSpec& p, double control_rate_hz) {
+  k.number("kp_v_per_rad_s", p.kp_v_per_rad_s, kPositiveReal);
+  if (!(static_cast<omni_fw::Real>(p.kp_v_per_rad_s) > omni_fw::Real(0))) {
+    k.reject("kp_v_per_rad_s", formatNumber(p.kp_v_per_rad_s),
+             "values > 0 in the firmware's single precision");
+  }
+  k.number("ti_s", p.ti_s, aboveUpTo(0.0, kInf));  // .inf disables the I term
+  k.number("td_s", p.td_s, kNonNegativeReal);
+  k.number("derivative_filter_tau_s", p.derivative_filter_tau_s, kNonNegativeReal);
+  k.number("speed_window_s", p.speed_window_s, kPositive);
+  const double tick_s = 1.0 / control_rate_hz;
+  if (!wholeRatio(p.speed_window_s, tick_s, 1, omni_fw::kMaxSpeedWindowTicks)) {
+    k.reject("speed_window_s", formatNumber(p.speed_window_s),
+             "whole numbers of firmware ticks (1 / simulation.control_rate_hz = " +
+                 formatNumber(tick_s) + " s), 1 to " +
+                 std::to_string(omni_fw::kMaxSpeedWindowTicks));
+  }
+}
+
+template <class K>
+void followerKeys(K& k, FollowerSpec& f, const FollowerSpec& first) {
+  k.numbers("position_m", f.position_m, closed(-10.0, 10.0));
+  k.numbers("rolling_direction", f.rolling_direction, closed(-1.0, 1.0));
+  const auto& u = f.rolling_direction;
+  const double norm = std::sqrt(u[0] * u[0] + u[1] * u[1]);  // as Eigen's norm()
+  if (!(std::abs(norm - 1.0) <= kUnitNormTolerance)) {
+    k.reject("rolling_direction",
+             "[" + formatNumber(u[0]) + ", " + formatNumber(u[1]) + "] (norm " +
+                 formatNumber(norm) + ")",
+             "unit vectors, norm in " +
+                 closed(1.0 - kUnitNormTolerance, 1.0 + kUnitNormTolerance).text());
+  }
+  k.number("wheel_diameter_m", f.wheel_diameter_m, aboveUpTo(0.0, 1.0));
+  k.number("counts_per_rev", f.counts_per_rev, closed(1.0, 1e9));
+  // The firmware and RobotInfo carry one counts-per-revolution for all followers.
+  if (&f != &first && f.counts_per_rev != first.counts_per_rev) {
+    k.reject("counts_per_rev", formatNumber(f.counts_per_rev),
+             "only the value of followers.list[0].counts_per_rev = " +
+                 formatNumber(first.counts_per_rev) + " (RobotInfo carries one value)");
+  }
+}
+
+template <class K>
+void followersKeys(K& k, FollowersSpec& s) {
+  k.integer("counter_bits", s.counter_bits, omni_fw::kMinCounterBits,
+            omni_fw::kMaxFollowerCounterBits);
+  k.list("list", kNumFollowers,
+         [&](auto& item, std::size_t i) { followerKeys(item, s.followers[i], s.followers[0]); });
+  k.core([&] {
+    const FollowerOdometry odometry(followerLayout(s));  // refuses a singular layout
+    (void)odometry;
+  });
+}
+
+template <class K>
+void imuKeys(K& k, ImuSpec& m, double physics_rate_hz) {
+  k.number("rate_hz", m.rate_hz, closed(1.0, physics_rate_hz));
+  if (!wholeRatio(physics_rate_hz, m.rate_hz, 1, 100000)) {
+    k.reject("rate_hz", formatNumber(m.rate_hz),
+             "rates that divide simulation.physics_rate_hz = " + formatNumber(physics_rate_hz));
+  }
+  k.numbers("magnetic_field_world_t", m.magnetic_field_world_t, finite());
+}
+
+template <class K>
+void robotKeys(K& k, RobotSpec& s) {
+  k.section("simulation", [&](auto& r) { simulationKeys(r, s.simulation); });
+  k.section("arena", [&](auto& r) { arenaKeys(r, s.arena); });
+  k.section("chassis", [&](auto& r) { chassisKeys(r, s.chassis); });
+  k.section("wheels", [&](auto& r) { wheelsKeys(r, s.wheels); });
+  if (!(s.chassis.ground_clearance_m < 2.0 * s.wheels.radius_m)) {
+    k.reject("chassis.ground_clearance_m", formatNumber(s.chassis.ground_clearance_m),
+             "values below the wheel diameter 2 * wheels.radius_m = " +
+                 formatNumber(2.0 * s.wheels.radius_m));
+  }
+  k.section("motor", [&](auto& r) { motorKeys(r, s.motor); });
+  k.section("wheel_pid",
+            [&](auto& r) { wheelPidKeys(r, s.wheel_pid, s.simulation.control_rate_hz); });
+  k.section("followers", [&](auto& r) { followersKeys(r, s.followers); });
+  k.section("imu", [&](auto& r) { imuKeys(r, s.imu, s.simulation.physics_rate_hz); });
+}
+
+RobotSpec readKeys(Section root) {
+  RobotSpec spec;
+  FileKeys k(std::move(root));
+  robotKeys(k, spec);
+  k.finish();
+  return spec;
+}
+
+}  // namespace
+
+FollowerLayout followerLayout(const FollowersSpec& followers) {
+  FollowerLayout layout;
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    const FollowerSpec& f = followers.followers[i];
+    layout[i].position_m = {f.position_m[0], f.position_m[1]};
+    layout[i].rolling_direction = {f.rolling_direction[0], f.rolling_direction[1]};
+    layout[i].wheel_diameter_m = f.wheel_diameter_m;
+    layout[i].counts_per_rev = f.counts_per_rev;
+  }
+  return layout;
+}
+
+RobotSpec readRobotSpec(const std::string& path) { return readKeys(Section::load(path)); }
+
+RobotSpec parseRobotSpec(const std::string& text, const std::string& name) {
+  return readKeys(Section::parse(text, name));
+}
+
+void checkRobotSpec(const RobotSpec& spec, const std::string& origin) {
+  RobotSpec copy = spec;  // the schema takes the struct it fills when reading
+  CodeKeys k(origin);
+  robotKeys(k, copy);
+}
+
+}  // namespace config
+}  // namespace omni
