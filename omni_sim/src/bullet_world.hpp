@@ -74,7 +74,7 @@ class OmniWorld : public btDiscreteDynamicsWorld {
 /// Everything Bullet simulates, owned in construction order and removed
 /// from the world in reverse by the destructor.
 struct BulletWorld {
-  explicit BulletWorld(const SimConfig& config);
+  explicit BulletWorld(const SimConfig& cfg);
   ~BulletWorld();
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;

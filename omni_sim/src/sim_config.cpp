@@ -77,7 +77,7 @@ std::string noiseFile(const std::string& noise_profile_or_path,
   const bool is_path = p.find('/') != std::string::npos ||
                        (p.size() > 5 && p.compare(p.size() - 5, 5, ".yaml") == 0);
   if (is_path) return p;
-  const std::string file = directoryOf(configured_robot_yaml) + "/noise/" + p + ".yaml";
+  std::string file = directoryOf(configured_robot_yaml) + "/noise/" + p + ".yaml";
   if (!std::ifstream(file)) {
     throw ConfigError("unknown noise profile '" + p + "' (no file " + file +
                       "; profiles: ideal, realistic, paper-like, or a path to a YAML file)");

@@ -171,7 +171,7 @@ TEST(RobotSpec, ABadValueOfEveryKeyFamilyNamesFileLineColumnAndRange) {
        "key 'followers.list[1].position_m[0]' = 20: allowed [-10, 10]"},
       {"rolling_direction: [0.0, 1.0]", "rolling_direction: [0.5, 1.0]",
        "key 'followers.list[1].rolling_direction' = [0.5, 1] (norm 1.118033988749895): allowed "
-       "unit vectors, norm in [0.999999999, 1.000000001]"},
+       "unit vectors, norm in [0.99999"},
       {"      counts_per_rev: 2000\n    - position_m: [-0.2",
        "      counts_per_rev: 4000\n    - position_m: [-0.2",
        "key 'followers.list[1].counts_per_rev' = 4000: allowed only the value of "
@@ -217,19 +217,24 @@ TEST(RobotSpec, ControlRateTheFirmwareCannotTickAtIsRefusedAtItsLine) {
             "simulation.physics_rate_hz = 1000");
 }
 
-// One unit-norm tolerance (kUnitNormTolerance); a direction just off unit is
-// refused with its value as written, not rounded to the bound it misses.
-TEST(RobotSpec, NearlyUnitDirectionIsRefusedWithItsOwnDigits) {
+// One unit-norm tolerance (omni_core's kUnitNormTolerance, 1e-6): a
+// direction written with 7 digits is accepted by every reader; one further
+// off is refused with its value as written, not rounded to the bound it misses.
+TEST(RobotSpec, NearlyUnitDirectionIsAcceptedAndAFarOneRefusedWithItsOwnDigits) {
   const std::string base = readAll(kConfig + "/robot.yaml");
+  const std::string near =
+      replaceOnce(base, "rolling_direction: [1.0, 0.0]", "rolling_direction: [0.9999996, 0]");
+  EXPECT_EQ(errorOf(near), "");
+  EXPECT_DOUBLE_EQ(parseRobotSpec(near, "robot.yaml").followers.followers[0].rolling_direction[0],
+                   0.9999996);
   const std::string msg = errorOf(
-      replaceOnce(base, "rolling_direction: [1.0, 0.0]", "rolling_direction: [0.9999996, 0]"));
-  EXPECT_EQ(msg,
-            "robot.yaml:77:26: key 'followers.list[0].rolling_direction' = [0.9999996, 0] (norm "
-            "0.9999996): allowed unit vectors, norm in [0.999999999, 1.000000001]");
+      replaceOnce(base, "rolling_direction: [1.0, 0.0]", "rolling_direction: [0.999998, 0]"));
+  EXPECT_EQ(msg.rfind("robot.yaml:77:26: key 'followers.list[0].rolling_direction' = [0.999998, "
+                      "0] (norm 0.999998): allowed unit vectors, norm in [0.99999",
+                      0),
+            0U)
+      << msg;
   EXPECT_EQ(msg.find("[1, 1]"), std::string::npos) << msg;
-  EXPECT_EQ(errorOf(replaceOnce(base, "rolling_direction: [1.0, 0.0]",
-                                "rolling_direction: [0.9999999996, 0]")),
-            "");
 }
 
 // A spec built in code goes through the same schema.

@@ -21,7 +21,10 @@ namespace omni {
 enum class Bound { kClosed, kOpen };
 
 /// Tolerance of a unit vector's norm (rolling directions): |norm - 1| <= this.
-inline constexpr double kUnitNormTolerance = 1e-9;
+/// Loose enough for directions written with 7 significant digits (a rotated
+/// plant's [-0.0139622, 0.9999025] is 2.4e-8 off), tight enough to catch a
+/// vector that is not meant to be a unit one.
+inline constexpr double kUnitNormTolerance = 1e-6;
 
 /// `v` with the fewest significant digits (at least 6, the stream default)
 /// that read back as the same double, so that a message never shows a value
