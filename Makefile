@@ -74,4 +74,4 @@ flash: firmware
 	fi
 
 clean:
-	rm -rf build install log build-sanitize install-sanitize log-sanitize $(FW_BUILD) firmware/build-double
+	rm -rf build install log build-sanitize install-sanitize log-sanitize build-switches build-fuzz $(FW_BUILD) firmware/build-double

@@ -5,7 +5,7 @@
 # load. Below the simulator and the host layer; no ROS, no Bullet.
 find_package(yaml-cpp REQUIRED)
 
-add_library(omni_config src/yaml_file.cpp src/robot_spec.cpp)
+add_library(omni_config src/yaml_file.cpp src/robot_spec.cpp src/config_dir.cpp)
 target_include_directories(omni_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
@@ -13,6 +13,9 @@ target_include_directories(omni_config PUBLIC
 # ranges (omni_fw/config.hpp, constants only: no link to the firmware core).
 target_include_directories(omni_config PRIVATE ${PROJECT_SOURCE_DIR}/firmware/core/include)
 target_link_libraries(omni_config PUBLIC omni_core omni_io yaml-cpp)
+target_compile_definitions(omni_config PRIVATE
+  OMNI_ROBOT_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  OMNI_ROBOT_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/config")
 set_target_properties(omni_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS omni_config
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

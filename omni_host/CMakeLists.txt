@@ -25,7 +25,4 @@ if(TARGET omni_serial)
   target_link_libraries(omni_host PRIVATE omni_serial)
   target_compile_definitions(omni_host PRIVATE OMNI_HOST_HAVE_SERIAL=1)
 endif()
-target_compile_definitions(omni_host PRIVATE
-  OMNI_ROBOT_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-  OMNI_ROBOT_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/config")
 set_target_properties(omni_host PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "omni_calibration/calibration.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/config_dir.hpp"
 #include "omni_core/angles.hpp"
 #include "omni_emulator/mcu_emulator.hpp"
 #include "omni_host/backend.hpp"
@@ -121,7 +122,7 @@ std::optional<host::Calibration> emulatedTruth(std::vector<char*> args, const ho
 /// emulated robot's true values (standard error).
 void checkCalibration(const std::string& calibration, const std::string& robot,
                       const std::vector<char*>& rest) {
-  const std::string dir = host::defaultConfigDir();
+  const std::string dir = config::defaultConfigDir();
   try {
     host::HostConfig h = host::loadHostConfig(
         robot.empty() ? (std::filesystem::path(dir) / "robot.yaml").string() : robot,

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "omni_config/args.hpp"
+#include "omni_config/config_dir.hpp"
 
 namespace omni {
 namespace cli {
@@ -16,7 +17,7 @@ std::set<std::string> withBackendOptions(std::set<std::string> own) {
 
 std::string configPath(const Args& a, const char* key, const char* file) {
   if (a.has(key)) return a.value(key, "");
-  return (std::filesystem::path(host::defaultConfigDir()) / file).string();
+  return (std::filesystem::path(config::defaultConfigDir()) / file).string();
 }
 
 host::HostConfig hostConfig(const Args& a) {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "omni_config/config_dir.hpp"
 #include "omni_core/arena.hpp"
 #include "omni_fw/firmware.hpp"
 
@@ -17,11 +18,7 @@ namespace sim {
 
 namespace {
 
-std::string defaultRobotYaml() {
-  if (const char* dir = std::getenv("OMNI_ROBOT_CONFIG_DIR"))
-    return std::string(dir) + "/robot.yaml";
-  return std::string(OMNI_SIM_DEFAULT_CONFIG_DIR) + "/robot.yaml";
-}
+std::string defaultRobotYaml() { return config::defaultConfigDir() + "/robot.yaml"; }
 
 SimConfig loadConfig(const EmulatorOptions& o) {
   const std::string robot = o.robot_yaml.empty() ? defaultRobotYaml() : o.robot_yaml;

@@ -1,7 +1,5 @@
 #include "omni_host/host_config.hpp"
 
-#include <cstdlib>
-#include <filesystem>
 #include <limits>
 
 #include "omni_config/robot_spec.hpp"
@@ -128,23 +126,6 @@ HostConfig parseHostConfig(const std::string& robot_text, const std::string& rob
   Section control = Section::parse(control_text, control_name);
   readControl(control, c);
   return c;
-}
-
-std::string defaultConfigDir() {
-  namespace fs = std::filesystem;
-  if (const char* env = std::getenv("OMNI_ROBOT_CONFIG_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-#ifdef OMNI_ROBOT_INSTALL_CONFIG_DIR
-  if (fs::exists(fs::path(OMNI_ROBOT_INSTALL_CONFIG_DIR) / "robot.yaml")) {
-    return OMNI_ROBOT_INSTALL_CONFIG_DIR;
-  }
-#endif
-#ifdef OMNI_ROBOT_SOURCE_CONFIG_DIR
-  return OMNI_ROBOT_SOURCE_CONFIG_DIR;
-#else
-  return "config";
-#endif
 }
 
 }  // namespace host

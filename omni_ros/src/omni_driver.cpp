@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "omni_calibration/calibration.hpp"
+#include "omni_config/config_dir.hpp"
 #include "omni_core/angles.hpp"
 #include "omni_core/arena.hpp"
 #include "omni_ros/reconfigure.hpp"
@@ -17,7 +18,7 @@ namespace {
 double seconds(OmniDriver::Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 std::string orDefault(const std::string& path, const char* file) {
-  return path.empty() ? host::defaultConfigDir() + "/" + file : path;
+  return path.empty() ? config::defaultConfigDir() + "/" + file : path;
 }
 
 Pose2 initialPose(const DriverParams& p) {

@@ -68,9 +68,6 @@ HostConfig loadHostConfig(const std::string& robot_yaml, const std::string& cont
 HostConfig parseHostConfig(const std::string& robot_text, const std::string& robot_name,
                            const std::string& control_text, const std::string& control_name);
 
-/// The package's config directory: $OMNI_ROBOT_CONFIG_DIR if set, else the
-/// installed share/omni_robot/config, else the source tree's config/.
-std::string defaultConfigDir();
 
 }  // namespace host
 }  // namespace omni
