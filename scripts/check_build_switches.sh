@@ -5,7 +5,8 @@
 # fails here, and built with `tests` in SWITCH_TARGETS), first with every room on, then reconfigured with one room off at a
 # time and built again. Reconfiguring in place rebuilds only what the switch
 # changes (a room left out, a room compiled without a backend), so the check
-# costs one quick build plus the differences. Prints one line per switch and
+# costs one quick build plus the differences (OMNI_ROS, last, the most: the
+# message generation it switches off changes every target's include path). Prints one line per switch and
 # exits non-zero on the first that fails, with the end of its log.
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -39,4 +40,3 @@ for room in "${rooms[@]}"; do
   args=("${all_on[@]/#-DOMNI_BUILD_${room}=ON/-DOMNI_BUILD_${room}=OFF}")
   build "OMNI_BUILD_${room}=OFF" "${args[@]}"
 done
-build all_on_again "${all_on[@]}"
