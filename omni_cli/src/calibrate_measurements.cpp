@@ -46,30 +46,7 @@ Pose2 applyOffset(const Pose2& target, const Offset& o) {
 std::vector<Offset> loadMeasurements(const std::string& path,
                                      const std::vector<std::string>& legs) {
   try {
-    config::Section root = config::Section::load(path);
-    root.allowOnly({"points"});
-    std::vector<config::Section> list = root.list("points", legs.size(), legs.size());
-    std::vector<Offset> out;
-    const config::Range offset_mm = config::closed(-500.0, 500.0);
-    const config::Range offset_deg = config::closed(-90.0, 90.0);
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      config::Section& p = list[i];
-      p.allowOnly({"leg", "dx_mm", "dy_mm", "dyaw_deg"});
-      if (p.has("leg")) {  // a file for another routine is refused by name
-        const std::string leg = p.text("leg");
-        if (leg != legs[i])
-          p.fail("leg", "'" + leg + "': measurement " + std::to_string(i + 1) +
-                            " of this routine is after '" + legs[i] + "'");
-      }
-      Offset o;
-      o.dx_m = p.number("dx_mm", offset_mm) * 1e-3;
-      o.dy_m = p.number("dy_mm", offset_mm) * 1e-3;
-      o.dyaw_rad = degToRad(p.number("dyaw_deg", offset_deg));
-      p.finish();
-      out.push_back(o);
-    }
-    root.finish();
-    return out;
+    return host::loadMeasurements(path, legs);
   } catch (const config::ConfigError& e) {
     throw UsageError(e.what());
   }

@@ -7,24 +7,20 @@
 #include <vector>
 
 #include "omni_calibration/calibration_routine.hpp"
+#include "omni_calibration/measurements_file.hpp"
 #include "omni_core/se2.hpp"
 
 namespace omni {
 namespace cli {
 
 /// Offsets of one measurement from its floor mark, start frame.
-struct Offset {
-  double dx_m = 0.0;
-  double dy_m = 0.0;
-  double dyaw_rad = 0.0;
-};
+using Offset = host::MarkOffset;
 
 /// The floor mark `target` moved by `offset`.
 Pose2 applyOffset(const Pose2& target, const Offset& offset);
 
-/// --measurements FILE: `points:` a list of {leg, dx_mm, dy_mm, dyaw_deg},
-/// one per measurement, in the routine's order (`legs` names them). A bad
-/// file is a UsageError naming the file, line and key.
+/// --measurements FILE (omni_calibration's loadMeasurements, whose
+/// config::ConfigError becomes a UsageError naming the file, line and key).
 std::vector<Offset> loadMeasurements(const std::string& path, const std::vector<std::string>& legs);
 
 /// Asks the person at the terminal for the offsets after request `r`
