@@ -1,0 +1,23 @@
+points:
+  - {dx_mm: -8.25, dy_mm: 3, dyaw_deg: -0.0}
+  - {dx_mm: -7.25, dy_mm: 2, dyaw_deg: -0.1}
+  - {dx_mm: -6.25, dy_mm: 1, dyaw_deg: -0.2}
+  - {dx_mm: -5.25, dy_mm: 0, dyaw_deg: -0.3}
+  - {dx_mm: -4.25, dy_mm: -1, dyaw_deg: -0.4}
+  - {dx_mm: -3.25, dy_mm: -2, dyaw_deg: -0.5}
+  - {dx_mm: -2.25, dy_mm: -3, dyaw_deg: -0.6}
+  - {dx_mm: -1.25, dy_mm: -4, dyaw_deg: -0.7}
+  - {dx_mm: 0.25, dy_mm: -5, dyaw_deg: -0.8}
+  - {dx_mm: 1.25, dy_mm: -6, dyaw_deg: -0.9}
+  - {dx_mm: 2.25, dy_mm: -7, dyaw_deg: -0.10}
+  - {dx_mm: 3.25, dy_mm: -8, dyaw_deg: -0.11}
+  - {dx_mm: 4.25, dy_mm: -9, dyaw_deg: -0.12}
+  - {dx_mm: 5.25, dy_mm: -10, dyaw_deg: -0.13}
+  - {dx_mm: 6.25, dy_mm: -11, dyaw_deg: -0.14}
+  - {dx_mm: 7.25, dy_mm: -12, dyaw_deg: -0.15}
+  - {dx_mm: 8.25, dy_mm: -13, dyaw_deg: -0.16}
+  - {dx_mm: 9.25, dy_mm: -14, dyaw_deg: -0.17}
+  - {dx_mm: 10.25, dy_mm: -15, dyaw_deg: -0.18}
+  - {dx_mm: 11.25, dy_mm: -16, dyaw_deg: -0.19}
+  - {dx_mm: 12.25, dy_mm: -17, dyaw_deg: -0.20}
+  - {dx_mm: 13.25, dy_mm: -18, dyaw_deg: -0.21}

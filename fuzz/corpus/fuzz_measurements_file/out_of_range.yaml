@@ -1,0 +1,23 @@
+points:
+  - {leg: "+x run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "-x run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "+x run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "-x run", dx_mm: 501, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "+x run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "-x run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "+y run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "-y run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "+y run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "-y run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "+y run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "-y run", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "spin CCW", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "spin CCW", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "spin CW", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "spin CW", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "spin CCW", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "spin CW", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "counter-clockwise square", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "clockwise square", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "counter-clockwise square", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}
+  - {leg: "clockwise square", dx_mm: 0.5, dy_mm: -0.5, dyaw_deg: 0.02}

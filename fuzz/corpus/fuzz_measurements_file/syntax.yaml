@@ -1,0 +1,1 @@
+points: [ {leg: "+x run", dx_mm: 0.5
