@@ -1,4 +1,4 @@
-# ROS driver tests (issue 5). Pure gtests (no master) and rostests (rostest
+# ROS driver tests (omni_ros, docs/ros.md). Pure gtests (no master) and rostests (rostest
 # starts its own master). The rostests run the driver in simulation, paced
 # to real time; together they take about a minute.
 find_package(catkin REQUIRED COMPONENTS roscpp rostest tf2_ros urdf

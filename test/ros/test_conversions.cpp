@@ -234,7 +234,8 @@ TEST(Parameters, MessagesNameParameterValueAndRange) {
   EXPECT_NO_THROW(validate(p));
 }
 
-// --- issue 12 item 6: absurd inputs are refused with a clear message ---
+// --- absurd inputs (a goal or pose from any node) are refused with a clear
+// message before they reach the controller ---
 
 TEST(Conversions, QuaternionWhoseSquaresOverflowIsRefused) {
   geometry_msgs::Quaternion q;
@@ -256,7 +257,7 @@ TEST(Conversions, GoalsFarAwayAreRefused) {
   geometry_msgs::PoseStamped g;
   g.header.frame_id = "odom";
   g.pose.orientation.w = 1.0;
-  g.pose.position.x = 1e300;  // issue 12: "planned 3.3e299 s", then the wall
+  g.pose.position.x = 1e300;  // accepted, it would plan 3.3e299 s, then hit the wall
   Waypoint w;
   std::string err;
   EXPECT_FALSE(goalToWaypoint(g, "odom", w, err));
@@ -305,7 +306,7 @@ TEST(Conversions, PosesForSetPoseAndInitialPose) {
   EXPECT_FALSE(initialPoseToPose2(ip, "odom", p, err));  // zero quaternion: no heading
 }
 
-// --- dynamic_reconfigure (issue 13 item 5) ---
+// --- dynamic_reconfigure: the same parameters and ranges as the driver's checks ---
 
 TEST(Reconfigure, RangesAreTheGeneratedDescriptionsRanges) {
   // Driver.cfg (the generated DriverConfig) and the driver's own checks

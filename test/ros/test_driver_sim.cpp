@@ -226,9 +226,9 @@ TEST(DriverSim, WatchdogStopsTheWheels) {
       std::lock_guard<std::mutex> l(f->mu);
       after_last = (f->last_nonzero_setpoint - t_last).toSec();
     }
-    // The timeout stop ramps (issue 13: at the acceleration limits, 1.5 m/s^2
-    // from 0.3 m/s takes 0.2 s, ~20 set points): set points between 10 % and
-    // 90 % of the cruising value after the last command; a step to zero has none.
+    // The timeout stop ramps down at the acceleration limits (1.5 m/s^2 from
+    // 0.3 m/s takes 0.2 s, ~20 set points): set points between 10 % and 90 %
+    // of the cruising value after the last command; a step to zero has none.
     int ramp_steps = 0;
     {
       std::lock_guard<std::mutex> l(f->mu);
@@ -353,7 +353,7 @@ TEST(DriverSim, NonFiniteCommandsAreRejected) {
   EXPECT_LT(std::abs(f->lastOdom().twist.twist.angular.z), 0.05);
 }
 
-// issue 12 item 6: goals and paths absurdly far away are refused; nothing moves.
+// Goals and paths absurdly far away (from any node) are refused; nothing moves.
 TEST(DriverSim, FarGoalsAndOverflowingQuaternionsAreRefused) {
   f->stopAndSettle(0.3);
   geometry_msgs::PoseStamped g;
