@@ -1,3 +1,7 @@
+# The helpers every suite shares (test/support/omni_test/: temporary
+# directories, commands and their output, JSON numbers, the emulator process).
+include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
+
 # Core unit tests: every test/core/test_*.cpp is one gtest executable.
 file(GLOB OMNI_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp)
 foreach(source ${OMNI_CORE_TEST_SOURCES})

@@ -8,7 +8,6 @@
 #include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include "cli_test_util.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -19,23 +18,25 @@
 #include <string>
 #include <vector>
 
+#include "omni_test/json.hpp"
+#include "omni_test/process.hpp"
+#include "omni_test/pty_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kConfig = OMNI_TEST_CONFIG_DIR;
 
+using omni_test::jsonNumber;
 using omni_test::q;
 using omni_test::readAll;
 
 /// Runs `omni calibrate ARGS`; stdout and stderr to `output`; the exit code.
 int calibrate(const std::string& args, std::string& output) {
-  const std::string file = testing::TempDir() + "/omni_calibrate_out.txt";
-  const std::string cmd = "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) +
-                          " calibrate " + args + " > " + q(file) + " 2>&1 < /dev/null";
-  const int rc = std::system(("/bin/bash -c " + q(cmd)).c_str());
-  output = readAll(file);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return omni_test::shell("OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) +
+                              " calibrate " + args + " < /dev/null",
+                          output);
 }
 
 std::string freshDir(const std::string& tag) {
@@ -43,12 +44,6 @@ std::string freshDir(const std::string& tag) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-double jsonNumber(const std::string& json, const std::string& key) {
-  const auto p = json.find("\"" + key + "\": ");
-  if (p == std::string::npos) return -1.0;
-  return std::stod(json.substr(p + key.size() + 4));
 }
 
 const char* const kLegs[] = {"+x run",
@@ -232,13 +227,11 @@ TEST(Calibrate, CalibratedRunMeetsTheTargetsOnAPerturbedPlant) {
   ASSERT_EQ(calibrate("--out " + q(dir + "/cal.yaml") + plant, out), 0) << out;
 
   auto run = [&](const std::string& extra) {
-    const std::string file = dir + "/run.json";
-    const std::string cmd = "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) +
-                            " run " + q(dir + "/turn.yaml") + plant + extra + " --json > " +
-                            q(file) + " 2>&1";
-    const int rc = std::system(("/bin/bash -c " + q(cmd)).c_str());
-    EXPECT_TRUE(WIFEXITED(rc) && (WEXITSTATUS(rc) == 0 || WEXITSTATUS(rc) == 3)) << readAll(file);
-    return readAll(file);
+    const omni_test::CommandResult r =
+        omni_test::run("OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) + " run " +
+                       q(dir + "/turn.yaml") + plant + extra + " --json");
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.output;
+    return r.output;
   };
   const std::string before = run("");
   const std::string after = run(" --calibration " + q(dir + "/cal.yaml"));
@@ -259,20 +252,18 @@ TEST(Calibrate, SerialBackendThroughTheEmulator) {
   std::ofstream(dir + "/m.yaml") << measurementsFile(kMeasurements, kLegs[0]);
   // 215 s of emulated time at 5x (the routine and the validation take 186 s):
   // the emulator ends by itself after the run.
-  const std::string emu = "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " exec " + q(OMNI_CLI_EXE) +
-                          " mcu-emulator --speed 5 --start=-0.5,-0.5 --duration 215 2>/dev/null";
-  FILE* e = popen(("/bin/bash -c " + q(emu)).c_str(), "r");
-  ASSERT_NE(e, nullptr);
-  char line[256] = {0};
-  ASSERT_NE(std::fgets(line, sizeof line, e), nullptr);
-  std::string pty = line;
-  while (!pty.empty() && (pty.back() == '\n' || pty.back() == '\r')) pty.pop_back();
+  setenv("OMNI_ROBOT_CONFIG_DIR", kConfig.c_str(), 1);  // the emulator's robot
+  omni_test::PtyProcess emu(
+      {OMNI_CLI_EXE, "mcu-emulator", "--speed", "5", "--start=-0.5,-0.5", "--duration", "215"},
+      "omni mcu-emulator");
+  std::string pty = emu.pty();
+  while (!pty.empty() && pty.back() == '\r') pty.pop_back();
   ASSERT_EQ(pty.rfind("/dev/pts/", 0), 0u) << pty;
   std::string out;
   const int rc = calibrate("--backend serial --port " + q(pty) + " --measurements " +
                                q(dir + "/m.yaml") + " --out " + q(dir + "/cal.yaml") + " --json",
                            out);
-  pclose(e);
+  emu.stop();
   ASSERT_EQ(rc, 0) << out;
   EXPECT_LE(jsonNumber(out, "routine_s"), 180.0) << out;
   EXPECT_GT(jsonNumber(out, "routine_s"), 100.0) << out;

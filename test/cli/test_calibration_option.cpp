@@ -3,8 +3,6 @@
 // calibration that differs from the plant changes the run.
 #include <gtest/gtest.h>
 
-#include "cli_test_util.hpp"
-
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -12,6 +10,7 @@
 
 #include "omni_calibration/calibration.hpp"
 #include "omni_host/host_config.hpp"
+#include "omni_test/process.hpp"
 
 using namespace omni;
 
@@ -20,9 +19,7 @@ const std::string kConfig = OMNI_TEST_CONFIG_DIR;
 const std::string kOmni = "OMNI_ROBOT_CONFIG_DIR=" + kConfig + " " + OMNI_CLI_EXE;
 const std::string kRoute = kConfig + "/waypoints/drive_forward.yaml";
 
-int shell(const std::string& cmd, std::string& output) {
-  return omni_test::shell(cmd, output, "calibration");
-}
+using omni_test::shell;
 
 std::string write(const std::string& name, const std::string& text) {
   std::string path = testing::TempDir() + "/" + name;

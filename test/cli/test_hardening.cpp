@@ -1,10 +1,10 @@
-// The `omni` command under hostile and careless input (issue 12): no shell is
+// The `omni` command under hostile and careless input (a file name or a value
+// may come from anyone, and a robot must not start on a bad one): no shell is
 // ever reached, failed writes are failures, degenerate values are refused
 // before a run could hang, and every bad input names its file and exits 2.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
-#include "cli_test_util.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +18,7 @@
 #include "omni_cli/runner.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_sim/sim_config.hpp"
+#include "omni_test/process.hpp"
 
 using namespace omni;
 using namespace omni::cli;
@@ -29,14 +30,11 @@ const std::string kConfig = OMNI_TEST_CONFIG_DIR;
 using omni_test::q;
 using omni_test::readAll;
 
-/// Runs `omni ARGS` (the test's shell adds the redirections), returns the exit code.
+/// Runs `omni ARGS` with bash (`prefix` first), returns the exit code.
 int runOmni(const std::string& args, std::string& output, const std::string& prefix = "") {
-  const std::string file = testing::TempDir() + "/omni_hardening_out.txt";
-  const std::string cmd = prefix + "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) +
-                          " " + args + " > " + q(file) + " 2>&1";
-  const int rc = std::system(("/bin/bash -c " + q(cmd)).c_str());
-  output = readAll(file);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  const std::string cmd =
+      prefix + "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) + " " + args;
+  return omni_test::shell("/bin/bash -c " + q(cmd), output);
 }
 
 /// A fresh directory for one test.
@@ -345,7 +343,8 @@ TEST(Json, NumbersReadBackToTheSameDouble) {
   }
 }
 
-// Issue 9's criterion: ik's JSON fed to fk gives back exactly the twist.
+// ik and fk are each other's inverse, and their JSON is exact (shortest
+// round-trip numbers): ik's JSON fed to fk gives back exactly the twist.
 TEST(Json, IkPipedToFkGivesBackTheTwistExactly) {
   std::string out;
   const std::string fk = q(OMNI_CLI_EXE) + " fk - --json";

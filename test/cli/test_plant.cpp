@@ -2,8 +2,7 @@
 // (omni run and omni mcu-emulator), with the same checks as --config.
 #include <gtest/gtest.h>
 
-#include "cli_test_util.hpp"
-
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -11,6 +10,8 @@
 #include <string>
 
 #include "omni_host/backend.hpp"
+#include "omni_test/json.hpp"
+#include "omni_test/process.hpp"
 
 namespace {
 
@@ -19,10 +20,7 @@ const std::string kOmni =
     std::string("OMNI_ROBOT_CONFIG_DIR=") + OMNI_TEST_CONFIG_DIR + " " + OMNI_CLI_EXE;
 
 using omni_test::readAll;
-
-int shell(const std::string& cmd, std::string& output) {
-  return omni_test::shell(cmd, output, "plant");
-}
+using omni_test::shell;
 
 /// robot.yaml with one text replaced, written to a temporary file (outside
 /// the config directory: noise profile names still resolve next to --config).
@@ -37,10 +35,9 @@ std::string plantFile(const std::string& from, const std::string& to, const std:
 }
 
 double jsonValue(const std::string& json, const std::string& key) {
-  const auto k = json.find("\"" + key + "\":");
-  EXPECT_NE(k, std::string::npos) << key << " in " << json;
-  if (k == std::string::npos) return 0.0;
-  return std::strtod(json.c_str() + k + key.size() + 3, nullptr);
+  const double v = omni_test::jsonNumber(json, key);
+  EXPECT_FALSE(std::isnan(v)) << key << " in " << json;
+  return v;
 }
 
 // drive_forward ends at (1.25, 1.0) m with yaw 0; the x displacement is

@@ -2,8 +2,6 @@
 // against ground truth, and the `omni` command's exit codes and JSON.
 #include <gtest/gtest.h>
 
-#include "cli_test_util.hpp"
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +11,7 @@
 
 #include "omni_cli/runner.hpp"
 #include "omni_host/host_config.hpp"
+#include "omni_test/process.hpp"
 
 using namespace omni;
 using namespace omni::cli;
@@ -56,14 +55,13 @@ TEST(PaperTestsIdeal, SquareFollowedToWithinAMillimetre) {
 // `realistic` uncalibrated, for three seeds of each test (a 50-seed Monte
 // Carlo of the same is in docs/results.md). The profile holds the MPU-9250's
 // sensitivity terms and the followers' mount errors, which the host does not
-// know until it is calibrated (issue 11), so the bounds are issue 4's
-// targets where they still hold and the uncalibrated envelope where they do
-// not: the followers' mount errors (+-1 mm, +-0.3 deg) put the square's
-// cross-track up to 1.2 cm and drive-forward's end up to 1.3 cm (worst of 50
-// seeds); the gyro's scale error (+-3 %) turns the centred turn's 45 deg into
-// up to 45 * 0.03 = 1.35 deg of heading error, plus the 0.2 deg the run has
-// without it, and the error of the heading spreads the translation across
-// the turn (3.6 cm worst of 50).
+// know until it is calibrated (docs/calibration.md), so the bounds are the
+// accuracy targets of docs/results.md where they still hold and the uncalibrated envelope where
+// they do not: the followers' mount errors (+-1 mm, +-0.3 deg) put the square's cross-track up
+// to 1.2 cm and drive-forward's end up to 1.3 cm (worst of 50 seeds); the gyro's scale error (+-3
+// %) turns the centred turn's 45 deg into up to 45 * 0.03 = 1.35 deg of heading error, plus the 0.2
+// deg the run has without it, and the error of the heading spreads the translation across the turn
+// (3.6 cm worst of 50).
 class PaperTestsRealistic : public testing::TestWithParam<std::uint64_t> {};
 
 TEST_P(PaperTestsRealistic, SquareAndTriangleWithinOneAndAHalfCentimetresUncalibrated) {

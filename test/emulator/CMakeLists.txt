@@ -1,7 +1,6 @@
 # The microcontroller emulator (omni_emulator): its flags in-process, and the
-# omni_mcu_emulator process (exit codes, signals, --start) through a pty.
-# emulator_process.hpp, the helper that runs the process, serves the serial
-# link's tests too (test/serial).
+# omni_mcu_emulator process (exit codes, signals, --start) through a pty
+# (test/support/omni_test/emulator_process.hpp runs it).
 file(GLOB OMNI_EMULATOR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${OMNI_EMULATOR_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -9,7 +8,6 @@ foreach(source ${OMNI_EMULATOR_TEST_SOURCES})
   # catkin_add_gtest() ignores a TIMEOUT argument; set it on catkin's ctest entry.
   set_tests_properties(_ctest_omni_robot_gtest_emulator_${name} PROPERTIES TIMEOUT 240)
   target_link_libraries(emulator_${name} omni_emulator omni_serial GTest::gtest_main)
-  target_include_directories(emulator_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(emulator_${name} PRIVATE OMNI_MCU_EMULATOR_PATH="$<TARGET_FILE:omni_mcu_emulator>")
   add_dependencies(emulator_${name} omni_mcu_emulator)
 endforeach()

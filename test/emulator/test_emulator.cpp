@@ -8,12 +8,13 @@
 #include <cmath>
 #include <string>
 
-#include "emulator_process.hpp"
 #include "omni_serial/serial_robot.hpp"
+#include "omni_test/emulator_process.hpp"
+#include "omni_test/temp_dir.hpp"
 
-using namespace omni_serial_test;
 using omni::serial::SerialOptions;
 using omni::serial::SerialRobot;
+using namespace omni_test;
 
 namespace {
 

@@ -17,9 +17,15 @@
 #include <thread>
 #include <vector>
 
+#include "omni_test/process.hpp"
+#include "omni_test/temp_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
+
+using omni_test::readAll;
+using omni_test::TempDir;
 
 /// A child process started with an argument vector (no shell); its stdout
 /// and stderr go to `log`; `first_line` (optional) receives the first line
@@ -100,36 +106,16 @@ class Child {
   std::string first_line_;
 };
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    char tmpl[] = "/tmp/omni_host_signal_XXXXXX";
-    if (mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
 /// A zig-zag of 30 legs of 60 cm at 1 cm/s: 30 minutes of robot time (more
 /// than 6 s of wall time even for an unpaced simulator at 300x real time).
 std::string writeLongRoute(const TempDir& dir) {
-  std::string file = (dir.path / "long.yaml").string();
+  std::string file = dir.file("long.yaml");
   std::ofstream f(file);
   f << "name: long-zigzag\nunits: cm\nmode: trajectory\nmax_speed: 1\nstart: {x: 0, y: 0, heading: "
        "0}\n"
        "waypoints:\n";
   for (int i = 0; i < 30; ++i) f << "  - {x: " << (i % 2 == 0 ? 60 : 0) << ", y: 0}\n";
   return file;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 
 /// The set point columns (setpoint1..4_rad_s) of the CSV's last and
@@ -171,14 +157,14 @@ bool lastSetpoints(const fs::path& csv, std::vector<double>& last, std::vector<d
 TEST(RunSignals, SigintMidRouteOnTheSimulatorStopsTheWheelsWritesOutputsAndExits130) {
   TempDir dir;
   const std::string route = writeLongRoute(dir);
-  const fs::path out = dir.path / "out";
+  const fs::path out = dir.file("out");
   Child run({OMNI_CLI_EXE, "run", route, "--noise", "ideal", "--out", out.string()},
-            (dir.path / "log").string());
+            dir.file("log"));
   std::this_thread::sleep_for(
       std::chrono::milliseconds(2500));  // calibrated and driving (unpaced simulator)
   run.signal(SIGINT);
   const int rc = run.wait(60.0);
-  const std::string log = slurp(dir.path / "log");
+  const std::string log = readAll(dir.file("log"));
   EXPECT_EQ(rc, 130) << log;
   EXPECT_NE(log.find("stopped by signal 2"), std::string::npos) << log;
   std::vector<fs::path> csvs;
@@ -187,7 +173,7 @@ TEST(RunSignals, SigintMidRouteOnTheSimulatorStopsTheWheelsWritesOutputsAndExits
       if (e.path().extension() == ".csv") csvs.push_back(e.path());
   ASSERT_EQ(csvs.size(), 1u) << log;
   std::vector<double> last, before;
-  ASSERT_TRUE(lastSetpoints(csvs[0], last, before)) << slurp(csvs[0]).substr(0, 400);
+  ASSERT_TRUE(lastSetpoints(csvs[0], last, before)) << readAll(csvs[0].string()).substr(0, 400);
   for (double w : last) EXPECT_EQ(w, 0.0);  // the last set points sent: zero
   double moving = 0.0;
   for (double w : before) moving = std::max(moving, std::abs(w));
@@ -198,18 +184,16 @@ TEST(RunSignals, SigintMidRouteOnTheSimulatorStopsTheWheelsWritesOutputsAndExits
 TEST(RunSignals, SigtermMidRouteOnTheSerialBackendLeavesTheRobotStillAndExits143) {
   TempDir dir;
   const std::string route = writeLongRoute(dir);
-  const std::string truth = (dir.path / "truth.txt").string();
-  Child emu({OMNI_CLI_EXE, "mcu-emulator", "--truth-out", truth}, (dir.path / "emu.log").string(),
-            true);
+  const std::string truth = dir.file("truth.txt");
+  Child emu({OMNI_CLI_EXE, "mcu-emulator", "--truth-out", truth}, dir.file("emu.log"), true);
   const std::string pty = emu.firstLine();
   ASSERT_FALSE(pty.empty());
-  Child run({OMNI_CLI_EXE, "run", route, "--backend", "serial", "--port", pty},
-            (dir.path / "log").string());
+  Child run({OMNI_CLI_EXE, "run", route, "--backend", "serial", "--port", pty}, dir.file("log"));
   std::this_thread::sleep_for(
       std::chrono::milliseconds(3500));  // 2 s calibration, then driving in real time
   run.signal(SIGTERM);
   const int rc = run.wait(20.0);
-  EXPECT_EQ(rc, 143) << slurp(dir.path / "log");
+  EXPECT_EQ(rc, 143) << readAll(dir.file("log"));
   // Give the MCU watchdog (500 ms) time to trip if the host had left the
   // wheels turning; it must not have: the host's last set points were zero.
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
@@ -227,7 +211,7 @@ TEST(RunSignals, SigtermMidRouteOnTheSerialBackendLeavesTheRobotStillAndExits143
     if (kind == 'T') max_speed_before = std::max(max_speed_before, std::hypot(vx, vy));
     if (kind == 'F') final_f = line;
   }
-  ASSERT_FALSE(final_f.empty()) << slurp(truth);
+  ASSERT_FALSE(final_f.empty()) << readAll(truth);
   std::istringstream is(final_f);
   char kind = 0;
   double t, x, y, yaw, vx, vy, wz;

@@ -2,34 +2,21 @@
 // fatal message naming the parameter, its value and the allowed range.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <string>
 
+#include "omni_test/process.hpp"
+
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
+using Result = omni_test::CommandResult;
 
 /// Runs the driver as node `name` (its private parameters already set) and
 /// returns its exit code and output. The driver exits at once on a bad
 /// parameter; `timeout 60` guards against a driver that would keep running.
 Result runDriver(const std::string& name) {
-  const std::string cmd =
-      std::string("timeout 60 ") + OMNI_DRIVER_EXECUTABLE + " __name:=" + name + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 512> buf{};
-  while (fgets(buf.data(), buf.size(), p) != nullptr) r.output += buf.data();
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return omni_test::run(std::string("timeout 60 ") + OMNI_DRIVER_EXECUTABLE + " __name:=" + name);
 }
 
 void expectContains(const std::string& s, const std::string& what) {

@@ -1,9 +1,9 @@
-// rostest (driver_shutdown.test), issue 12 item 4: "the driver sends a stop on
-// shutdown". omni_driver runs with the serial backend against omni_mcu_emulator
-// (a pty), drives at 0.3 m/s, and is sent SIGTERM or SIGINT while moving. The
-// emulator's truth file counts its watchdog trips: a driver that died without
-// a stop leaves the last set point on the MCU until its 500 ms watchdog stops
-// the motors (one trip); a clean stop leaves zero trips and the robot at rest.
+// rostest (driver_shutdown.test): the driver sends a stop on shutdown (a
+// driver that just dies leaves the wheels turning until the MCU's watchdog). omni_driver runs with
+// the serial backend against omni_mcu_emulator (a pty), drives at 0.3 m/s, and is sent SIGTERM or
+// SIGINT while moving. The emulator's truth file counts its watchdog trips: a driver that died
+// without a stop leaves the last set point on the MCU until its 500 ms watchdog stops the motors
+// (one trip); a clean stop leaves zero trips and the robot at rest.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <signal.h>
@@ -13,12 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "../emulator/emulator_process.hpp"
+#include "omni_test/emulator_process.hpp"
+#include "omni_test/temp_dir.hpp"
 #include "ros_test_util.hpp"
 
 using namespace omni_test;
-using omni_serial_test::EmulatorProcess;
-using omni_serial_test::TempDir;
 
 namespace {
 
@@ -75,7 +74,7 @@ void stopOnSignal(int sig, const std::string& ns) {
   // Longer than the emulator's 500 ms watchdog: a missing stop would trip it.
   ros::WallDuration(1.5).sleep();
   emu.stop();
-  const auto lines = omni_serial_test::readTruth(truth);
+  const auto lines = readTruth(truth);
   ASSERT_FALSE(lines.empty());
   double max_vx = 0.0;
   for (const auto& l : lines) max_vx = std::max(max_vx, l.vx);

@@ -7,15 +7,17 @@
 #include <cmath>
 #include <cstdio>
 
-#include "emulator_process.hpp"
 #include "omni_serial/serial_robot.hpp"
 #include "omni_sim/sim_config.hpp"
 #include "omni_sim/sim_robot.hpp"
+#include "omni_test/emulator_process.hpp"
+#include "omni_test/temp_dir.hpp"
 #include "route_runner.hpp"
 
 using namespace omni_serial_test;
 using omni::serial::SerialOptions;
 using omni::serial::SerialRobot;
+using namespace omni_test;
 
 namespace {
 

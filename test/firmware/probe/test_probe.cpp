@@ -4,85 +4,39 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
 #include <stdlib.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "omni_test/json.hpp"
+#include "omni_test/process.hpp"
+#include "omni_test/pty_process.hpp"
 
 namespace {
 
-std::string run(const std::string& args, int& exit_code) {
-  std::string out;
-  FILE* p = popen((std::string(OMNI_CLI_PATH) + " probe " + args + " 2>&1").c_str(), "r");
-  if (!p) return out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int st = pclose(p);
-  exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return out;
-}
+using omni_test::jsonNumber;
 
-double jsonNumber(const std::string& json, const std::string& key) {
-  const auto k = json.find("\"" + key + "\":");
-  if (k == std::string::npos) return std::nan("");
-  return std::strtod(json.c_str() + k + key.size() + 3, nullptr);
+/// `omni probe ARGS`: its output (stdout and stderr), its exit code in `exit_code`.
+std::string run(const std::string& args, int& exit_code) {
+  omni_test::CommandResult r = omni_test::run(std::string(OMNI_CLI_PATH) + " probe " + args);
+  exit_code = r.exit_code;
+  return r.output;
 }
 
 /// `omni mcu-emulator ARGS` as a child; its first stdout line is the pty.
-class Emulator {
- public:
-  explicit Emulator(const std::string& extra) {
-    int out[2];
-    if (pipe(out) != 0) throw std::runtime_error("pipe");
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(out[1], STDOUT_FILENO);
-      close(out[0]);
-      close(out[1]);
-      const std::string cmd = std::string("exec '") + OMNI_CLI_PATH + "' mcu-emulator " + extra;
-      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(out[1]);
-    fd_ = out[0];
-    std::string line;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (line.find('\n') == std::string::npos && std::chrono::steady_clock::now() < deadline) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, 200) <= 0) continue;
-      char c[256];
-      const ssize_t n = read(fd_, c, sizeof c);
-      if (n <= 0) break;
-      line.append(c, static_cast<std::size_t>(n));
-    }
-    if (line.find('\n') == std::string::npos) throw std::runtime_error("emulator printed no pty");
-    pty_ = line.substr(0, line.find('\n'));
-  }
-  ~Emulator() {
-    kill(pid_, SIGTERM);
-    int st = 0;
-    waitpid(pid_, &st, 0);
-    close(fd_);
-  }
-  const std::string& pty() const { return pty_; }
-
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  std::string pty_;
-};
+omni_test::PtyProcess emulator(const std::vector<std::string>& args) {
+  std::vector<std::string> argv{OMNI_CLI_PATH, "mcu-emulator"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return omni_test::PtyProcess(argv, "omni mcu-emulator");
+}
 
 }  // namespace
 
 TEST(OmniProbe, AHealthyLinkReportsEveryFieldAndExitsZero) {
-  Emulator emu("--period-ms 10 --watchdog-ms 500");
+  const omni_test::PtyProcess emu = emulator({"--period-ms", "10", "--watchdog-ms", "500"});
   int rc = -1;
   const std::string json = run("--json --seconds 2 --port " + emu.pty(), rc);
   ASSERT_EQ(rc, 0) << json;
@@ -128,7 +82,7 @@ TEST(OmniProbe, ASilentDeviceIsExitFiveNoAnswer) {
 }
 
 TEST(OmniProbe, AVersionTheMcuRefusesIsExitSix) {
-  Emulator emu("");
+  const omni_test::PtyProcess emu = emulator({});
   int rc = -1;
   const std::string out = run("--hello-version 2 --seconds 0.5 --port " + emu.pty(), rc);
   EXPECT_EQ(rc, 6) << out;

@@ -9,8 +9,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -23,66 +21,30 @@
 
 #include "omni_protocol/parser.hpp"
 #include "omni_protocol/protocol.hpp"
+#include "omni_test/pty_process.hpp"
 
 namespace omni_fw_test {
 
 namespace ps = omni::protocol;
 using Clock = std::chrono::steady_clock;
 
+/// firmware/run_qemu.sh booting the image (it and QEMU in one process group,
+/// stopped together); its first stdout line is the pty of USART1.
 class QemuFirmware {
  public:
-  QemuFirmware() {
+  QemuFirmware() : process_(checkedArgv(), "run_qemu.sh (is qemu-system-arm installed?)") {}
+  const std::string& pty() const { return process_.pty(); }
+
+ private:
+  static std::vector<std::string> checkedArgv() {
     if (access(OMNI_FIRMWARE_ELF, R_OK) != 0) {
       throw std::runtime_error(std::string("no firmware image ") + OMNI_FIRMWARE_ELF +
                                " (make firmware builds it)");
     }
-    int out[2];
-    if (pipe(out) != 0) throw std::runtime_error("pipe failed");
-    pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      setpgid(0, 0);  // run_qemu.sh and QEMU in their own group, stopped together
-      dup2(out[1], STDOUT_FILENO);
-      close(out[0]);
-      close(out[1]);
-      execl(OMNI_RUN_QEMU, OMNI_RUN_QEMU, OMNI_FIRMWARE_ELF, static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(out[1]);
-    out_fd_ = out[0];
-    std::string line;
-    const auto deadline = Clock::now() + std::chrono::seconds(30);
-    while (line.find('\n') == std::string::npos) {
-      pollfd p{out_fd_, POLLIN, 0};
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0)
-        throw std::runtime_error("run_qemu.sh: no pty path");
-      char c[256];
-      const ssize_t n = read(out_fd_, c, sizeof c);
-      if (n <= 0)
-        throw std::runtime_error(
-            "run_qemu.sh exited before printing the pty path (is qemu-system-arm installed?)");
-      line.append(c, static_cast<std::size_t>(n));
-    }
-    pty_ = line.substr(0, line.find('\n'));
+    return {OMNI_RUN_QEMU, OMNI_FIRMWARE_ELF};
   }
-  ~QemuFirmware() {
-    if (pid_ > 0) {
-      kill(-pid_, SIGTERM);
-      int st = 0;
-      waitpid(pid_, &st, 0);
-    }
-    if (out_fd_ >= 0) close(out_fd_);
-  }
-  QemuFirmware(const QemuFirmware&) = delete;
-  QemuFirmware& operator=(const QemuFirmware&) = delete;
-  const std::string& pty() const { return pty_; }
 
- private:
-  pid_t pid_ = -1;
-  int out_fd_ = -1;
-  std::string pty_;
+  omni_test::PtyProcess process_;
 };
 
 /// A frame as received.

@@ -4,35 +4,26 @@
 // bounds are only generous time-outs (2 shared cores, QEMU may be descheduled).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
 
+#include "omni_test/json.hpp"
+#include "omni_test/process.hpp"
 #include "qemu_firmware.hpp"
 
 using namespace omni_fw_test;
 
 namespace {
 
-std::string runCommand(const std::string& cmd, int& exit_code) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int st = pclose(p);
-  exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return out;
-}
+using omni_test::jsonNumber;
 
-/// The number after "key": in a flat JSON object (the probe's output).
-double jsonNumber(const std::string& json, const std::string& key) {
-  const auto k = json.find("\"" + key + "\":");
-  if (k == std::string::npos) return std::nan("");
-  return std::strtod(json.c_str() + k + key.size() + 3, nullptr);
+/// Runs `cmd`: its output (stdout and stderr), its exit code in `exit_code`.
+std::string runCommand(const std::string& cmd, int& exit_code) {
+  omni_test::CommandResult r = omni_test::run(cmd);
+  exit_code = r.exit_code;
+  return r.output;
 }
 
 /// TELEMETRY frames received so far, in order.
