@@ -3,7 +3,6 @@
 // code is 128 + the signal (130, 143). Each run drives a route that takes
 // minutes, so the signal always arrives mid-route.
 #include <gtest/gtest.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include "omni_test/process.hpp"
+#include "omni_test/pty_process.hpp"
 #include "omni_test/temp_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -28,14 +28,10 @@ using omni_test::readAll;
 using omni_test::TempDir;
 
 /// A child process started with an argument vector (no shell); its stdout
-/// and stderr go to `log`; `first_line` (optional) receives the first line
-/// of its stdout instead.
+/// and stderr go to `log`.
 class Child {
  public:
-  Child(const std::vector<std::string>& args, const std::string& log,
-        bool read_first_line = false) {
-    int out[2];
-    if (pipe(out) != 0) throw std::runtime_error("pipe failed");
+  Child(const std::vector<std::string>& args, const std::string& log) {
     pid_ = fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
@@ -43,28 +39,19 @@ class Child {
       FILE* f = std::fopen(log.c_str(), "w");
       if (f != nullptr) {
         dup2(fileno(f), STDERR_FILENO);
-        dup2(read_first_line ? out[1] : fileno(f), STDOUT_FILENO);
+        dup2(fileno(f), STDOUT_FILENO);
       }
-      close(out[0]);
-      close(out[1]);
-      std::vector<char*> argv;
-      argv.reserve(args.size() + 1);
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
+      omni_test::execArgv(args);
     }
-    close(out[1]);
-    out_fd_ = out[0];
-    if (read_first_line) first_line_ = readLine(20.0);
   }
   ~Child() {
     if (pid_ > 0) {
       kill(pid_, SIGKILL);
       waitpid(pid_, nullptr, 0);
     }
-    if (out_fd_ >= 0) close(out_fd_);
   }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
   void signal(int sig) const { kill(pid_, sig); }
   /// Exit code (128 + N if killed by signal N is NOT folded in: -N), or
   /// -1000 on timeout.
@@ -80,30 +67,9 @@ class Child {
     }
     return -1000;
   }
-  const std::string& firstLine() const { return first_line_; }
 
  private:
-  std::string readLine(double timeout_s) {
-    std::string line;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (line.find('\n') == std::string::npos) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                            end - std::chrono::steady_clock::now())
-                            .count();
-      pollfd p{out_fd_, POLLIN, 0};
-      if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0)
-        throw std::runtime_error("child: no output line");
-      char c[256];
-      const ssize_t n = read(out_fd_, c, sizeof c);
-      if (n <= 0) throw std::runtime_error("child exited before printing a line");
-      line.append(c, static_cast<std::size_t>(n));
-    }
-    return line.substr(0, line.find('\n'));
-  }
-
   pid_t pid_ = -1;
-  int out_fd_ = -1;
-  std::string first_line_;
 };
 
 /// A zig-zag of 30 legs of 60 cm at 1 cm/s: 30 minutes of robot time (more
@@ -185,8 +151,10 @@ TEST(RunSignals, SigtermMidRouteOnTheSerialBackendLeavesTheRobotStillAndExits143
   TempDir dir;
   const std::string route = writeLongRoute(dir);
   const std::string truth = dir.file("truth.txt");
-  Child emu({OMNI_CLI_EXE, "mcu-emulator", "--truth-out", truth}, dir.file("emu.log"), true);
-  const std::string pty = emu.firstLine();
+  setenv("OMNI_ROBOT_CONFIG_DIR", OMNI_TEST_CONFIG_DIR, 1);  // the emulator's robot
+  omni_test::PtyProcess emu({OMNI_CLI_EXE, "mcu-emulator", "--truth-out", truth},
+                            "omni mcu-emulator", 20.0);
+  const std::string pty = emu.pty();
   ASSERT_FALSE(pty.empty());
   Child run({OMNI_CLI_EXE, "run", route, "--backend", "serial", "--port", pty}, dir.file("log"));
   std::this_thread::sleep_for(
@@ -197,8 +165,7 @@ TEST(RunSignals, SigtermMidRouteOnTheSerialBackendLeavesTheRobotStillAndExits143
   // Give the MCU watchdog (500 ms) time to trip if the host had left the
   // wheels turning; it must not have: the host's last set points were zero.
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  emu.signal(SIGTERM);
-  emu.wait(10.0);
+  emu.stop(SIGTERM);
   std::ifstream f(truth);
   std::string line, last_t, final_f;
   double max_speed_before = 0.0;

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace omni_test {
 
@@ -27,6 +28,17 @@ inline std::string q(const std::string& s) {
   std::string o = "'";
   for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return o + "'";
+}
+
+/// In a forked child: replaces it with `argv` (argv[0] a path, no shell);
+/// exit code 127 if that fails, as a shell's.
+[[noreturn]] inline void execArgv(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1);
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  execv(args[0], args.data());
+  _exit(127);
 }
 
 /// What a command did: its exit code (-1 if it did not exit) and its output.

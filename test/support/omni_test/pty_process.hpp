@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "omni_test/process.hpp"
+
 namespace omni_test {
 
 class PtyProcess {
@@ -31,12 +33,7 @@ class PtyProcess {
       dup2(out[1], STDOUT_FILENO);
       close(out[0]);
       close(out[1]);
-      std::vector<char*> args;
-      args.reserve(argv.size() + 1);
-      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      execv(args[0], args.data());
-      _exit(127);
+      execArgv(argv);
     }
     close(out[1]);
     out_fd_ = out[0];
