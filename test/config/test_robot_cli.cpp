@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "../cli/cli_test_util.hpp"
+#include "omni_test/process.hpp"
 
 namespace {
 
@@ -38,7 +38,7 @@ TEST(RobotYamlInOmniRun, ControlRateOfAFractionalMicrosecondTickIsExit2WithLineA
   const int rc = shell("OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) + " run " +
                            q(kConfig + "/waypoints/square.yaml") + " --config " + q(robot) +
                            " --out " + q(dir + "/out"),
-                       out, "robot_cli");
+                       out);
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find(robot + ":9:20: key 'simulation.control_rate_hz' = 3000: allowed [100, 1000]"),
             std::string::npos)

@@ -1,4 +1,4 @@
-# Simulator tests (issue 3). Each test_*.cpp is one gtest executable linked
+# Simulator tests. Each test_*.cpp is one gtest executable linked
 # against omni_sim; test_sim_sensors also needs Bullet's allocator hook.
 find_package(Bullet REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/bullet)
 file(GLOB OMNI_SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

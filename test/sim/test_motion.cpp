@@ -1,6 +1,7 @@
 /// @file test_motion.cpp
 /// @brief Physical motion scenarios on the `ideal` profile: the robot follows
-///        the inverse kinematics (issue 3: within 3 % after settling), drives
+///        the inverse kinematics (within 3 % after settling: the simulator
+///        must do what the kinematics say before anything is measured on it), drives
 ///        circles (not rectangles), stops at walls, and its motor-encoder
 ///        odometry matches ground truth.
 #include <gtest/gtest.h>

@@ -45,7 +45,7 @@ TEST(SimMotor, ZieglerNicholsOnTheSimulatedMotorGivesTheConfiguredGains) {
 // speed stays within 2 rpm (quantization of the 10 ms speed window is
 // 0.16 rpm, the limit cycle of the integral with it a little more), and the
 // 1 s steady-state mean of both the true and the measured speed is within
-// 1 rpm (issue 3).
+// 1 rpm (the accuracy docs/results.md holds the speed loop to, beside Table II).
 TEST(SimMotor, StepTo150RpmSettlesWithin1RpmWithZieglerNicholsGains) {
   const SimConfig cfg = load("ideal");
   SimRobot robot(cfg, 1);
