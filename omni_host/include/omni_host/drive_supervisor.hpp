@@ -44,12 +44,11 @@
 ///
 /// Usage (front ends):
 ///
-///     omni::host::Backend backend = omni::host::openBackend(options);  // {io, sim view or
-///     nullptr} if (backend.sim) backend.sim->setPacing(false);   // the driver paces the loop
-///     itself omni::host::SupervisorConfig sup_config;           // cmd_timeout_s,
-///     watchdog_deceleration, ... omni::host::DriveSupervisor sup(host_config, *backend.io,
-///     sup_config,
-///                                     [] { return seconds(steady_clock::now()); });  // wall clock
+///     // {io, sim view or nullptr}; options.realtime paces a simulator itself
+///     omni::host::Backend backend = omni::host::openBackend(options);
+///     omni::host::SupervisorConfig sup_config;  // cmd_timeout_s, watchdog_deceleration, ...
+///     omni::host::DriveSupervisor sup(host_config, *backend.io, sup_config,
+///                                     [] { return seconds(steady_clock::now()); });
 ///     // sample loop (one thread):
 ///     while (running) sup.step(timeout_s);             // wait + process + send
 ///     //   or, to wait outside a mutex: if (io.waitForSample(s, t)) sup.onSample(s);
