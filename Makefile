@@ -24,7 +24,7 @@ build: deps
 	@colcon build $(COLCON_BUILD_ARGS) || { tail -n 80 log/latest_build/omni_robot/stdout_stderr.log; exit 1; }
 
 demo: build
-	@$(BIN)/omni run install/omni_robot/share/omni_robot/config/waypoints/square.yaml --out out/demo
+	@scripts/demo.sh out/demo
 
 test: build firmware
 	@scripts/run_tests.sh

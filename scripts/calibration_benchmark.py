@@ -5,10 +5,15 @@ For each seed: a perturbed plant (robot.yaml with every follower's diameter
 off by up to +-1.5 %, its contact point by up to +-3 mm per axis and its
 rolling direction by up to +-1 deg, uniform), on top of the `realistic`
 noise profile's own per-seed draws (datasheet IMU terms, follower errors).
-The host keeps believing config/robot.yaml. Then:
-  1. the paper's four tests uncalibrated on that plant (omni run --plant),
-  2. omni calibrate on it (E_max,syst before/after, estimates against truth),
-  3. the four tests again with the calibration (omni run --calibration).
+`omni plant` then fixes that robot in one file (the perturbed geometry and
+every drawn sensor term), so the robot calibrated is the robot driven. The
+host keeps believing config/robot.yaml. Then:
+  1. the paper's four tests uncalibrated on that robot (omni run --plant),
+  2. omni calibrate on it, on a seed of its own (CALIBRATION_SEED_OFFSET +
+     seed: the routine's noise is not the runs' noise), with E_max,syst
+     before/after and the estimates against truth,
+  3. the four tests again with the calibration (omni run --calibration), on
+     the run seed: seeds the calibration never saw.
 Prints Markdown tables (and writes them to --out). Commands are run with
 argument vectors, never through a shell.
 
@@ -33,6 +38,7 @@ TESTS = ["square", "triangle", "centered_turn", "drive_forward"]
 DIAMETER_MAX_REL = 0.015
 POSITION_MAX_M = 0.003
 DIRECTION_MAX_RAD = math.radians(1.0)
+CALIBRATION_SEED_OFFSET = 100000
 
 
 def perturbed_plant(robot_yaml, seed, path):
@@ -64,6 +70,13 @@ def run_json(cmd):
         sys.stderr.write("failed (%d): %s\n%s\n" % (p.returncode, " ".join(cmd), p.stderr))
         raise SystemExit(1)
     return json.loads(p.stdout)
+
+
+def run_checked(cmd):
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if p.returncode != 0:
+        sys.stderr.write("failed (%d): %s\n%s\n" % (p.returncode, " ".join(cmd), p.stderr))
+        raise SystemExit(1)
 
 
 def run_test(omni, config, test, plant, seed, calibration=None):
@@ -136,13 +149,14 @@ def main():
     for seed in range(a.first, a.first + a.seeds):
         plant = os.path.join(work, "plant_%d.yaml" % seed)
         cal = os.path.join(work, "calibration_%d.yaml" % seed)
-        if a.nominal:
-            plant = robot_yaml
-        else:
-            perturbed_plant(robot_yaml, seed, plant)
+        base = robot_yaml
+        if not a.nominal:
+            base = os.path.join(work, "perturbed_%d.yaml" % seed)
+            perturbed_plant(robot_yaml, seed, base)
+        run_checked([omni, "plant", "--plant", base, "--seed", str(seed), "--out", plant])
         before = {t: run_test(omni, a.config, t, plant, seed) for t in TESTS}
-        c = run_json([omni, "calibrate", "--plant", plant, "--seed", str(seed), "--out", cal,
-                      "--json"])
+        c = run_json([omni, "calibrate", "--plant", plant,
+                      "--seed", str(CALIBRATION_SEED_OFFSET + seed), "--out", cal, "--json"])
         after = {t: run_test(omni, a.config, t, plant, seed, cal) for t in TESTS}
         oracle = os.path.join(work, "oracle_%d.yaml" % seed)
         oracle_calibration(cal, c, oracle)
@@ -158,12 +172,14 @@ def main():
     out = []
     if a.nominal:
         out.append("Seeds %d..%d; plant: config/robot.yaml with the realistic profile's "
-                   "draws only." % (a.first, a.first + a.seeds - 1))
+                   "draws only (omni plant --seed S)." % (a.first, a.first + a.seeds - 1))
     else:
         out.append("Seeds %d..%d; plant: followers off by up to %.1f %% (diameter), %.0f mm "
                    "(contact, per axis), %.0f deg (direction), plus the realistic profile's "
-                   "draws." % (a.first, a.first + a.seeds - 1, 100 * DIAMETER_MAX_REL,
+                   "draws (omni plant --plant PERTURBED --seed S)." % (a.first, a.first + a.seeds - 1, 100 * DIAMETER_MAX_REL,
                                1e3 * POSITION_MAX_M, math.degrees(DIRECTION_MAX_RAD)))
+    out.append("Each robot is calibrated once, on seed %d + S; its runs use seed S, which "
+               "the calibration never saw." % CALIBRATION_SEED_OFFSET)
     out.append("")
     out.append("### UMBmark and the routine")
     out.append("")
