@@ -9,6 +9,15 @@ add_library(omni_cli_lib STATIC
   src/report_text.cpp
   src/report_json.cpp
   src/artefacts.cpp
+  src/nice_ticks.cpp
+  src/svg_doc.cpp
+  src/svg_axes.cpp
+  src/svg_legend.cpp
+  src/svg_colour.cpp
+  src/plot_data.cpp
+  src/plot_path.cpp
+  src/plot_time.cpp
+  src/plot_figure.cpp
   src/output_file.cpp)
 target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_cli_lib PUBLIC omni_host omni_calibration)

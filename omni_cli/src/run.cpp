@@ -140,7 +140,8 @@ FileResults runFile(const Route& r, RunOptions& opt, RunPlan& plan) {
   if (opt.record && !fr.trials.empty()) {
     const std::string svg = artefactStem(r.name) + ".svg";
     plan.written.push_back(
-        writeSvgPlot((std::filesystem::path(plan.out_dir) / svg).string(), fr.first(), plotted));
+        writeSvgPlot((std::filesystem::path(plan.out_dir) / svg).string(), fr.first(), plotted,
+                     referencePolyline(r)));
   }
   return fr;
 }

@@ -60,11 +60,18 @@ class CsvArtefact {
   std::string buf_;
 };
 
-/// DIR/<stem>.svg: the path (reference, ground truth, estimate) and the error
-/// over time of one run, written directly as SVG (no plotting program, no
-/// generated script). Text from the route is escaped for XML. Throws WriteError.
+/// The figure of one run as SVG text (docs/plots.md): the path against the
+/// route polyline `route` (referencePolyline) with the deviation magnified
+/// and coloured by the cross-track error; the tracking error and the
+/// estimate's error over time in panels of their own, with the paper's
+/// figures for the routes it measured. Without ground truth (serial) only the
+/// path, and a note. Written directly (no plotting program, no generated
+/// script); text from the route is escaped for XML.
+std::string svgPlot(const RunResult& run, const std::vector<RunRow>& rows,
+                    const std::vector<Pose2>& route);
+/// DIR/<stem>.svg: svgPlot written through OutputFile. Throws WriteError.
 std::string writeSvgPlot(const std::string& path, const RunResult& run,
-                         const std::vector<RunRow>& rows);
+                         const std::vector<RunRow>& rows, const std::vector<Pose2>& route);
 
 /// A JSON number that reads back to the same double (shortest round-trip
 /// form); null for NaN and infinities, which JSON does not have.
