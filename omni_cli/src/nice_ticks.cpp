@@ -37,10 +37,11 @@ Ticks niceTicks(double lo, double hi, int max_ticks, TickFit fit) {
   }
   // Start one decade below the step that would give max_ticks - 1 intervals
   // and take the first of 1, 2, 5 x 10^k that fits.
-  double decade = std::pow(10.0, std::floor(std::log10((hi - lo) / (max_ticks - 1))) - 1.0);
-  for (;; decade *= 10.0) {
+  const int first_decade =
+      static_cast<int>(std::floor(std::log10((hi - lo) / (max_ticks - 1)))) - 1;
+  for (int e = first_decade;; ++e) {
     for (double m : {1.0, 2.0, 5.0}) {
-      const Ticks t = ticksOf(lo, hi, m * decade, fit);
+      const Ticks t = ticksOf(lo, hi, m * std::pow(10.0, e), fit);
       if (t.count <= max_ticks) return t;
     }
   }

@@ -66,15 +66,17 @@ void drawColouredPath(std::string& out, const Panel& p, const std::vector<Pose2>
     const Px at = p.at(path[i].x_m, path[i].y_m);
     if (b != bin && !run.empty()) {
       run.push_back(at);  // joined to the next run: no gaps in the line
-      svgPolyline(out, run, "stroke=\"" + viridis((bin + 0.5) / kColourBins) +
-                                "\" stroke-width=\"2.5\" stroke-linejoin=\"round\"");
+      svgPolyline(out, run,
+                  "stroke=\"" + viridis((bin + 0.5) / kColourBins) +
+                      "\" stroke-width=\"2.5\" stroke-linejoin=\"round\"");
       run.clear();
     }
     bin = b;
     run.push_back(at);
   }
-  svgPolyline(out, run, "stroke=\"" + viridis((bin + 0.5) / kColourBins) +
-                            "\" stroke-width=\"2.5\" stroke-linejoin=\"round\"");
+  svgPolyline(out, run,
+              "stroke=\"" + viridis((bin + 0.5) / kColourBins) +
+                  "\" stroke-width=\"2.5\" stroke-linejoin=\"round\"");
 }
 
 std::vector<Px> pixels(const Panel& p, const std::vector<Pose2>& v, std::size_t step) {
@@ -113,8 +115,8 @@ void drawPathPanel(std::string& out, const Box& box, const std::vector<RunRow>& 
   const std::vector<Pose2> path = drawnPath(rows, d, has_truth, k);
   const Panel p = pathPanel(box, route, path);
   std::vector<LegendEntry> legend{{"route (reference)", kRouteStyle}};
-  legend.push_back(has_truth ? LegendEntry{magnifiedLabel(k), "stroke=\"" + viridis(0.55) +
-                                                                  "\" stroke-width=\"2.5\""}
+  legend.push_back(has_truth ? LegendEntry{magnifiedLabel(k),
+                                           "stroke=\"" + viridis(0.55) + "\" stroke-width=\"2.5\""}
                              : LegendEntry{"estimate (no ground truth)", kEstimateStyle});
   legend.push_back({"start", kStartStyle, "circle"});
   legend.push_back({"waypoint", kWaypointStyle, "square"});
@@ -124,7 +126,8 @@ void drawPathPanel(std::string& out, const Box& box, const std::vector<RunRow>& 
   svgPolyline(out, pixels(p, route, 1), kRouteStyle);
   for (std::size_t i = 1; i < route.size(); ++i)
     svgMarker(out, p.at(route[i].x_m, route[i].y_m), "square", 3.0, kWaypointStyle);
-  const Axis colour = enclosingAxis(0.0, std::max(d.max_track_cm, 1e-3), 7, "cross-track error [cm]");
+  const Axis colour =
+      enclosingAxis(0.0, std::max(d.max_track_cm, 1e-3), 7, "cross-track error [cm]");
   if (has_truth) {
     drawColouredPath(out, p, path, d, colour);
   } else {

@@ -53,8 +53,8 @@ std::optional<std::pair<double, char>> paperMaxCm(const std::optional<PaperFigur
 /// The paper's figures: a dashed line for its largest error, a marker at the
 /// end for its final error; one that would squash this run's data below a
 /// third of the panel is named in the legend as off the scale instead.
-void drawPaper(std::string& out, const Panel& p, double end_s,
-               const std::optional<PaperFigures>& f, std::vector<LegendEntry>& legend) {
+void drawPaper(std::string& out, const Panel& p, double end_s, const std::optional<PaperFigures>& f,
+               std::vector<LegendEntry>& legend) {
   const auto off = [&p](double cm) { return cm > p.y.hi ? " (above this scale)" : ""; };
   if (const auto m = paperMaxCm(f)) {
     const std::string what = std::string("paper: max |error| along ") + m->second;
@@ -87,9 +87,10 @@ void drawTrackingPanel(std::string& out, const Box& box, const PlotData& d, cons
                        const std::optional<PaperFigures>& paper) {
   const double final_cm = mToCm(run.final_position_error_m);
   const Panel p = timePanel(box, d, trackingYMax(d, final_cm, paper), "tracking error [cm]");
-  std::vector<LegendEntry> legend{{"cross-track error", kTrackStyle},
-                                  {cmLabel("rms", d.rms_track_cm), kRmsStyle},
-                                  {cmLabel("final position error", final_cm), kFinalStyle, "circle"}};
+  std::vector<LegendEntry> legend{
+      {"cross-track error", kTrackStyle},
+      {cmLabel("rms", d.rms_track_cm), kRmsStyle},
+      {cmLabel("final position error", final_cm), kFinalStyle, "circle"}};
   // Drawn into `data` first: the paper's entries decide the legend's rows.
   // Unclipped: the axes enclose every value drawn.
   const double end_s = d.t_s.empty() ? 0.0 : d.t_s.back();

@@ -49,7 +49,9 @@ constexpr const char* kRunUsage =
     "  --trials N             Monte Carlo over seeds N, N+1, ... (default 1)\n"
     "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
     "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg (checked before\n"
-    "                         the runs; an unwritable DIR is exit 1)\n"
+    "                         the runs; an unwritable DIR is exit 1): the path with its\n"
+    "                         deviation magnified, the tracking error [cm] and the\n"
+    "                         estimate's error [cm] over time [s] (docs/plots.md)\n"
     "  --json                 print one JSON object per file (an array for several)\n"
     "  --quiet                no progress bar\n"
     "\n"
@@ -139,9 +141,8 @@ FileResults runFile(const Route& r, RunOptions& opt, RunPlan& plan) {
   }
   if (opt.record && !fr.trials.empty()) {
     const std::string svg = artefactStem(r.name) + ".svg";
-    plan.written.push_back(
-        writeSvgPlot((std::filesystem::path(plan.out_dir) / svg).string(), fr.first(), plotted,
-                     referencePolyline(r)));
+    plan.written.push_back(writeSvgPlot((std::filesystem::path(plan.out_dir) / svg).string(),
+                                        fr.first(), plotted, referencePolyline(r)));
   }
   return fr;
 }

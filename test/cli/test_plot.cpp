@@ -105,7 +105,8 @@ std::string xmlProblem(const std::string& s) {
     if (tag.find('<') != std::string::npos) return "'<' inside a tag at " + std::to_string(i);
     if (std::count(tag.begin(), tag.end(), '"') % 2 != 0) return "odd quotes: " + tag;
     const bool closing = tag[0] == '/', empty = tag.back() == '/';
-    const std::string name = tag.substr(closing ? 1 : 0, tag.find_first_of(" /", 1) - (closing ? 1 : 0));
+    const std::string name =
+        tag.substr(closing ? 1 : 0, tag.find_first_of(" /", 1) - (closing ? 1 : 0));
     if (closing) {
       if (open.empty() || open.back() != name) return "</" + name + "> closes nothing open";
       open.pop_back();
@@ -187,7 +188,8 @@ TEST(SvgPlot, TimeStartsAtZero) {
   // 0.01 s after it: 760 + 0.01 / 35 * 410 = 760.1 px (the time axis
   // of 0.01..30.01 s is 0..35 by 5).
   // No tick of the time axis is negative.
-  EXPECT_TRUE(has(svg, "<text x=\"760.0\" y=\"388.0\" text-anchor=\"middle\" font-size=\"11.0\">0<"));
+  EXPECT_TRUE(
+      has(svg, "<text x=\"760.0\" y=\"388.0\" text-anchor=\"middle\" font-size=\"11.0\">0<"));
   EXPECT_TRUE(has(svg, "stroke=\"#1f77b4\" stroke-width=\"1.5\" points=\"760.1,"));
   EXPECT_FALSE(has(svg, "y=\"388.0\" text-anchor=\"middle\" font-size=\"11.0\">-"));
 }
@@ -223,8 +225,8 @@ TEST(SvgPlot, NoGroundTruthOverSerialDrawsNoErrorAsMeasured) {
   EXPECT_EQ(xmlProblem(svg), "");
   EXPECT_TRUE(has(svg, ">no ground truth over serial<"));
   EXPECT_TRUE(has(svg, ">estimate (no ground truth)<"));
-  for (const char* absent : {"tracking error [cm]", "estimate error [cm]", "cross-track error",
-                             "paper:", "deviation x"})
+  for (const char* absent :
+       {"tracking error [cm]", "estimate error [cm]", "cross-track error", "paper:", "deviation x"})
     EXPECT_FALSE(has(svg, absent)) << absent;
 }
 
@@ -240,10 +242,11 @@ TEST(SvgPlot, TheXmlCheckFindsBrokenXml) {
 TEST(SvgPlot, RunOutWritesAWellFormedFigureWithThePapersFigures) {
   const omni_test::TempDir dir("omni_plot");
   std::string out;
-  const std::string cmd = std::string("OMNI_ROBOT_CONFIG_DIR=") + omni_test::q(OMNI_TEST_CONFIG_DIR) +
-                          " " + omni_test::q(OMNI_CLI_EXE) + " run " +
-                          omni_test::q(std::string(OMNI_TEST_CONFIG_DIR) + "/waypoints/square.yaml") +
-                          " --noise ideal --out " + omni_test::q(dir.path);
+  const std::string cmd =
+      std::string("OMNI_ROBOT_CONFIG_DIR=") + omni_test::q(OMNI_TEST_CONFIG_DIR) + " " +
+      omni_test::q(OMNI_CLI_EXE) + " run " +
+      omni_test::q(std::string(OMNI_TEST_CONFIG_DIR) + "/waypoints/square.yaml") +
+      " --noise ideal --out " + omni_test::q(dir.path);
   ASSERT_EQ(omni_test::shell(cmd, out), 0) << out;
   const std::string svg = omni_test::readAll(dir.file("paper-square.svg"));
   EXPECT_EQ(xmlProblem(svg), "") << svg.substr(0, 400);
