@@ -4,6 +4,7 @@
 // nothing drawn as measured without ground truth, well-formed XML.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
