@@ -18,8 +18,12 @@ struct EmulatorOptions {
   std::string plant_yaml;
   std::string noise = "realistic";  ///< noise profile or file
   std::uint64_t seed = 1;
-  double start_x_m = 0.0, start_y_m = 0.0,
-         start_yaw_rad = 0.0;  ///< world pose at boot; the robot must fit the arena
+  /// World pose at boot; the robot must fit the arena. The default is where
+  /// `omni run` places the paper's square (config/waypoints/square.yaml: 1.2 m
+  /// to +x, then to -y, centred in the arena), so that route over the serial
+  /// backend stays clear of the walls as it does in the simulator.
+  double start_x_m = -0.6, start_y_m = 0.6,
+         start_yaw_rad = 0.0;
   int baud = 115200;           ///< emulated line rate, both directions' budget; 0 = unlimited
   double speed = 1.0;          ///< time scale: MCU/plant seconds per wall second
   int period_ms = 0;           ///< telemetry period; 0 = robot.yaml simulation.sample_period_s
