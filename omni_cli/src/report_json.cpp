@@ -27,6 +27,8 @@ void objectBody(std::ostream& o, const RunResult& r, const std::string& indent,
   kv("noise", jsonString(r.noise));
   kv("seed", std::to_string(r.seed));
   kv("estimator", jsonString(r.estimator));
+  kv("plant_file", r.plant_file.empty() ? "null" : jsonString(r.plant_file));
+  kv("calibration_file", r.calibration_file.empty() ? "null" : jsonString(r.calibration_file));
   kv("ground_truth", r.has_truth ? "true" : "false");
   kv("reached", r.reached ? "true" : "false");
   kv("waypoints_reached", std::to_string(r.waypoints_reached));
@@ -39,8 +41,9 @@ void objectBody(std::ostream& o, const RunResult& r, const std::string& indent,
   kv("max_abs_error_y_m", jsonNumber(r.max_abs_error_y_m));
   kv("odometry_drift_m", jsonNumber(r.odometry_drift_m));
   kv("odometry_drift_percent",
-     jsonNumber(r.distance_travelled_m > 0 ? 100.0 * r.odometry_drift_m / r.distance_travelled_m
-                                           : 0.0));
+     jsonNumber(r.distance_travelled_m > 0 || !r.has_truth  // NaN (null) without truth
+                    ? 100.0 * r.odometry_drift_m / r.distance_travelled_m
+                    : 0.0));
   kv("odometry_drift_heading_deg", jsonNumber(r.odometry_drift_heading_deg));
   kv("other_estimator_drift_m", jsonNumber(r.other_odometry_drift_m));
   kv("final_x_m", jsonNumber(r.final_truth.x_m));

@@ -41,6 +41,7 @@ std::string cm(double m, int prec = 2) {
 }
 
 std::string num(double v, int prec) {
+  if (std::isnan(v)) return "no truth";  // a metric against the ground truth, which is absent
   std::ostringstream s;
   s << std::fixed << std::setprecision(prec) << v;
   return s.str();
@@ -59,6 +60,13 @@ double mean(const FileResults& f, const std::function<double(const RunResult&)>&
   return s / static_cast<double>(f.trials.size());
 }
 
+/// The robot simulated: --plant's file, else the --config robot with the
+/// errors the noise profile draws from the seed; none off the simulator.
+std::string plantText(const RunResult& r) {
+  if (!r.has_truth) return "n/a (the robot on the link)";
+  return r.plant_file.empty() ? "seed-drawn robot" : r.plant_file;
+}
+
 /// The file's heading: route, backend, noise, estimator, seeds, and whether
 /// every waypoint was reached.
 void printHeading(std::ostream& o, const FileResults& f) {
@@ -69,6 +77,8 @@ void printHeading(std::ostream& o, const FileResults& f) {
     << r.estimator << ", seed " << r.seed;
   if (many) o << ".." << f.trials.back().seed << " (" << f.trials.size() << " trials)";
   o << "\n";
+  o << "  plant " << plantText(r) << ", calibration "
+    << (r.calibration_file.empty() ? "none" : r.calibration_file) << "\n";
   int reached = 0;
   for (const RunResult& t : f.trials) reached += t.reached ? 1 : 0;
   if (many) {

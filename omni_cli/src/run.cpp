@@ -81,6 +81,7 @@ RunOptions readRunOptions(const Args& a) {
   opt.host = hostConfig(a);
   try {
     host::applyCalibrationFile(a.value("calibration", ""), opt.host);
+    opt.calibration_file = a.value("calibration", "");
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -15,6 +16,8 @@ namespace cli {
 
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 /// What a result says before the run: the route, the backend, the estimator.
 RunResult resultHeader(const Route& route, const RunOptions& opt) {
   RunResult res;
@@ -24,6 +27,8 @@ RunResult resultHeader(const Route& route, const RunOptions& opt) {
   res.noise =
       opt.backend.kind == host::BackendKind::Sim ? opt.backend.noise : "n/a (not simulated here)";
   res.seed = opt.backend.seed;
+  res.plant_file = opt.backend.plant_yaml;
+  res.calibration_file = opt.calibration_file;
   res.backend = host::toString(opt.backend.kind);
   res.estimator = opt.paper_estimator ? "paper" : "omni";
   res.waypoints = static_cast<int>(route.waypoints.size());
@@ -173,6 +178,9 @@ void RouteRun::measure() {
   res_.odometry_drift_m = std::hypot(est.x_m - end.x_m, est.y_m - end.y_m);
   res_.odometry_drift_heading_deg = std::abs(radToDeg(angleDifference(est.yaw_rad, end.yaw_rad)));
   res_.other_odometry_drift_m = std::hypot(other.x_m - end.x_m, other.y_m - end.y_m);
+  if (!res_.has_truth) {  // the estimate against itself is no drift: not measured
+    res_.odometry_drift_m = res_.odometry_drift_heading_deg = res_.other_odometry_drift_m = kNaN;
+  }
   res_.link = backend_.io->status();
 }
 

@@ -30,6 +30,7 @@ struct RunOptions {
   /// disk by --out; rows of many trials are never all held in memory).
   std::function<void(const RunRow&)> row_sink;
   double settle_after_s = 0.5;  ///< hold time after the last waypoint before measuring [s]
+  std::string calibration_file;  ///< --calibration FILE applied to `host`; empty = none (report)
 };
 
 /// One row of the recorded time series (route frame, metres, radians).
@@ -46,6 +47,8 @@ struct RunRow {
 struct RunResult {
   std::string file, name, mode, noise, estimator, backend;
   std::uint64_t seed = 0;
+  std::string plant_file;        ///< --plant FILE the simulator built; empty = none given
+  std::string calibration_file;  ///< --calibration FILE the host applied; empty = none
   bool has_truth = false;  ///< false on hardware: errors then use the estimate
   /// Every waypoint passed within tolerance AND the robot ended within
   /// tolerance of the last one (its estimate, re-checked at the end: no flag
@@ -63,9 +66,11 @@ struct RunResult {
   double rms_cross_track_error_m = 0.0;
   double max_abs_error_x_m = 0.0;
   double max_abs_error_y_m = 0.0;
-  double odometry_drift_m = 0.0;  ///< |estimate - truth| at the end, driving estimator
-  double odometry_drift_heading_deg = 0.0;
-  double other_odometry_drift_m = 0.0;  ///< same for the estimator not driving
+  /// |estimate - truth| at the end, driving estimator; NaN without ground
+  /// truth (serial), so no report shows a drift that was not measured.
+  double odometry_drift_m = 0.0;
+  double odometry_drift_heading_deg = 0.0;  ///< NaN without ground truth
+  double other_odometry_drift_m = 0.0;  ///< same for the estimator not driving; NaN without truth
   double distance_travelled_m = 0.0;    ///< length of the true path
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
