@@ -45,3 +45,7 @@ foreach(subdir sim serial emulator host calibration cli ros)
     add_subdirectory(${subdir})
   endif()
 endforeach()
+# The docs' command lines run the installed omni (and its mcu-emulator).
+if(TARGET omni AND TARGET omni_emulator)
+  add_subdirectory(docs)
+endif()
