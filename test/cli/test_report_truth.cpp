@@ -30,6 +30,15 @@ bool has(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+/// `text` with every run of spaces as one space (the table's columns aside).
+std::string squeezed(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c != ' ' || out.empty() || out.back() != ' ') out += c;
+  }
+  return out;
+}
+
 /// A 20 cm drive along x: a run of a few seconds of robot time.
 std::string shortRoute(const omni_test::TempDir& dir) {
   const std::string path = dir.file("short.yaml");
@@ -92,8 +101,10 @@ TEST(ReportTruth, SerialTextSaysNoTruthAndNamesTheCalibration) {
   EXPECT_EQ(rc, 0) << out;
   EXPECT_TRUE(has(out, "plant n/a (the robot on the link), calibration " + cal + "\n")) << out;
   EXPECT_TRUE(has(out, "no ground truth on this backend")) << out;
-  EXPECT_TRUE(has(out, "odometry drift (estimate - truth)    no truth")) << out;
-  EXPECT_TRUE(has(out, "as % of distance travelled     no truth")) << out;
+  const std::string rows = squeezed(out);
+  EXPECT_TRUE(has(rows, " odometry drift (estimate - truth) no truth - cm\n")) << out;
+  EXPECT_TRUE(has(rows, " as % of distance travelled no truth - %\n")) << out;
+  EXPECT_TRUE(has(rows, " paper's eq. 13-19 on the same run no truth - cm\n")) << out;
   EXPECT_FALSE(has(out, "nan")) << out;
 }
 
