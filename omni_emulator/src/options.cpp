@@ -29,7 +29,7 @@ constexpr const char* kUsage =
     "  --seed N            seed of every random source (default 1)\n"
     "  --start X,Y,YAW     world start pose [m, m, deg] (default -0.6,0.6,0: where omni run\n"
     "                      starts the paper's square, which then fits the 2.4 x 2.4 m arena;\n"
-    "                      the other shipped routes: triangle -0.6,-0.3, centered_turn\n"
+    "                      the paper's other routes: triangle -0.6,-0.3, centered_turn\n"
     "                      -0.5,-0.5, drive_forward -0.625,-0.5; the centre is 0,0)\n"
     "  --baud N            emulated UART rate, limits telemetry bytes/s; 0 = unlimited (default "
     "115200)\n"

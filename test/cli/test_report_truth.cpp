@@ -41,7 +41,7 @@ std::string squeezed(const std::string& text) {
 
 /// A 20 cm drive along x: a run of a few seconds of robot time.
 std::string shortRoute(const omni_test::TempDir& dir) {
-  const std::string path = dir.file("short.yaml");
+  std::string path = dir.file("short.yaml");
   std::ofstream(path) << "name: short\nunits: cm\nwaypoints:\n  - {x: 20, y: 0}\n";
   return path;
 }
