@@ -29,12 +29,15 @@ std::string write(const std::string& name, const std::string& text) {
   return path;
 }
 
-/// The run's JSON without its wall-clock time (the only field that varies run to run).
+/// The run's JSON without its wall-clock time (the only field that varies run to run)
+/// and the calibration file's name (the heading names the file given, if any).
 std::string withoutWallTime(const std::string& json) {
   std::istringstream in(json);
   std::string line, out;
   while (std::getline(in, line)) {
-    if (line.find("wall_time_s") == std::string::npos) out += line + "\n";
+    if (line.find("wall_time_s") == std::string::npos &&
+        line.find("\"calibration_file\"") == std::string::npos)
+      out += line + "\n";
   }
   return out;
 }
