@@ -18,7 +18,7 @@ set_tests_properties(_ctest_omni_robot_gtest_cli_test_calibrate PROPERTIES TIMEO
 # What the report says it measured against (no truth over serial) and which
 # plant and calibration files it used; the serial runs go through the emulator.
 catkin_add_gtest(cli_test_report_truth test_report_truth.cpp)
-target_link_libraries(cli_test_report_truth omni_cli_lib GTest::gtest_main)
+target_link_libraries(cli_test_report_truth omni_cli_lib omni_emulator GTest::gtest_main)
 target_compile_definitions(cli_test_report_truth PRIVATE
   OMNI_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   OMNI_CLI_EXE="$<TARGET_FILE:omni>")

@@ -10,7 +10,11 @@
 #include <string>
 
 #include "omni_calibration/calibration.hpp"
+#include "omni_cli/route.hpp"
+#include "omni_cli/runner.hpp"
+#include "omni_emulator/options.hpp"
 #include "omni_host/host_config.hpp"
+#include "omni_sim/sim_config.hpp"
 #include "omni_test/json.hpp"
 #include "omni_test/process.hpp"
 #include "omni_test/pty_process.hpp"
@@ -60,6 +64,22 @@ std::string ptyPath(const omni_test::PtyProcess& emu) {
 }
 
 }  // namespace
+
+// The emulator's default start is where `omni run` puts the paper's square in
+// the simulator: its bounding box 0..1.2 m along x, -1.2..0 m along y centred
+// in the 2.4 m arena puts the route's origin at (-0.6, 0.6) m.
+TEST(ReportTruth, EmulatorDefaultStartIsTheSquaresPlacement) {
+  const omni::sim::EmulatorOptions defaults;
+  EXPECT_DOUBLE_EQ(defaults.start_x_m, -0.6);
+  EXPECT_DOUBLE_EQ(defaults.start_y_m, 0.6);
+  EXPECT_DOUBLE_EQ(defaults.start_yaw_rad, 0.0);
+  const omni::sim::SimConfig c = omni::sim::loadSimConfig(kConfig + "/robot.yaml", "ideal");
+  const omni::cli::Placement pl =
+      omni::cli::placeRoute(omni::cli::loadRoute(kSquare), 0.5 * c.arena.size_x_m,
+                            0.5 * c.arena.size_y_m, omni::cli::footprintRadiusM(c));
+  EXPECT_NEAR(pl.offset_x_m, defaults.start_x_m, 1e-12);
+  EXPECT_NEAR(pl.offset_y_m, defaults.start_y_m, 1e-12);
+}
 
 // The README's example: the paper's square over the link, nothing but the
 // port given. Every waypoint is reached (exit 0) from the emulator's default
