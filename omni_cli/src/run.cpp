@@ -31,6 +31,9 @@ constexpr const char* kRunUsage =
     "the simulator's ground truth, whether every waypoint was reached, the final\n"
     "position and heading error, the cross-track error to the reference polyline,\n"
     "the odometry drift, distance and time, beside the paper's published numbers.\n"
+    "The heading names the plant (--plant's file, else the seed-drawn robot) and the\n"
+    "calibration (--calibration's file, else none). Over serial there is no ground truth:\n"
+    "errors are against the robot's own estimate and the drift says 'no truth' (null).\n"
     "\n"
     "options:\n"
     "  --backend sim|serial   robot I/O backend (default sim)\n"
@@ -83,6 +86,7 @@ RunOptions readRunOptions(const Args& a) {
   opt.host = hostConfig(a);
   try {
     host::applyCalibrationFile(a.value("calibration", ""), opt.host);
+    opt.calibration_file = a.value("calibration", "");
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
