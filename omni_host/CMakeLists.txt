@@ -13,6 +13,7 @@ add_library(omni_host STATIC
   src/backend.cpp
   src/paced_robot_io.cpp
   src/drive_supervisor.cpp
+  src/stall_detector.cpp
   src/stop_signals.cpp)
 target_include_directories(omni_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -31,6 +31,8 @@ void objectBody(std::ostream& o, const RunResult& r, const std::string& indent,
   kv("reached", r.reached ? "true" : "false");
   kv("waypoints_reached", std::to_string(r.waypoints_reached));
   kv("waypoints", std::to_string(r.waypoints));
+  kv("stalled", r.stalled ? "true" : "false");
+  kv("stall_time_s", jsonNumber(r.stall_time_s));
   kv("final_position_error_m", jsonNumber(r.final_position_error_m));
   kv("final_heading_error_deg", jsonNumber(r.final_heading_error_deg));
   kv("max_cross_track_error_m", jsonNumber(r.max_cross_track_error_m));
@@ -75,6 +77,8 @@ RunResult worstOfTrials(const FileResults& f) {
     w.odometry_drift_m = std::max(w.odometry_drift_m, t.odometry_drift_m);
     w.other_odometry_drift_m = std::max(w.other_odometry_drift_m, t.other_odometry_drift_m);
     w.wall_time_s = std::max(w.wall_time_s, t.wall_time_s);
+    w.stalled = w.stalled || t.stalled;
+    w.stall_time_s = std::max(w.stall_time_s, t.stall_time_s);
   }
   return w;
 }

@@ -59,6 +59,19 @@ double mean(const FileResults& f, const std::function<double(const RunResult&)>&
   return s / static_cast<double>(f.trials.size());
 }
 
+/// Said only when it happened: the wheels turned with the body still (a
+/// wall, a slick floor) for longer than the stall hold.
+void printStall(std::ostream& o, const FileResults& f, int stalled) {
+  const RunResult& r = f.first();
+  if (f.trials.size() > 1) {
+    o << "  STALLED: wheels turning with the body still in " << stalled << " of " << f.trials.size()
+      << " trials\n";
+  } else {
+    o << "  STALLED: wheels turning with the body still for " << num(r.stall_time_s, 2)
+      << " s in all (first at t = " << num(r.first_stall_s, 2) << " s)\n";
+  }
+}
+
 /// The file's heading: route, backend, noise, estimator, seeds, and whether
 /// every waypoint was reached.
 void printHeading(std::ostream& o, const FileResults& f) {
@@ -77,6 +90,9 @@ void printHeading(std::ostream& o, const FileResults& f) {
     o << "  reached every waypoint: " << (r.reached ? "yes" : "NO") << " (" << r.waypoints_reached
       << " of " << r.waypoints << ")\n";
   }
+  int stalled = 0;
+  for (const RunResult& t : f.trials) stalled += t.stalled ? 1 : 0;
+  if (stalled > 0) printStall(o, f, stalled);
   if (!r.has_truth)
     o << "  (no ground truth on this backend: errors are against the robot's own estimate)\n";
 }

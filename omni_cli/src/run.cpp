@@ -31,6 +31,8 @@ constexpr const char* kRunUsage =
     "the simulator's ground truth, whether every waypoint was reached, the final\n"
     "position and heading error, the cross-track error to the reference polyline,\n"
     "the odometry drift, distance and time, beside the paper's published numbers.\n"
+    "A stall (the wheels turning while the followers and the gyro say the body is\n"
+    "still for > 0.5 s) is reported too (\"STALLED\", JSON stalled / stall_time_s).\n"
     "\n"
     "options:\n"
     "  --backend sim|serial   robot I/O backend (default sim)\n"

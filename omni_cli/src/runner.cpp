@@ -160,6 +160,9 @@ void RouteRun::measure() {
   const host::RouteOutcome& outcome = sup_->routeOutcome();
   res_.waypoints_reached = outcome.waypoints_reached;
   res_.reached = outcome.reached && res_.stopped_by_signal == 0;
+  res_.stalled = sup_->stall().everStalled();
+  res_.stall_time_s = sup_->stall().stalledTotalS();
+  if (res_.stalled) res_.first_stall_s = sup_->stall().firstStallS() - t0_;
   const Pose2& end = res_.final_truth;
   res_.final_position_error_m = std::hypot(end.x_m - res_.target.x_m, end.y_m - res_.target.y_m);
   res_.final_heading_error_deg =

@@ -80,6 +80,7 @@ void validateSupervisorConfig(const SupervisorConfig& c) {
   requireInRange("max_dt_periods", c.max_dt_periods, 0.0, Bound::kOpen, 1000.0, Bound::kClosed);
   if (c.watchdog_deceleration)
     validateDeceleration("watchdog_deceleration", *c.watchdog_deceleration);
+  validateStallConfig(c.stall);
 }
 
 DriveSupervisor::DriveSupervisor(const HostConfig& host, RobotIO& io,
@@ -90,7 +91,8 @@ DriveSupervisor::DriveSupervisor(const HostConfig& host, RobotIO& io,
       clock_(std::move(clock)),
       base_(host, io.info()),
       route_cfg_(host.route),
-      decel_(config.watchdog_deceleration.value_or(decelerationOf(host.limits))) {
+      decel_(config.watchdog_deceleration.value_or(decelerationOf(host.limits))),
+      stall_(config.stall) {
   validateSupervisorConfig(cfg_);
   period_s_ = io.info().sample_period_s;
   if (!(period_s_ > 0.0) || !std::isfinite(period_s_)) {
@@ -149,6 +151,16 @@ void DriveSupervisor::updateStandstill(double t) {
   standstill_ = t - zero_since_s_ >= cfg_.standstill_hold_s;
 }
 
+void DriveSupervisor::updateStall(double t, const BaseState& bs) {
+  // The raw gyro carries its bias (tens of mrad/s on the realistic
+  // profile): subtract the standstill calibration's mean once it is known.
+  const StandstillGyroMean& gyro = base_.standstillGyroMean();
+  const double yaw_rate_rad_s = bs.imu.gyro_rad_s[2] - gyro.biasRadS()[2];
+  const double rate = bs.imu_valid ? yaw_rate_rad_s : bs.estimate.twist.wz_rad_s;
+  if (stall_.update(t, bs.wheel_speed_rad_s, bs.estimate.twist, rate))
+    step_.events.stall_started = true;
+}
+
 bool DriveSupervisor::step(double timeout_s) {
   SensorSample s;
   if (io_.waitForSample(s, timeout_s)) {
@@ -166,6 +178,7 @@ const DriveStep& DriveSupervisor::onSample(const SensorSample& sample) {
   const double t = now();
   ++samples_;
 
+  const bool was_at_rest = standstill_;
   updateStandstill(t);
   if (standstill_) {
     for (double w : sample.wheel_speed_rad_s) {
@@ -173,8 +186,10 @@ const DriveStep& DriveSupervisor::onSample(const SensorSample& sample) {
     }
     if (!standstill_) zero_since_valid_ = false;
   }
+  if (standstill_ && !was_at_rest) rest_since_s_ = t;
   step_.held_still = heldStill();
   const BaseState& bs = base_.update(sample, step_.held_still);
+  updateStall(t, bs);
 
   if (state_ == DriveState::kCalibrating) {
     ++calibration_done_samples_;
@@ -220,6 +235,7 @@ void DriveSupervisor::checkCommandTimeout(double t, DriveEvents& events) {
   // A stream that ended on a zero command is a normal stop, not a trip.
   if (!isZero(target_)) {
     ++watchdog_trips_;
+    last_trip_s_ = t;
     events.watchdog_tripped = true;
   }
   state_ = DriveState::kIdle;

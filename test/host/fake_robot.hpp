@@ -49,6 +49,7 @@ class FakeRobot : public omni::RobotIO {
     v.vx_m_s += push.vx_m_s;
     v.vy_m_s += push.vy_m_s;
     v.wz_rad_s += push.wz_rad_s;
+    if (blocked) v = omni::Twist2{};  // against a wall: the body stays, the wheels slip
     // Body-frame displacement over the step (first order is enough here).
     const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
     pose.x_m += (c * v.vx_m_s - s * v.vy_m_s) * dt;
@@ -64,7 +65,7 @@ class FakeRobot : public omni::RobotIO {
     const omni::WheelVector<4> wheel = kin_.inverse(v);
     for (int i = 0; i < 4; ++i) {
       motor_angle_[i] += wheel[i] * dt;
-      out.wheel_speed_rad_s[i] = wheel[i];
+      out.wheel_speed_rad_s[i] = blocked ? setpoints_[i] : wheel[i];
       out.motor_counts[i] = static_cast<std::uint32_t>(static_cast<std::int64_t>(
           std::floor(motor_angle_[i] / omni::kTwoPi * cfg_.motor_counts_per_wheel_rev)));
     }
@@ -103,6 +104,7 @@ class FakeRobot : public omni::RobotIO {
   double gap_s = 0.0;     ///< extra time before the next sample (an outage) [s]
   bool silent = false;    ///< waitForSample() times out
   bool stuck = false;     ///< the wheels do not turn (set points ignored)
+  bool blocked = false;   ///< the body does not move; the wheels turn at their set points
   omni::Twist2 push{};    ///< external body twist (a hand pushing)
   int jitter_counts = 0;  ///< follower counts toggle by this every other sample
   double gyro_bias_rad_s = 0.01;

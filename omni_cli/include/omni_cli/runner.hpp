@@ -54,7 +54,12 @@ struct RunResult {
   int stopped_by_signal = 0;  ///< SIGINT/SIGTERM that cut the run short (wheels stopped), else 0
   int waypoints = 0;
   int waypoints_reached = 0;
-  Pose2 target{};  ///< final waypoint (route frame)
+  /// The wheels turned while the followers and the gyro said the body was
+  /// still, for longer than the stall hold (omni_host/stall_detector.hpp).
+  bool stalled = false;
+  double stall_time_s = 0.0;   ///< total time of those stretches [s]
+  double first_stall_s = 0.0;  ///< run time the first stall was detected [s]
+  Pose2 target{};              ///< final waypoint (route frame)
   Pose2 final_truth{};
   Pose2 final_estimate{};
   double final_position_error_m = 0.0;

@@ -62,7 +62,8 @@
 ///     // step's events; setSetpointObserver sees every set point sent.
 ///     sup.stopNow();                   // on shutdown: zero set points now
 ///     // ground truth (simulation only): backend.sim->groundTruth().pose / .twist_body
-///     // diagnostics: state(), watchdogTrips(), rejectedCommands(), samples(),
+///     // diagnostics: state(), watchdogTrips(), lastWatchdogTripS(), atRest(),
+///     //   restSinceS(), stall(), rejectedCommands(), samples(),
 ///     //   sampleTimeouts(), calibrationRemainingS(), lastSetpoints(), routeOutcome()
 ///     // dynamic reconfigure: setLimits(), setCommandTimeout(), setWatchdogDeceleration()
 ///
@@ -81,6 +82,7 @@
 #include "omni_core/waypoint_follower.hpp"
 #include "omni_host/base_controller.hpp"
 #include "omni_host/host_config.hpp"
+#include "omni_host/stall_detector.hpp"
 #include "omni_io/robot_io.hpp"
 
 namespace omni {
@@ -113,6 +115,9 @@ struct SupervisorConfig {
   double max_dt_periods = 2.0;
   /// Drive routes with the paper's eq. (13)-(19) pose instead of ours.
   bool drive_with_paper_estimator = false;
+  /// Stall detection (wheels turning, body still: stall_detector.hpp); it
+  /// only reports (stall(), DriveEvents::stall_started).
+  StallConfig stall{};
 };
 
 /// Throws std::invalid_argument naming the field, its value and the range.
@@ -125,6 +130,7 @@ struct DriveEvents {
   bool watchdog_tripped = false;     ///< command timeout with a non-zero command: ramped stop
   bool route_finished = false;       ///< the route ended (see routeOutcome())
   bool route_timed_out = false;      ///< ... by exceeding its time budget
+  bool stall_started = false;        ///< wheels turning, body still for > stall.hold_s (stall())
 };
 
 /// How the last route ended. The verdict is taken where the robot ENDED
@@ -252,6 +258,16 @@ class DriveSupervisor {
   double secondsSinceCommand() const { return now() - last_cmd_s_; }
   const SupervisorConfig& config() const { return cfg_; }
   const Deceleration& watchdogDeceleration() const { return decel_; }
+  /// Wheels turning while the followers and the gyro say the body is still.
+  const StallDetector& stall() const { return stall_; }
+  /// Supervisor-clock time of the last watchdog trip [s] (valid if watchdogTrips() > 0).
+  double lastWatchdogTripS() const { return last_trip_s_; }
+  /// At rest: waiting (kIdle / kEmergencyStop) with zero set points for
+  /// standstill_hold_s and every measured wheel speed below
+  /// standstill_wheel_speed_rad_s (the standstill of the file comment).
+  bool atRest() const { return standstill_; }
+  /// Supervisor-clock time the robot came to rest [s] (valid while atRest()).
+  double restSinceS() const { return rest_since_s_; }
 
   // Routes
   bool routeActive() const { return state_ == DriveState::kRoute; }
@@ -279,6 +295,8 @@ class DriveSupervisor {
   void send(const std::array<double, kNumWheels>& wheels);
   void endRoute(bool finished, bool timed_out, bool cancelled);
   void updateStandstill(double t);
+  /// Feeds the stall detector with this sample's state.
+  void updateStall(double t, const BaseState& bs);
   bool heldStill() const;
 
   SupervisorConfig cfg_;
@@ -303,6 +321,9 @@ class DriveSupervisor {
   bool zero_since_valid_ = false;
   double zero_since_s_ = 0.0;
   bool standstill_ = false;
+  double rest_since_s_ = 0.0;
+  double last_trip_s_ = 0.0;
+  StallDetector stall_;
 
   std::optional<Follower> follower_;
   std::vector<Waypoint> route_;
