@@ -24,26 +24,15 @@
     <origin xyz="0 0 0.050" rpy="0 0 0"/>
   </joint>
 
-  <!-- Chassis: the octagon is the union of four 0.550 x 0.228 m boxes (width x side length) at 0, 45, 90, 135 deg. -->
+  <!-- Chassis: the octagon. Visual: one octagonal prism, urdf/meshes/chassis.stl (28 triangles:
+       0.55 m across the flats, flats facing +-x, +-y and the diagonals, 0.10 m high, centred
+       on its origin); the union of four overlapping boxes drew their inner faces as a star
+       in rviz. Collision: the union of four 0.550 x 0.228 m boxes (width x side length) at
+       0, 45, 90, 135 deg, which is the same octagon. -->
   <link name="base_link">
     <visual>
-      <origin xyz="0 0 0.030" rpy="0 0 0.0000000000"/>
-      <geometry><box size="0.550 0.228 0.100"/></geometry>
-      <material name="chassis"/>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.030" rpy="0 0 0.7853981634"/>
-      <geometry><box size="0.550 0.228 0.100"/></geometry>
-      <material name="chassis"/>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.030" rpy="0 0 1.5707963268"/>
-      <geometry><box size="0.550 0.228 0.100"/></geometry>
-      <material name="chassis"/>
-    </visual>
-    <visual>
-      <origin xyz="0 0 0.030" rpy="0 0 2.3561944902"/>
-      <geometry><box size="0.550 0.228 0.100"/></geometry>
+      <origin xyz="0 0 0.030" rpy="0 0 0"/>
+      <geometry><mesh filename="package://omni_robot/urdf/meshes/chassis.stl"/></geometry>
       <material name="chassis"/>
     </visual>
     <collision>

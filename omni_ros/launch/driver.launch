@@ -11,7 +11,11 @@
                           rosrun dynamic_reconfigure dynparam set /omni_driver max_vx_m_s 0.4
        accept_goals:=false  leave move_base_simple/goal to move_base
        calibration_file:=FILE  an `omni calibrate` file applied to robot.yaml ("" = none)
-       record:=true [bag:=PREFIX]  rosbag of the driver's topics (~/.ros/omni_DATE.bag)
+       record:=true [bag:=PREFIX]  rosbag of what a user replays (~/.ros/omni_DATE.bag): odom, /tf,
+                          /tf_static, imu/data, imu/data_raw, joint_states, cmd_vel, goals and
+                          paths, /diagnostics, sim: ground_truth/odom (docs/ros.md: size per hour)
+       record_setpoints:=true  ... and omni_driver/wheel_setpoints (every set point sent: most
+                          of a bag's size, for latency work only)
        diagnostics:=false  no diagnostic_aggregator (start one per master) -->
 <launch>
   <arg name="backend" default="sim"/>
@@ -29,6 +33,7 @@
   <arg name="accept_goals" default="true"/>
   <arg name="record" default="false"/>
   <arg name="bag" default="omni"/>
+  <arg name="record_setpoints" default="false"/>
   <arg name="diagnostics" default="true"/>
   <!-- sim backend: start pose in the world, noise profile, seed -->
   <arg name="x" default="0.0"/>
@@ -53,6 +58,8 @@
   <arg name="twist_covariance_yaw" default=""/>
 
   <arg name="prefix" value="$(eval robot_name + '/' if robot_name else '')"/>
+  <arg name="record_truth" value="$(eval ' ground_truth/odom' if backend == 'sim' else '')"/>
+  <arg name="record_sp" value="$(eval ' omni_driver/wheel_setpoints' if record_setpoints else '')"/>
   <arg name="description_args"
        value="$(eval ('--prefix ' + robot_name if robot_name else '') + (' --laser %s %s %s %s' % (laser_x, laser_y, laser_z, laser_yaw) if laser else ''))"/>
 
@@ -93,11 +100,12 @@
       <param name="publish_frequency" value="50.0"/>
     </node>
 
-    <!-- rosbag of the driver's topics; relative names resolve in this namespace.
-         Written to ROS_HOME (~/.ros) unless bag:= is an absolute prefix. -->
+    <!-- rosbag of what a user replays; relative names resolve in this namespace.
+         Written to ROS_HOME (~/.ros) unless bag:= is an absolute prefix. The set
+         points (one message per set point sent, the bulk of a bag) only on request. -->
     <node if="$(arg record)" pkg="rosbag" type="record" name="record"
-          args="-o $(arg bag) odom imu/data imu/data_raw imu/mag joint_states cmd_vel move_base_simple/goal
-                waypoints initialpose omni_driver/wheel_setpoints ground_truth/odom /tf /tf_static /diagnostics"/>
+          args="--lz4 -o $(arg bag) odom /tf /tf_static imu/data imu/data_raw joint_states cmd_vel
+                move_base_simple/goal waypoints initialpose /diagnostics$(arg record_truth)$(arg record_sp)"/>
   </group>
 
   <node if="$(arg diagnostics)" pkg="diagnostic_aggregator" type="aggregator_node" name="diagnostic_aggregator">

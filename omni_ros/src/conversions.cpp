@@ -313,6 +313,12 @@ visualization_msgs::Marker lineStrip(const std::string& frame_id, const std::str
 
 }  // namespace
 
+namespace {
+/// Height of the goal and heading markers [m]: above the chassis top
+/// (0.13 m above base_footprint, urdf/omni_robot.urdf).
+constexpr double kAboveChassisM = 0.16;
+}  // namespace
+
 visualization_msgs::MarkerArray waypointMarkers(const Pose2& start,
                                                 const std::vector<Waypoint>& wps,
                                                 const std::string& frame_id) {
@@ -353,13 +359,32 @@ visualization_msgs::MarkerArray waypointMarkers(const Pose2& start,
     arrow.action = visualization_msgs::Marker::ADD;
     arrow.pose.position.x = w.x_m;
     arrow.pose.position.y = w.y_m;
+    arrow.pose.position.z = kAboveChassisM;
     arrow.pose.orientation = yawToQuaternion(w.yaw_rad);
-    arrow.scale.x = 0.15;
-    arrow.scale.y = 0.02;
-    arrow.scale.z = 0.02;
+    arrow.scale.x = 0.25;
+    arrow.scale.y = 0.03;
+    arrow.scale.z = 0.03;
     arrow.color = line.color;
     arr.markers.push_back(arrow);
   }
+  // The goal (last waypoint): a magenta disc above the chassis, so the robot
+  // standing on it does not hide it (a 5 cm sphere on the floor was lost under it).
+  visualization_msgs::Marker goal;
+  goal.header.frame_id = frame_id;
+  goal.ns = "goal";
+  goal.type = visualization_msgs::Marker::CYLINDER;
+  goal.action = visualization_msgs::Marker::ADD;
+  goal.pose.position.x = wps.back().x_m;
+  goal.pose.position.y = wps.back().y_m;
+  goal.pose.position.z = kAboveChassisM;
+  goal.pose.orientation.w = 1.0;
+  goal.scale.x = goal.scale.y = 0.12;
+  goal.scale.z = 0.01;
+  goal.color.r = 1.0f;
+  goal.color.g = 0.0f;
+  goal.color.b = 1.0f;
+  goal.color.a = 0.9f;
+  arr.markers.push_back(goal);
   return arr;
 }
 

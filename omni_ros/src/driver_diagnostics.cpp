@@ -76,8 +76,16 @@ void DriverDiagnostics::command(DiagnosticStatusWrapper& stat) {
     stat.summary(DiagnosticStatus::WARN, "emergency stop set");
   } else if (d.state == host::DriveState::kCalibrating) {
     stat.summary(DiagnosticStatus::OK, "learning the gyro bias at standstill");
+  } else if (d.watchdog_tripped && !d.at_rest) {
+    // WARN only while the ramped stop lasts: a stream that ended is not a
+    // fault once the robot is still (it used to stay WARN until the next cmd_vel).
+    stat.summaryf(DiagnosticStatus::WARN,
+                  "cmd_vel watchdog tripped at t=%.1f s: ramping the wheels to zero",
+                  d.watchdog_trip_s);
   } else if (d.watchdog_tripped) {
-    stat.summary(DiagnosticStatus::WARN, "cmd_vel watchdog tripped: wheels ramped to zero");
+    stat.summaryf(DiagnosticStatus::OK,
+                  "%s; cmd_vel watchdog tripped at t=%.1f s, at rest since t=%.1f s", mode,
+                  d.watchdog_trip_s, d.rest_since_s);
   } else {
     stat.summaryf(DiagnosticStatus::OK, "%s", mode);
   }
@@ -90,6 +98,9 @@ void DriverDiagnostics::command(DiagnosticStatusWrapper& stat) {
             dec.alpha_rad_s2);
   stat.add("watchdog tripped", d.watchdog_tripped);
   stat.add("watchdog trips", d.watchdog_trips);
+  if (d.watchdog_trips > 0) stat.add("last watchdog trip [s since start]", d.watchdog_trip_s);
+  stat.add("at rest", d.at_rest);
+  if (d.at_rest) stat.add("at rest since [s since start]", d.rest_since_s);
   stat.add("rejected non-finite commands", d.rejected_commands);
   if (d.route_active) stat.add("route waypoints", d.route_waypoints);
 }
@@ -114,7 +125,8 @@ void DriverDiagnostics::imu(DiagnosticStatusWrapper& stat) {
 }
 
 void DriverDiagnostics::motors(DiagnosticStatusWrapper& stat) {
-  const std::array<double, kNumWheels> setpoints = snapshot_().setpoints_rad_s;
+  const DriveSnapshot d = snapshot_();
+  const std::array<double, kNumWheels> setpoints = d.setpoints_rad_s;
   const double limit = setup_.max_wheel_speed_rad_s;
   double worst = 0.0;
   for (int i = 0; i < kNumWheels; ++i) {
@@ -124,7 +136,15 @@ void DriverDiagnostics::motors(DiagnosticStatusWrapper& stat) {
              last_state_.wheel_speed_rad_s[i]);
   }
   stat.add("max wheel speed [rad/s]", limit);
-  if (worst >= 0.999) {
+  stat.add("stalled", d.stalled);
+  stat.add("stalls", d.stalls);
+  if (d.stalled) {
+    // A wall or a slick floor: the wheels turn, the followers and the gyro
+    // see no motion (omni_host's StallDetector).
+    stat.summaryf(DiagnosticStatus::WARN,
+                  "stall: wheels turning at %.1f rad/s, body still for %.1f s",
+                  d.stall_wheel_speed_rad_s, d.stall_still_for_s);
+  } else if (worst >= 0.999) {
     stat.summary(DiagnosticStatus::WARN,
                  "a wheel set point is at the speed limit (commands are scaled down)");
   } else {

@@ -185,6 +185,13 @@ DriveSnapshot OmniDriver::snapshot() {
   d.watchdog_deceleration = sup_->watchdogDeceleration();
   d.watchdog_tripped = shared_.watchdog_tripped;
   d.watchdog_trips = sup_->watchdogTrips();
+  d.watchdog_trip_s = sup_->lastWatchdogTripS();  // the supervisor's clock: s since start
+  d.at_rest = sup_->atRest();
+  d.rest_since_s = sup_->restSinceS();
+  d.stalled = sup_->stall().stalled();
+  d.stall_wheel_speed_rad_s = sup_->stall().wheelSpeedRadS();
+  d.stall_still_for_s = sup_->stall().stillForS();
+  d.stalls = sup_->stall().stalls();
   d.rejected_commands = shared_.rejected_commands;
   d.cmd_vel_timeout_s = shared_.runtime.cmd_vel_timeout_s;
   d.route_active = sup_->routeActive();
@@ -277,6 +284,10 @@ void OmniDriver::logEventsLocked(const host::DriveStep& step) {
     shared_.watchdog_tripped = true;
     ROS_WARN("omni_driver: no cmd_vel for %.3f s (timeout %.3f s): ramping the wheels down",
              sup_->secondsSinceCommand(), shared_.runtime.cmd_vel_timeout_s);
+  }
+  if (e.stall_started) {
+    ROS_WARN("omni_driver: stall: wheels turning at %.1f rad/s, body still for %.2f s",
+             sup_->stall().wheelSpeedRadS(), sup_->stall().stillForS());
   }
   if (e.route_finished) {
     const host::RouteOutcome& o = sup_->routeOutcome();

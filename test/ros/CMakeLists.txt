@@ -12,6 +12,7 @@ target_include_directories(ros_test_urdf_matches_config SYSTEM PRIVATE ${catkin_
 target_link_libraries(ros_test_urdf_matches_config omni_ros_edge omni_sim ${catkin_LIBRARIES} GTest::gtest_main)
 target_compile_definitions(ros_test_urdf_matches_config PRIVATE
   OMNI_URDF_FILE="${PROJECT_SOURCE_DIR}/urdf/omni_robot.urdf"
+  OMNI_CHASSIS_STL="${PROJECT_SOURCE_DIR}/urdf/meshes/chassis.stl"
   OMNI_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 foreach(t driver_sim bad_param two_robots driver_shutdown teleop)

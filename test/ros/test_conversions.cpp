@@ -197,8 +197,13 @@ TEST(Conversions, Markers) {
   EXPECT_EQ(empty.markers[0].action, visualization_msgs::Marker::DELETEALL);
   const auto arr =
       waypointMarkers(Pose2{}, {Waypoint{1, 0, false, 0}, Waypoint{1, 1, true, 1.0}}, "odom");
-  ASSERT_EQ(arr.markers.size(), 4u);  // clear, line, spheres, one heading arrow
+  ASSERT_EQ(arr.markers.size(), 5u);  // clear, line, spheres, one heading arrow, the goal
   EXPECT_EQ(arr.markers[1].points.size(), 3u);
+  const visualization_msgs::Marker& goal = arr.markers[4];
+  EXPECT_EQ(goal.ns, "goal");
+  EXPECT_EQ(goal.pose.position.x, 1.0);
+  EXPECT_EQ(goal.pose.position.y, 1.0);
+  EXPECT_GT(goal.pose.position.z, 0.13);  // above the chassis top: not hidden by the robot
   const auto arena = arenaMarker(1.2, 1.2, "world");
   EXPECT_EQ(arena.points.size(), 5u);
   EXPECT_EQ(arena.header.frame_id, "world");

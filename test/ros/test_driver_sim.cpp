@@ -1,6 +1,7 @@
 // rostest: omni_driver in simulation (driver_sim.test). Velocity tracking,
 // tf, watchdog, goal, emergency stop, non-finite commands, odometry reset.
 // Timeouts are generous and nothing asserts wall-clock performance.
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -12,8 +13,12 @@
 #include <std_srvs/SetBool.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -104,6 +109,66 @@ TEST(DriverSim, PublishesAndFinishesCalibration) {
   EXPECT_EQ(o.child_frame_id, "base_footprint");
   EXPECT_GT(o.pose.covariance[0], 0.0);
   EXPECT_GT(o.twist.covariance[35], 0.0);
+}
+
+/// The driver's latest /diagnostics status of each name ("omni_driver: command", ...).
+struct DiagnosticsRecorder {
+  ros::NodeHandle nh;
+  std::mutex mu;
+  std::map<std::string, diagnostic_msgs::DiagnosticStatus> latest;
+  ros::Subscriber sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 20, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(mu);
+        for (const auto& st : m->status) latest[st.name] = st;
+      });
+  diagnostic_msgs::DiagnosticStatus get(const std::string& name) {
+    std::lock_guard<std::mutex> l(mu);
+    return latest[name];
+  }
+  bool has(const std::string& name, int level, const std::string& text) {
+    const auto st = get(name);
+    return st.level == level && st.message.find(text) != std::string::npos;
+  }
+};
+
+TEST(DriverSim, StallAgainstTheWallIsAWarning) {
+  DiagnosticsRecorder diag;
+  // Drive along world +x into the wall (arena 2.4 m: wall at x = 1.2 m, the
+  // octagon's flat face 0.275 m ahead of the centre), whatever the heading
+  // the earlier tests left, and keep pushing: the wheels turn at ~6 rad/s
+  // (0.3 m/s / R 0.05 m), the followers and the gyro see nothing.
+  // Square on to the wall first (heading 0 in the world): a corner against
+  // it would let the robot slide along the wall, which is motion, not a stall.
+  nav_msgs::Odometry truth;
+  ASSERT_TRUE(waitFor([&] { return f->truth.last(truth); }, 10.0));
+  for (int i = 0; i < 50 && std::abs(yawOf(truth)) > 0.01; ++i) {
+    drive(f->cmd, 0.0, 0.0, std::clamp(-2.0 * yawOf(truth), -0.5, 0.5), 0.1);
+    f->truth.last(truth);
+  }
+  f->stopAndSettle();
+  f->truth.last(truth);
+  const double yaw = yawOf(truth);
+  const double vx = 0.3 * std::cos(yaw), vy = -0.3 * std::sin(yaw);
+  const double to_wall_s = (1.2 - 0.275 - truth.pose.pose.position.x) / 0.3;
+  ASSERT_GT(to_wall_s, 0.0) << "already at the wall: x " << truth.pose.pose.position.x;
+  bool warned = false;
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(to_wall_s + 8.0);
+  while (ros::ok() && ros::WallTime::now() < end && !warned) {
+    drive(f->cmd, vx, vy, 0.0, 0.1);
+    warned = diag.has("omni_driver: motors", diagnostic_msgs::DiagnosticStatus::WARN,
+                      "stall: wheels turning at ");
+  }
+  const auto st = diag.get("omni_driver: motors");
+  EXPECT_TRUE(warned) << "level " << int(st.level) << ": " << st.message;
+  f->truth.last(truth);
+  EXPECT_GT(truth.pose.pose.position.x, 1.2 - 0.275 - 0.05) << "not at the wall";
+  // Back to where it was; the stall ends as soon as the body moves.
+  drive(f->cmd, -vx, -vy, 0.0, to_wall_s + 0.3);
+  f->stopAndSettle();
+  EXPECT_TRUE(waitFor(
+      [&] { return diag.get("omni_driver: motors").message.find("stall") == std::string::npos; },
+      10.0))
+      << diag.get("omni_driver: motors").message;
 }
 
 TEST(DriverSim, ForwardStrafeSpinTrackWithinFivePercent) {
@@ -465,6 +530,30 @@ TEST(DriverSim, ReconfigureLimitsAtRunTime) {
   }
   EXPECT_NEAR(vx, 0.1, 0.01) << "max_vx_m_s 0.1 (9 refused) but the robot drove " << vx;
   ASSERT_TRUE(setVx(0.8));
+}
+
+TEST(DriverSim, WatchdogDiagnosticClearsOnceTheRobotIsAtRest) {
+  DiagnosticsRecorder diag;
+  // A stream that ends without a zero command (a `rostopic pub` stopped):
+  // the watchdog trips 0.5 s later and ramps the wheels down. The "command"
+  // status used to stay WARN until the next cmd_vel (omni_diagnostics
+  // --once exit 1 with the robot at rest); it is OK once the robot is at
+  // rest (zero set points for 0.5 s, wheels still), and says when it tripped.
+  drive(f->cmd, 0.2, 0.0, 0.0, 1.0);
+  const bool cleared = waitFor(
+      [&] {
+        return diag.has("omni_driver: command", diagnostic_msgs::DiagnosticStatus::OK,
+                        "cmd_vel watchdog tripped at t=");
+      },
+      15.0);
+  const auto st = diag.get("omni_driver: command");
+  EXPECT_TRUE(cleared) << "level " << int(st.level) << ": " << st.message;
+  EXPECT_NE(st.message.find("at rest since t="), std::string::npos) << st.message;
+  bool at_rest = false;
+  for (const auto& kv : st.values) at_rest = at_rest || (kv.key == "at rest" && kv.value == "True");
+  EXPECT_TRUE(at_rest) << st.message;
+  drive(f->cmd, -0.2, 0.0, 0.0, 1.0);  // back
+  f->stopAndSettle();
 }
 
 TEST(DriverSim, ResetOdometry) {

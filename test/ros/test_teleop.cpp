@@ -76,7 +76,7 @@ TEST(Teleop, KeysDriveTheSimRobotThroughATerminal) {
   ASSERT_TRUE(waitFor([&] { return odom.count() > 300; }, 90.0)) << "no odom (calibration)";
   // ~key_timeout 0: each command is held until the next key (no auto-repeat in tmux).
   Teleop t("_key_timeout:=0 _speed:=0.3 _turn:=1.0");
-  ASSERT_TRUE(waitFor([] { return screen().find("currently:") != std::string::npos; }, 60.0))
+  ASSERT_TRUE(waitFor([] { return screen().find("speed step") != std::string::npos; }, 60.0))
       << screen();
   const std::string help = screen();
   EXPECT_NE(help.find("i / ,  forward / back"), std::string::npos) << help;
@@ -87,7 +87,7 @@ TEST(Teleop, KeysDriveTheSimRobotThroughATerminal) {
   ros::Time t0 = ros::Time::now();
   ros::WallDuration(2.0).sleep();
   EXPECT_NEAR(meanOver(odom, t0 + ros::Duration(0.8), t0 + ros::Duration(2.0), 0), 0.3, 0.015);
-  EXPECT_NE(screen().find("command (+0.30, +0.00, +0.00)"), std::string::npos) << screen();
+  EXPECT_NE(screen().find("vx +0.30  vy +0.00 m/s  wz +0.00 rad/s"), std::string::npos) << screen();
 
   // 'k' stops; 'q' is +10 %: 0.33 m/s shown on the screen.
   key("k");
@@ -96,7 +96,7 @@ TEST(Teleop, KeysDriveTheSimRobotThroughATerminal) {
   key("q");
   ros::WallDuration(0.5).sleep();
   EXPECT_NEAR(meanOver(odom, t0, ros::Time::now(), 0), 0.0, 0.005);
-  EXPECT_NE(screen().find("speed 0.33 m/s"), std::string::npos) << screen();
+  EXPECT_NE(screen().find("speed step 0.33 m/s"), std::string::npos) << screen();
 
   // Shift-J strafes left at the new speed, shift-L back.
   key("J");
@@ -106,6 +106,25 @@ TEST(Teleop, KeysDriveTheSimRobotThroughATerminal) {
   EXPECT_NEAR(meanOver(odom, t0 + ros::Duration(0.6), t0 + ros::Duration(1.6), 0), 0.0, 0.0165);
   key("L");
   ros::WallDuration(1.8).sleep();
+
+  // Shift-U: the diagonal at the speed step, 0.33 m/s along it, so
+  // vx = vy = 0.33 / sqrt(2) = 0.233 m/s, shown as sent (it used to send
+  // 0.33 on both axes, 0.47 m/s, under "speed 0.33").
+  key("U");
+  t0 = ros::Time::now();
+  ros::WallDuration(1.6).sleep();
+  EXPECT_NEAR(meanOver(odom, t0 + ros::Duration(0.6), t0 + ros::Duration(1.6), 0), 0.233, 0.0165);
+  EXPECT_NEAR(meanOver(odom, t0 + ros::Duration(0.6), t0 + ros::Duration(1.6), 1), 0.233, 0.0165);
+  const std::string diagonal = screen();
+  EXPECT_NE(diagonal.find("vx +0.23  vy +0.23 m/s"), std::string::npos) << diagonal;
+  // One status line redrawn in place, not one line per key (help + 1).
+  std::size_t lines = 0;
+  for (std::size_t at = diagonal.find("rad/s  speed step"); at != std::string::npos;
+       at = diagonal.find("rad/s  speed step", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 1u) << diagonal;
+  key(">");  // back along the diagonal
+  ros::WallDuration(1.6).sleep();
   key("k");
   ros::WallDuration(0.8).sleep();
 }
@@ -117,7 +136,7 @@ TEST(Teleop, LettingGoStopsTheRobot) {
   // Default ~key_timeout (0.6 s): one press of 'j' turns until 0.6 s after it, then stops.
   Teleop t(
       "_turn:=1.0 _key_timeout:=0.6");  // private parameters persist on the master: set it again
-  ASSERT_TRUE(waitFor([] { return screen().find("currently:") != std::string::npos; }, 60.0))
+  ASSERT_TRUE(waitFor([] { return screen().find("speed step") != std::string::npos; }, 60.0))
       << screen();
   key("j");
   const ros::Time t0 = ros::Time::now();
@@ -130,7 +149,7 @@ TEST(Teleop, LettingGoStopsTheRobot) {
       << "still turning:\n"
       << screen();
   key("\x03");  // Ctrl-C quits the teleop (raw terminal)
-  EXPECT_TRUE(waitFor([] { return screen().find("currently:") == std::string::npos; }, 10.0))
+  EXPECT_TRUE(waitFor([] { return screen().find("speed step") == std::string::npos; }, 10.0))
       << screen();
 }
 

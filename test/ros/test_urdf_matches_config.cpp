@@ -1,11 +1,14 @@
 // urdf/omni_robot.urdf against config/robot.yaml: wheel radius, layout and
 // axes, follower encoders, chassis octagon, masses, joint names = joint_states.
 #include <gtest/gtest.h>
+
 #include <urdf/model.h>
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "omni_core/angles.hpp"
 #include "omni_core/presets.hpp"
@@ -128,6 +131,31 @@ TEST(UrdfMatchesConfig, ChassisOctagon) {
     col->origin.rotation.getRPY(roll, pitch, yaw);
     EXPECT_NEAR(std::remainder(yaw - k * omni::kPi / 4.0, omni::kTwoPi), 0.0, 1e-6);
   }
+  // The visual: one octagonal prism mesh (no overlapping inner faces), whose
+  // every vertex lies on the same octagon: on a flat (|x|, |y| or
+  // |x +- y| / sqrt 2 = half the width) and within the half-height.
+  ASSERT_EQ(base->visual_array.size(), 1u);
+  ASSERT_EQ(base->visual->geometry->type, urdf::Geometry::MESH);
+  const auto* mesh = static_cast<const urdf::Mesh*>(base->visual->geometry.get());
+  EXPECT_EQ(mesh->filename, "package://omni_robot/urdf/meshes/chassis.stl");
+  EXPECT_NEAR(base->visual->origin.position.z - 0.5 * c.height_m,
+              c.ground_clearance_m - l.cfg.wheels.radius_m, kTol);
+  std::ifstream stl(OMNI_CHASSIS_STL);
+  ASSERT_TRUE(stl.good()) << OMNI_CHASSIS_STL;
+  std::string word;
+  int vertices = 0;
+  const double half = 0.5 * c.width_m;
+  while (stl >> word) {
+    if (word != "vertex") continue;
+    double x, y, z;
+    stl >> x >> y >> z;
+    ++vertices;
+    const double flat = std::max({std::abs(x), std::abs(y), std::abs(x + y) / std::sqrt(2.0),
+                                  std::abs(x - y) / std::sqrt(2.0)});
+    EXPECT_NEAR(flat, half, 1e-5) << x << " " << y;
+    EXPECT_NEAR(std::abs(z), 0.5 * c.height_m, 1e-6);
+  }
+  EXPECT_EQ(vertices, 28 * 3);  // 8 sides x 2 + top and bottom 6 each
   ASSERT_TRUE(base->inertial);
   EXPECT_NEAR(base->inertial->mass, c.mass_kg, kTol);
   EXPECT_NEAR(base->inertial->ixx, c.inertia_kg_m2[0], kTol);

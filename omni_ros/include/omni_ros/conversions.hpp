@@ -119,8 +119,9 @@ bool toPose2(double x_m, double y_m, double yaw_rad, Pose2& out, std::string& er
 bool initialPoseToPose2(const geometry_msgs::PoseWithCovarianceStamped& msg,
                         const std::string& odom_frame, Pose2& out, std::string& error);
 
-/// Markers of the active route: a line through the waypoints (from `start`)
-/// and a sphere per waypoint; an empty list gives a DELETEALL.
+/// Markers of the active route: a line through the waypoints (from `start`),
+/// a sphere per waypoint, heading arrows, and the goal (last waypoint) as a
+/// magenta disc above the chassis; an empty list gives a DELETEALL.
 visualization_msgs::MarkerArray waypointMarkers(const Pose2& start,
                                                 const std::vector<Waypoint>& wps,
                                                 const std::string& frame_id);

@@ -32,6 +32,13 @@ struct DriveSnapshot {
   host::Deceleration watchdog_deceleration{};
   bool watchdog_tripped = false;  ///< since the last accepted cmd_vel
   std::uint64_t watchdog_trips = 0;
+  double watchdog_trip_s = 0.0;  ///< driver time of the last trip [s since start]
+  bool at_rest = false;          ///< waiting with zero set points and still wheels
+  double rest_since_s = 0.0;     ///< driver time the robot came to rest [s since start]
+  bool stalled = false;          ///< wheels turning, body still (host::StallDetector)
+  double stall_wheel_speed_rad_s = 0.0;
+  double stall_still_for_s = 0.0;
+  int stalls = 0;
   std::uint64_t rejected_commands = 0;  ///< non-finite cmd_vel
   double cmd_vel_timeout_s = 0.0;
   bool route_active = false;
