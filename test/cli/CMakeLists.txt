@@ -1,6 +1,5 @@
 # Tests of the omni command: waypoint files, metrics, end-to-end runs.
-foreach(name test_route test_metrics test_runs test_hardening test_plant test_calibration_option test_calibrate
-    test_stall)
+foreach(name test_route test_metrics test_runs test_hardening test_plant test_calibration_option test_calibrate)
   catkin_add_gtest(cli_${name} ${name}.cpp)
   target_link_libraries(cli_${name} omni_cli_lib GTest::gtest_main)
   target_compile_definitions(cli_${name} PRIVATE
@@ -13,7 +12,14 @@ add_dependencies(cli_test_hardening omni)
 add_dependencies(cli_test_plant omni)
 add_dependencies(cli_test_calibration_option omni)
 add_dependencies(cli_test_calibrate omni)
-add_dependencies(cli_test_stall omni)
 target_link_libraries(cli_test_calibrate util)  # forkpty
 # A calibration through the emulator takes ~40 s of wall time at 5x, the rest ~20 s.
 set_tests_properties(_ctest_omni_robot_gtest_cli_test_calibrate PROPERTIES TIMEOUT 300)
+# omni run's stall report (a frictionless plant: the wheels spin, the body stays).
+catkin_add_gtest(cli_test_stall test_stall.cpp)
+target_link_libraries(cli_test_stall omni_cli_lib GTest::gtest_main)
+target_compile_definitions(cli_test_stall PRIVATE
+  OMNI_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  OMNI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  OMNI_CLI_EXE="$<TARGET_FILE:omni>")
+add_dependencies(cli_test_stall omni)
