@@ -34,7 +34,7 @@ std::string slickRobotYaml() {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("omni_stall_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  const std::string path = (dir / "robot.yaml").string();
+  std::string path = (dir / "robot.yaml").string();
   std::ofstream(path) << yaml;
   return path;
 }
