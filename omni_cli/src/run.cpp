@@ -34,6 +34,8 @@ constexpr const char* kRunUsage =
     "The heading names the plant (--plant's file, else the seed-drawn robot) and the\n"
     "calibration (--calibration's file, else none). Over serial there is no ground truth:\n"
     "errors are against the robot's own estimate and the drift says 'no truth' (null).\n"
+    "A stall (the wheels turning while the followers and the gyro say the body is\n"
+    "still for > 0.5 s) is reported too (\"STALLED\", JSON stalled / stall_time_s).\n"
     "\n"
     "options:\n"
     "  --backend sim|serial   robot I/O backend (default sim)\n"

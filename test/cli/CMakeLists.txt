@@ -24,3 +24,11 @@ target_compile_definitions(cli_test_report_truth PRIVATE
   OMNI_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   OMNI_CLI_EXE="$<TARGET_FILE:omni>")
 add_dependencies(cli_test_report_truth omni)
+# omni run's stall report (a frictionless plant: the wheels spin, the body stays).
+catkin_add_gtest(cli_test_stall test_stall.cpp)
+target_link_libraries(cli_test_stall omni_cli_lib GTest::gtest_main)
+target_compile_definitions(cli_test_stall PRIVATE
+  OMNI_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  OMNI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  OMNI_CLI_EXE="$<TARGET_FILE:omni>")
+add_dependencies(cli_test_stall omni)
