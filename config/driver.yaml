@@ -6,6 +6,7 @@
 backend: sim               # "sim" (Bullet simulator, paced to real time) or "serial" (the robot)
 robot_config: ""           # robot.yaml path ("" = the package's config/robot.yaml); geometry, encoders, simulation
 control_config: ""         # control.yaml path ("" = the package's config/control.yaml); limits, estimator, route gains
+plant_file: ""             # sim: the robot the simulator builds ("" = robot_config), e.g. an `omni plant --out` file: its drawn sensor/follower errors, the seed then draws only noise (docs/simulator.md); bad file: node exits
 calibration_file: ""       # `omni calibrate --out` file ("" = none): follower diameters [m], directions [rad], lever arms [m], gyro z scale, accelerometer level [rad], magnetometer hard [T] / soft iron; refused (node exits) if bad or made for another robot.yaml
 
 # Frames (tf2 ids, no leading '/'); distinct per robot when several share one master.

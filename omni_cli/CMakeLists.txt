@@ -29,7 +29,8 @@ add_executable(omni
   src/probe.cpp
   src/calibrate.cpp
   src/calibrate_measurements.cpp
-  src/calibration_truth.cpp)
+  src/calibration_truth.cpp
+  src/plant.cpp)
 target_link_libraries(omni PRIVATE omni_cli_lib omni_emulator)
 if(TARGET omni_serial)
   target_link_libraries(omni PRIVATE omni_serial)

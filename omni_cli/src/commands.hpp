@@ -1,5 +1,5 @@
 // The commands of `omni`, one file each (run.cpp, ik.cpp, fk.cpp,
-// motor_test.cpp, tune.cpp, mcu_emulator.cpp, probe.cpp, calibrate.cpp);
+// motor_test.cpp, tune.cpp, mcu_emulator.cpp, probe.cpp, calibrate.cpp, plant.cpp);
 // main.cpp dispatches to them. Each returns the exit code or throws
 // UsageError (exit 2) or std::runtime_error (exit 1).
 #pragma once
@@ -15,6 +15,7 @@ int cmdTune(int argc, char** argv);
 int cmdMcuEmulator(int argc, char** argv);
 int cmdProbe(int argc, char** argv);
 int cmdCalibrate(int argc, char** argv);
+int cmdPlant(int argc, char** argv);
 
 }  // namespace cli
 }  // namespace omni

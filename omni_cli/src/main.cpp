@@ -28,6 +28,7 @@ constexpr const char* kUsage =
     "  tune                Ziegler-Nichols tuning of the simulated motor (and relay feedback)\n"
     "  mcu-emulator        the master microcontroller emulator on a pseudo-terminal\n"
     "  calibrate           find the robot's follower and IMU errors, write a calibration file\n"
+    "  plant               write one simulated robot (its drawn sensor errors) to a plant file\n"
     "  probe               check the serial link to the microcontroller (versions, rates, "
     "counters)\n"
     "\n"
@@ -52,6 +53,7 @@ int dispatch(int argc, char** argv) {
   if (cmd == "mcu-emulator") return cmdMcuEmulator(argc, argv);
   if (cmd == "probe") return cmdProbe(argc, argv);
   if (cmd == "calibrate") return cmdCalibrate(argc, argv);
+  if (cmd == "plant") return cmdPlant(argc, argv);
   throw UsageError("unknown command '" + cmd + "' (see omni --help)");
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -200,6 +201,83 @@ void imuKeys(K& k, ImuSpec& m, double physics_rate_hz) {
   k.numbers("magnetic_field_world_t", m.magnetic_field_world_t, finite());
 }
 
+/// A 3x3 sensitivity matrix (row-major): finite, its diagonal within
+/// 1 +- kSensitivityScaleMaxRel and its off-diagonals within
+/// +-kSensitivityCrossAxisMaxRel.
+template <class K>
+void sensitivityKeys(K& k, const std::string& key, std::array<double, 9>& m) {
+  k.numbers(key, m, finite());
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const bool diagonal = i % 4 == 0;
+    const Range allowed = diagonal
+                              ? closed(1.0 - kSensitivityScaleMaxRel, 1.0 + kSensitivityScaleMaxRel)
+                              : closed(-kSensitivityCrossAxisMaxRel, kSensitivityCrossAxisMaxRel);
+    if (!allowed.contains(m[i])) {
+      k.reject(key, formatNumber(m[i]) + " (element [" + std::to_string(i) + "], row-major)",
+               std::string(diagonal ? "diagonal elements in " : "off-diagonal elements in ") +
+                   allowed.text());
+    }
+  }
+}
+
+/// One follower as built, near its nominal `f` (followers.list[i]).
+template <class K>
+void drawnFollowerKeys(K& k, DrawnFollowerSpec& d, const FollowerSpec& f, std::size_t i) {
+  const std::string nominal = "followers.list[" + std::to_string(i) + "].";
+  const std::array<double, 2>& p0 = f.position_m;
+  k.numbers("position_m", d.position_m, finite());
+  for (std::size_t a = 0; a < 2; ++a) {
+    if (!(std::abs(d.position_m[a] - p0[a]) <= kDrawnPositionMaxErrorM)) {
+      k.reject("position_m",
+               "[" + formatNumber(d.position_m[0]) + ", " + formatNumber(d.position_m[1]) + "]",
+               "points within " + formatNumber(kDrawnPositionMaxErrorM) + " m per axis of " +
+                   nominal + "position_m = [" + formatNumber(p0[0]) + ", " + formatNumber(p0[1]) +
+                   "]");
+    }
+  }
+  k.numbers("rolling_direction", d.rolling_direction, closed(-1.0, 1.0));
+  const auto& u = d.rolling_direction;
+  const auto& u0 = f.rolling_direction;
+  const double norm = std::sqrt(u[0] * u[0] + u[1] * u[1]);  // as Eigen's norm()
+  const double angle_rad = std::atan2(u0[0] * u[1] - u0[1] * u[0], u0[0] * u[0] + u0[1] * u[1]);
+  if (!(std::abs(norm - 1.0) <= kUnitNormTolerance) ||
+      !(std::abs(angle_rad) <= kDrawnDirectionMaxErrorRad)) {
+    k.reject("rolling_direction",
+             "[" + formatNumber(u[0]) + ", " + formatNumber(u[1]) + "] (norm " +
+                 formatNumber(norm) + ", " + formatNumber(angle_rad) + " rad from the nominal)",
+             "unit vectors, norm in " +
+                 closed(1.0 - kUnitNormTolerance, 1.0 + kUnitNormTolerance).text() + ", within " +
+                 formatNumber(kDrawnDirectionMaxErrorRad) + " rad of " + nominal +
+                 "rolling_direction");
+  }
+  const double d0 = f.wheel_diameter_m;
+  k.number("diameter_m", d.diameter_m,
+           closed(d0 * (1.0 - kDrawnDiameterMaxRel), d0 * (1.0 + kDrawnDiameterMaxRel)));
+  k.number("slip_mean_rel", d.slip_mean_rel, closed(0.0, kFollowerSlipMeanMaxRel));
+}
+
+/// drawn.*: a simulated robot's systematic terms, near the nominal followers.
+template <class K>
+void drawnKeys(K& k, DrawnSpec& d, const FollowersSpec& nominal) {
+  k.section("gyro", [&](auto& r) {
+    sensitivityKeys(r, "sensitivity", d.gyro_sensitivity);
+    r.numbers("nonlinearity_rel_fs", d.gyro_nonlinearity_rel_fs,
+              closed(-kGyroNonlinearityMaxRelFs, kGyroNonlinearityMaxRelFs));
+    r.numbers("bias_initial_rad_s", d.gyro_bias_initial_rad_s, finite());
+  });
+  k.section("accel", [&](auto& r) {
+    sensitivityKeys(r, "sensitivity", d.accel_sensitivity);
+    r.numbers("bias_m_s2", d.accel_bias_m_s2, finite());
+  });
+  k.section("mag", [&](auto& r) {
+    r.numbers("hard_iron_t", d.mag_hard_iron_t, finite());
+    r.numbers("soft_iron", d.mag_soft_iron, finite());
+  });
+  k.list("followers", kNumFollowers, [&](auto& item, std::size_t i) {
+    drawnFollowerKeys(item, d.followers[i], nominal.followers[i], i);
+  });
+}
+
 template <class K>
 void robotKeys(K& k, RobotSpec& s) {
   k.section("simulation", [&](auto& r) { simulationKeys(r, s.simulation); });
@@ -216,6 +294,7 @@ void robotKeys(K& k, RobotSpec& s) {
             [&](auto& r) { wheelPidKeys(r, s.wheel_pid, s.simulation.control_rate_hz); });
   k.section("followers", [&](auto& r) { followersKeys(r, s.followers); });
   k.section("imu", [&](auto& r) { imuKeys(r, s.imu, s.simulation.physics_rate_hz); });
+  k.optionalSection("drawn", s.drawn, [&](auto& r, DrawnSpec& d) { drawnKeys(r, d, s.followers); });
 }
 
 RobotSpec readKeys(Section root) {
@@ -238,6 +317,65 @@ FollowerLayout followerLayout(const FollowersSpec& followers) {
     layout[i].counts_per_rev = f.counts_per_rev;
   }
   return layout;
+}
+
+namespace {
+
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+template <std::size_t N>
+std::string exactList(const std::array<double, N>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < N; ++i) out += (i > 0 ? ", " : "") + exact(v[i]);
+  return out + "]";
+}
+
+}  // namespace
+
+std::string formatDrawnSection(const DrawnSpec& d) {
+  std::string o =
+      "drawn:  # this robot's systematic terms (docs/simulator.md); the seed draws only noise\n"
+      "  gyro:\n"
+      "    # gyro = M w + nonlinearity(w) + bias + noise; M row-major, dimensionless\n"
+      "    sensitivity: " +
+      exactList(d.gyro_sensitivity) +
+      "\n"
+      "    # per axis, best-fit straight line, fraction of the full scale\n"
+      "    nonlinearity_rel_fs: " +
+      exactList(d.gyro_nonlinearity_rel_fs) +
+      "\n"
+      "    # at t = 0, then a random walk [rad/s]\n"
+      "    bias_initial_rad_s: " +
+      exactList(d.gyro_bias_initial_rad_s) +
+      "\n"
+      "  accel:\n"
+      "    # accel = M f + bias + noise; M row-major, dimensionless\n"
+      "    sensitivity: " +
+      exactList(d.accel_sensitivity) +
+      "\n"
+      "    bias_m_s2: " +
+      exactList(d.accel_bias_m_s2) +
+      "  # [m/s^2]\n"
+      "  mag:\n"
+      "    hard_iron_t: " +
+      exactList(d.mag_hard_iron_t) +
+      "  # offset [T]\n"
+      "    # row-major, dimensionless, applied before the offset\n"
+      "    soft_iron: " +
+      exactList(d.mag_soft_iron) +
+      "\n"
+      "  followers:  # as built, in followers.list order\n";
+  for (const DrawnFollowerSpec& f : d.followers) {
+    o += "    - position_m: " + exactList(f.position_m) + "  # contact point in base_link [m]\n";
+    o += "      rolling_direction: " + exactList(f.rolling_direction) + "  # unit vector\n";
+    o += "      diameter_m: " + exact(f.diameter_m) + "  # true diameter [m]\n";
+    o += "      slip_mean_rel: " + exact(f.slip_mean_rel) + "  # mean fraction of travel lost\n";
+  }
+  return o;
 }
 
 RobotSpec readRobotSpec(const std::string& path) { return readKeys(Section::load(path)); }

@@ -11,6 +11,7 @@
                           rosrun dynamic_reconfigure dynparam set /omni_driver max_vx_m_s 0.4
        accept_goals:=false  leave move_base_simple/goal to move_base
        calibration_file:=FILE  an `omni calibrate` file applied to robot.yaml ("" = none)
+       plant_file:=FILE  sim: the robot the simulator builds, e.g. an `omni plant` file ("" = robot.yaml)
        record:=true [bag:=PREFIX]  rosbag of the driver's topics (~/.ros/omni_DATE.bag)
        diagnostics:=false  no diagnostic_aggregator (start one per master) -->
 <launch>
@@ -19,6 +20,7 @@
   <arg name="robot_config" default="$(find omni_robot)/config/robot.yaml"/>
   <arg name="control_config" default="$(find omni_robot)/config/control.yaml"/>
   <arg name="calibration_file" default=""/>
+  <arg name="plant_file" default=""/>
   <arg name="robot_state_publisher" default="true"/>
   <arg name="robot_name" default=""/>
   <arg name="laser" default="false"/>
@@ -71,6 +73,7 @@
       <param name="accept_goals" value="$(arg accept_goals)"/>
       <param name="sim/noise" value="$(arg noise)"/>
       <param name="sim/seed" value="$(arg seed)"/>
+      <param name="plant_file" value="$(arg plant_file)"/>
       <rosparam param="sim/initial_pose" subst_value="true">[$(arg x), $(arg y), $(arg yaw)]</rosparam>
       <param if="$(eval max_vx_m_s != '')" name="max_vx_m_s" value="$(arg max_vx_m_s)"/>
       <param if="$(eval max_vy_m_s != '')" name="max_vy_m_s" value="$(arg max_vy_m_s)"/>

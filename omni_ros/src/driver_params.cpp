@@ -110,6 +110,10 @@ void validate(const DriverParams& p) {
     fail("sim/noise", "''",
          "expected a profile name (ideal, realistic, paper-like) or a YAML path");
   requireRange("sim/seed", p.sim_seed, 0, 2147483647.0);
+  if (!p.plant_file.empty() && p.backend != host::BackendKind::Sim) {
+    fail("plant_file", "'" + p.plant_file + "'",
+         "only with ~backend sim (the serial backend's plant is the robot); \"\" = none");
+  }
   requireRange("sim/initial_pose[0]", p.sim_initial_pose[0], -100.0, 100.0);
   requireRange("sim/initial_pose[1]", p.sim_initial_pose[1], -100.0, 100.0);
   requireRange("sim/initial_pose[2]", p.sim_initial_pose[2], -kPi, kPi);
@@ -158,6 +162,7 @@ DriverParams readDriverParams(const ros::NodeHandle& pnh) {
   readDouble(pnh, "imu/linear_acceleration_stddev", p.imu_linear_acceleration_stddev_m_s2);
   readDouble(pnh, "imu/magnetic_field_stddev", p.imu_magnetic_field_stddev_t);
   readString(pnh, "sim/noise", p.sim_noise);
+  readString(pnh, "plant_file", p.plant_file);
   readInt(pnh, "sim/seed", p.sim_seed);
   readArray(pnh, "sim/initial_pose", p.sim_initial_pose);
   readString(pnh, "serial/port", p.serial_port);
@@ -192,6 +197,7 @@ std::vector<std::string> knownParameterNames() {
           "imu/linear_acceleration_stddev",
           "imu/magnetic_field_stddev",
           "sim/noise",
+          "plant_file",
           "sim/seed",
           "sim/initial_pose",
           "serial/port",

@@ -28,6 +28,10 @@ namespace {
 
 using Mat3 = std::array<double, 9>;  // row-major
 
+/// The seed's random streams: 1-4 the run's noise (gyro, accel, mag,
+/// followers), this one the robot's systematic terms alone.
+constexpr std::uint64_t kSystematicStream = 5;
+
 /// 1 + e on the diagonal (e uniform in +-scale_max), uniform in +-cross_max
 /// off it: a sensitivity matrix as the datasheet bounds it. Draw order:
 /// three diagonal terms, then the six off-diagonals row by row.
@@ -91,7 +95,7 @@ struct Plant::Impl {
 
   // IMU. The drawn systematic terms live in `truth_terms` (matrices, nonlinearity).
   SensorTruth truth_terms;
-  Rng rng_gyro, rng_accel, rng_mag, rng_follower, rng_init;
+  Rng rng_gyro, rng_accel, rng_mag, rng_follower;
   btVector3 gyro_bias{0, 0, 0};
   btVector3 accel_bias{0, 0, 0};
   btVector3 prev_velocity_imu{0, 0, 0};
@@ -100,12 +104,7 @@ struct Plant::Impl {
   double gyro_sigma = 0.0, accel_sigma = 0.0, gyro_rw_sigma = 0.0;
 
   Impl(const SimConfig& c, std::uint64_t seed)
-      : cfg(c),
-        rng_gyro(seed, 1),
-        rng_accel(seed, 2),
-        rng_mag(seed, 3),
-        rng_follower(seed, 4),
-        rng_init(seed, 5) {
+      : cfg(c), rng_gyro(seed, 1), rng_accel(seed, 2), rng_mag(seed, 3), rng_follower(seed, 4) {
     validateSimConfig(cfg);
     const auto& s = cfg.simulation;
     dt = 1.0 / s.physics_rate_hz;
@@ -116,7 +115,7 @@ struct Plant::Impl {
     buildWorld();
     motors.reserve(kNumWheels);
     for (int i = 0; i < kNumWheels; ++i) motors.emplace_back(cfg.motor);
-    initNoise();
+    initNoise(seed);
     resetPose(Pose2{});
   }
 
@@ -129,57 +128,44 @@ struct Plant::Impl {
     axle = bullet->axle;
   }
 
-  void initNoise() {
+  void initNoise(std::uint64_t seed) {
     const auto& n = cfg.noise;
     const double f = cfg.imu.rate_hz;
     gyro_sigma = n.gyro_noise_density_rad_s_sqrt_hz * std::sqrt(f);
     accel_sigma = n.accel_noise_density_m_s2_sqrt_hz * std::sqrt(f);
     gyro_rw_sigma = n.gyro_bias_random_walk_rad_s_sqrt_s * std::sqrt(1.0 / f);
-    for (int k = 0; k < 3; ++k) {
-      gyro_bias[k] = static_cast<btScalar>(rng_init.symmetric(n.gyro_bias_initial_max_rad_s));
-      accel_bias[k] = static_cast<btScalar>(rng_init.symmetric(n.accel_bias_initial_max_m_s2[k]));
-    }
-    for (int k = 0; k < kNumFollowers; ++k) {
-      follower_true_diameter[k] = cfg.followers.followers[k].wheel_diameter_m *
-                                  (1.0 + n.follower_diameter_error_rel * rng_init.gaussian());
-    }
-    drawSystematicTerms();
+    // A plant file's robot as it is; else the one the seed draws (its own
+    // stream: the run's noise draws the same either way).
+    buildSensors(cfg.drawn ? *cfg.drawn : drawSystematicTerms(cfg, seed));
   }
 
-  /// The datasheet sensitivity terms and the follower mount errors. Drawn
-  /// after every older start-up draw, so that a seed's biases and follower
-  /// diameters are those it gave before these terms existed.
-  void drawSystematicTerms() {
-    const auto& n = cfg.noise;
+  /// The sensors and followers of the robot with these systematic terms.
+  void buildSensors(const config::DrawnSpec& d) {
     SensorTruth& t = truth_terms;
-    t.gyro_matrix =
-        drawSensitivity(rng_init, n.gyro_scale_error_max_rel, n.gyro_cross_axis_max_rel);
-    for (double& nl : t.gyro_nonlinearity_rel_fs)
-      nl = rng_init.symmetric(n.gyro_nonlinearity_max_rel_fs);
+    t.gyro_matrix = d.gyro_sensitivity;
+    t.gyro_nonlinearity_rel_fs = d.gyro_nonlinearity_rel_fs;
     t.gyro_full_scale_rad_s = gyroFullScaleRadS();
-    t.accel_matrix =
-        drawSensitivity(rng_init, n.accel_scale_error_max_rel, n.accel_cross_axis_max_rel);
+    t.accel_matrix = d.accel_sensitivity;
     const double R = cfg.wheels.radius_m;
     for (int k = 0; k < kNumFollowers; ++k) {
-      const auto& f = cfg.followers.followers[k];
+      const config::DrawnFollowerSpec& df = d.followers[static_cast<std::size_t>(k)];
       FollowerTruth& ft = t.followers[static_cast<std::size_t>(k)];
-      ft.position_m = {f.position_m[0] + rng_init.symmetric(n.follower_position_error_max_m),
-                       f.position_m[1] + rng_init.symmetric(n.follower_position_error_max_m)};
-      const double a = rng_init.symmetric(n.follower_direction_error_max_rad);
-      const double c = std::cos(a), s = std::sin(a);
-      ft.rolling_direction = {c * f.rolling_direction[0] - s * f.rolling_direction[1],
-                              s * f.rolling_direction[0] + c * f.rolling_direction[1]};
-      ft.diameter_m = follower_true_diameter[k];
-      ft.slip_mean_rel = n.follower_slip_mean_rel;
+      ft.position_m = df.position_m;
+      ft.rolling_direction = df.rolling_direction;
+      ft.diameter_m = df.diameter_m;
+      ft.slip_mean_rel = df.slip_mean_rel;
+      follower_true_diameter[k] = df.diameter_m;
       follower_pos[k] = toBt(ft.position_m[0], ft.position_m[1], -R);  // on the floor
       follower_dir[k] = toBt(ft.rolling_direction[0], ft.rolling_direction[1], 0);
     }
     for (int k = 0; k < 3; ++k) {
+      gyro_bias[k] = static_cast<btScalar>(d.gyro_bias_initial_rad_s[k]);
+      accel_bias[k] = static_cast<btScalar>(d.accel_bias_m_s2[k]);
       t.gyro_bias_initial_rad_s[k] = static_cast<double>(gyro_bias[k]);
       t.accel_bias_m_s2[k] = static_cast<double>(accel_bias[k]);
     }
-    t.mag_hard_iron_t = n.mag_hard_iron_t;
-    t.mag_soft_iron = n.mag_soft_iron;
+    t.mag_hard_iron_t = d.mag_hard_iron_t;
+    t.mag_soft_iron = d.mag_soft_iron;
     t.magnetic_field_world_t = cfg.imu.magnetic_field_world_t;
     t.gravity_m_s2 = cfg.simulation.gravity_m_s2;
   }
@@ -244,11 +230,12 @@ struct Plant::Impl {
     const btVector3 w = chassis->getAngularVelocity();
     const auto& nz = cfg.noise;
     for (int k = 0; k < kNumFollowers; ++k) {
+      const double slip_mean_rel = truth_terms.followers[static_cast<std::size_t>(k)].slip_mean_rel;
       const btVector3 r = tf.getBasis() * follower_pos[k];
       const btVector3 u = tf.getBasis() * follower_dir[k];
       const double ds = static_cast<double>((v + w.cross(r)).dot(u)) * dt;
       follower_travel[k] += ds;
-      double meas = ds * (1.0 - nz.follower_slip_mean_rel);
+      double meas = ds * (1.0 - slip_mean_rel);
       if (nz.follower_slip_noise_m_sqrt_m > 0.0) {
         meas += nz.follower_slip_noise_m_sqrt_m * std::sqrt(std::abs(ds)) * rng_follower.gaussian();
       }
@@ -286,7 +273,7 @@ struct Plant::Impl {
           (gyro_sigma > 0.0 ? gyro_sigma * rng_gyro.gaussian() : 0.0);
       imu.accel_m_s2[k] = rowTimes(t.accel_matrix, k, fb) + static_cast<double>(accel_bias[k]) +
                           (accel_sigma > 0.0 ? accel_sigma * rng_accel.gaussian() : 0.0);
-      imu.mag_tesla[k] = rowTimes(n.mag_soft_iron, k, mb) + n.mag_hard_iron_t[k] +
+      imu.mag_tesla[k] = rowTimes(t.mag_soft_iron, k, mb) + t.mag_hard_iron_t[k] +
                          (n.mag_noise_t > 0.0 ? n.mag_noise_t * rng_mag.gaussian() : 0.0);
     }
     if (gyro_rw_sigma > 0.0) {
@@ -324,6 +311,44 @@ struct Plant::Impl {
     return g;
   }
 };
+
+config::DrawnSpec drawSystematicTerms(const SimConfig& cfg, std::uint64_t seed) {
+  Rng rng(seed, kSystematicStream);
+  const auto& n = cfg.noise;
+  config::DrawnSpec d;
+  // The biases as the plant holds them (btScalar), so that a plant file
+  // written from these builds the same robot.
+  auto held = [](double v) { return static_cast<double>(static_cast<btScalar>(v)); };
+  for (std::size_t k = 0; k < 3; ++k) {
+    d.gyro_bias_initial_rad_s[k] = held(rng.symmetric(n.gyro_bias_initial_max_rad_s));
+    d.accel_bias_m_s2[k] = held(rng.symmetric(n.accel_bias_initial_max_m_s2[k]));
+  }
+  for (std::size_t k = 0; k < kNumFollowers; ++k) {
+    d.followers[k].diameter_m = cfg.followers.followers[k].wheel_diameter_m *
+                                (1.0 + n.follower_diameter_error_rel * rng.gaussian());
+  }
+  // The datasheet sensitivity terms and the follower mount errors, drawn
+  // after every older start-up draw, so that a seed's biases and follower
+  // diameters are those it gave before these terms existed.
+  d.gyro_sensitivity = drawSensitivity(rng, n.gyro_scale_error_max_rel, n.gyro_cross_axis_max_rel);
+  for (double& nl : d.gyro_nonlinearity_rel_fs) nl = rng.symmetric(n.gyro_nonlinearity_max_rel_fs);
+  d.accel_sensitivity =
+      drawSensitivity(rng, n.accel_scale_error_max_rel, n.accel_cross_axis_max_rel);
+  for (std::size_t k = 0; k < kNumFollowers; ++k) {
+    const auto& f = cfg.followers.followers[k];
+    config::DrawnFollowerSpec& df = d.followers[k];
+    df.position_m = {f.position_m[0] + rng.symmetric(n.follower_position_error_max_m),
+                     f.position_m[1] + rng.symmetric(n.follower_position_error_max_m)};
+    const double a = rng.symmetric(n.follower_direction_error_max_rad);
+    const double c = std::cos(a), s = std::sin(a);
+    df.rolling_direction = {c * f.rolling_direction[0] - s * f.rolling_direction[1],
+                            s * f.rolling_direction[0] + c * f.rolling_direction[1]};
+    df.slip_mean_rel = n.follower_slip_mean_rel;
+  }
+  d.mag_hard_iron_t = n.mag_hard_iron_t;
+  d.mag_soft_iron = n.mag_soft_iron;
+  return d;
+}
 
 Plant::Plant(const SimConfig& config, std::uint64_t seed)
     : impl_(std::make_unique<Impl>(config, seed)) {}

@@ -30,16 +30,22 @@ void noiseKeys(K& k, NoiseParams& n) {
     r.number("noise_density_rad_s_sqrt_hz", n.gyro_noise_density_rad_s_sqrt_hz, kNonNegative);
     r.number("bias_initial_max_rad_s", n.gyro_bias_initial_max_rad_s, kNonNegative);
     r.number("bias_random_walk_rad_s_sqrt_s", n.gyro_bias_random_walk_rad_s_sqrt_s, kNonNegative);
-    // Datasheet-scale terms; the bounds keep M well away from singular.
-    r.number("scale_error_max_rel", n.gyro_scale_error_max_rel, closed(0.0, 0.2));
-    r.number("cross_axis_max_rel", n.gyro_cross_axis_max_rel, closed(0.0, 0.1));
-    r.number("nonlinearity_max_rel_fs", n.gyro_nonlinearity_max_rel_fs, closed(0.0, 0.05));
+    // Datasheet-scale terms; the bounds keep M well away from singular
+    // (robot_spec.hpp: the same bounds for a plant file's drawn.*).
+    r.number("scale_error_max_rel", n.gyro_scale_error_max_rel,
+             closed(0.0, config::kSensitivityScaleMaxRel));
+    r.number("cross_axis_max_rel", n.gyro_cross_axis_max_rel,
+             closed(0.0, config::kSensitivityCrossAxisMaxRel));
+    r.number("nonlinearity_max_rel_fs", n.gyro_nonlinearity_max_rel_fs,
+             closed(0.0, config::kGyroNonlinearityMaxRelFs));
   });
   k.section("accel", [&](auto& r) {
     r.number("noise_density_m_s2_sqrt_hz", n.accel_noise_density_m_s2_sqrt_hz, kNonNegative);
     r.numbers("bias_initial_max_m_s2", n.accel_bias_initial_max_m_s2, kNonNegative);
-    r.number("scale_error_max_rel", n.accel_scale_error_max_rel, closed(0.0, 0.2));
-    r.number("cross_axis_max_rel", n.accel_cross_axis_max_rel, closed(0.0, 0.1));
+    r.number("scale_error_max_rel", n.accel_scale_error_max_rel,
+             closed(0.0, config::kSensitivityScaleMaxRel));
+    r.number("cross_axis_max_rel", n.accel_cross_axis_max_rel,
+             closed(0.0, config::kSensitivityCrossAxisMaxRel));
   });
   k.section("mag", [&](auto& r) {
     r.number("noise_t", n.mag_noise_t, kNonNegative);
@@ -48,7 +54,8 @@ void noiseKeys(K& k, NoiseParams& n) {
   });
   k.section("follower", [&](auto& r) {
     r.number("diameter_error_rel", n.follower_diameter_error_rel, closed(0.0, 0.1));
-    r.number("slip_mean_rel", n.follower_slip_mean_rel, closed(0.0, 0.5));
+    r.number("slip_mean_rel", n.follower_slip_mean_rel,
+             closed(0.0, config::kFollowerSlipMeanMaxRel));
     r.number("slip_noise_m_sqrt_m", n.follower_slip_noise_m_sqrt_m, kNonNegative);
     // A centimetre or 10 degrees is a broken mount, not a tolerance.
     r.number("position_error_max_m", n.follower_position_error_max_m, closed(0.0, 0.01));
@@ -98,12 +105,13 @@ SimConfig toSimConfig(const config::RobotSpec& robot, const std::string& robot_f
   c.wheel_pid = robot.wheel_pid;
   c.followers = robot.followers;
   c.imu = robot.imu;
+  c.drawn = robot.drawn;
   return c;
 }
 
 config::RobotSpec robotSpecOf(const SimConfig& c) {
-  return config::RobotSpec{c.simulation, c.arena,     c.chassis,   c.wheels,
-                           c.motor,      c.wheel_pid, c.followers, c.imu};
+  return config::RobotSpec{c.simulation, c.arena,     c.chassis, c.wheels, c.motor,
+                           c.wheel_pid,  c.followers, c.imu,     c.drawn};
 }
 
 SimConfig parseSimConfig(const std::string& robot_text, const std::string& robot_name,

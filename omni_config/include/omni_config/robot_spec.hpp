@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 
 #include "omni_core/follower_odometry.hpp"
@@ -107,6 +108,30 @@ struct ImuSpec {
   std::array<double, 3> magnetic_field_world_t{3.8e-5, 0.0, 2.3e-5};
 };
 
+/// One follower as built (robot.yaml drawn.followers[i].*).
+struct DrawnFollowerSpec {
+  std::array<double, 2> position_m{0.0, 0.0};         ///< true contact point in base_link [m]
+  std::array<double, 2> rolling_direction{1.0, 0.0};  ///< true unit rolling direction
+  double diameter_m = 0.058;                          ///< true wheel diameter [m]
+  double slip_mean_rel = 0.0;                         ///< mean fraction of travel lost to slip
+};
+
+/// The systematic terms of one simulated robot (robot.yaml drawn.*, written
+/// by `omni plant`; docs/simulator.md): when present the simulator builds
+/// exactly these and its seed draws only the run's noise. Matrices row-major.
+struct DrawnSpec {
+  std::array<double, 9> gyro_sensitivity{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< M of gyro = M w + ... [1]
+  /// Per axis, a fraction of the gyro's full scale (the firmware's range,
+  /// omni_sim's gyroFullScaleRadS(): a constant, not drawn).
+  std::array<double, 3> gyro_nonlinearity_rel_fs{};
+  std::array<double, 3> gyro_bias_initial_rad_s{};  ///< at t = 0 (then a random walk) [rad/s]
+  std::array<double, 9> accel_sensitivity{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< M of accel = M f + ...
+  std::array<double, 3> accel_bias_m_s2{};                             ///< [m/s^2]
+  std::array<double, 3> mag_hard_iron_t{};                             ///< constant offset [T]
+  std::array<double, 9> mag_soft_iron{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< applied before the offset
+  std::array<DrawnFollowerSpec, kNumFollowers> followers{};
+};
+
 /// The whole of robot.yaml.
 struct RobotSpec {
   SimulationSpec simulation{};
@@ -117,6 +142,7 @@ struct RobotSpec {
   WheelPidSpec wheel_pid{};
   FollowersSpec followers{};
   ImuSpec imu{};
+  std::optional<DrawnSpec> drawn{};  ///< a simulated robot's systematic terms (omni plant)
 };
 
 /// The followers as omni_core's odometry takes them.
@@ -130,9 +156,31 @@ RobotSpec parseRobotSpec(const std::string& text, const std::string& name);
 /// messages ("ORIGIN: key 'a.b' = VALUE: allowed RANGE").
 void checkRobotSpec(const RobotSpec& spec, const std::string& origin);
 
+/// The `drawn:` section of a plant file (robot.yaml's schema, drawn.*) for
+/// these terms, every number at full precision (%.17g: it reads back exactly).
+std::string formatDrawnSection(const DrawnSpec& drawn);
+
 /// Relative tolerance of a ratio that must be a whole number (a rate that
 /// divides another, a period of whole ticks), for values written in decimal.
 inline constexpr double kWholeRatioTolerance = 1e-9;
+
+/// How far drawn.* may lie from the nominal robot: a follower's diameter
+/// within this fraction of its nominal, its contact point within this
+/// distance per axis and its rolling direction within this angle of the
+/// nominal's. Twice the largest error a noise profile draws (and a diameter
+/// off by half is another wheel, not a tolerance).
+/// The largest sensitivity errors a noise profile may draw and a drawn.*
+/// matrix may hold (the diagonal within 1 +- kSensitivityScaleMaxRel, each
+/// off-diagonal within +-kSensitivityCrossAxisMaxRel): M stays well away
+/// from singular. The same for the gyro nonlinearity [fraction of full
+/// scale] and a follower's mean slip.
+inline constexpr double kSensitivityScaleMaxRel = 0.2;
+inline constexpr double kSensitivityCrossAxisMaxRel = 0.1;
+inline constexpr double kGyroNonlinearityMaxRelFs = 0.05;
+inline constexpr double kFollowerSlipMeanMaxRel = 0.5;
+inline constexpr double kDrawnDiameterMaxRel = 0.5;
+inline constexpr double kDrawnPositionMaxErrorM = 0.02;
+inline constexpr double kDrawnDirectionMaxErrorRad = 0.35;
 
 }  // namespace config
 }  // namespace omni

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -32,6 +33,16 @@ class FileKeys {
     FileKeys sub(s_.section(k));
     f(sub);
     sub.finish();
+  }
+  /// The map `k` if the file has it: v set and f(its keys, *v); else v empty.
+  template <class T, class F>
+  void optionalSection(const std::string& k, std::optional<T>& v, F&& f) {
+    if (!s_.has(k)) {
+      v.reset();
+      return;
+    }
+    v.emplace();
+    section(k, [&](FileKeys& sub) { f(sub, *v); });
   }
   /// The list `k` of exactly `n` maps: f(keys of element i, i) for each.
   template <class F>
@@ -83,6 +94,10 @@ class CodeKeys {
   void section(const std::string& k, F&& f) {
     CodeKeys sub(origin_, key(k));
     f(sub);
+  }
+  template <class T, class F>
+  void optionalSection(const std::string& k, std::optional<T>& v, F&& f) {
+    if (v) section(k, [&](CodeKeys& sub) { f(sub, *v); });
   }
   template <class F>
   void list(const std::string& k, std::size_t n, F&& f) {

@@ -66,6 +66,16 @@ struct SensorTruth {
 /// firmware/drivers/src/mpu9250.cpp; omni_protocol kGyroLsbRadS = 1/131 deg/s).
 double gyroFullScaleRadS();
 
+/// The systematic terms seed `seed` draws for `config`'s robot under its
+/// noise profile (docs/simulator.md): the IMU's sensitivity matrices,
+/// nonlinearity and initial biases, the followers' true diameters, contact
+/// points and rolling directions, and (not drawn, from the profile) the
+/// magnetometer's iron and the followers' mean slip. A random stream of its
+/// own: the run's noise (white noise, bias random walk, slip noise) does not
+/// depend on it. What `omni plant` writes; a Plant builds config.drawn if
+/// set, these otherwise.
+config::DrawnSpec drawSystematicTerms(const SimConfig& config, std::uint64_t seed);
+
 /// Arena extent, world frame: x in [-half_x, half_x], y in [-half_y, half_y]
 /// (inner faces of the walls).
 struct ArenaBounds {
@@ -75,7 +85,8 @@ struct ArenaBounds {
 
 /// Bullet rigid-body world at simulation.physics_rate_hz, DC motor models,
 /// quantized motor and follower encoders, 9-DoF IMU with the configured
-/// noise. Every random source is derived from the one seed. Not thread-safe.
+/// noise. Every random source is derived from the one seed: the robot's
+/// systematic terms too, unless config.drawn gives them. Not thread-safe.
 class Plant {
  public:
   /// Builds the world with the robot at the arena centre, at rest, yaw 0.

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "omni_config/robot_spec.hpp"
@@ -78,6 +79,11 @@ struct SimConfig {
   FollowerSetParams followers{};
   ImuParams imu{};
   NoiseParams noise{};
+  /// The robot's systematic terms as a plant file gives them (robot.yaml
+  /// drawn.*, `omni plant`): the plant builds exactly these and the seed
+  /// draws only the run's noise. Empty: the seed draws them from the noise
+  /// profile (drawSystematicTerms, plant.hpp).
+  std::optional<config::DrawnSpec> drawn{};
 };
 
 /// Loads robot.yaml and a noise profile. `noise_profile_or_path` is either a
