@@ -22,9 +22,9 @@ using omni_test::readAll;
 using omni_test::shell;
 
 int omni(const std::string& args, std::string& output) {
-  return shell("OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) + " " + args +
-                   " < /dev/null",
-               output);
+  return shell(
+      "OMNI_ROBOT_CONFIG_DIR=" + q(kConfig) + " " + q(OMNI_CLI_EXE) + " " + args + " < /dev/null",
+      output);
 }
 
 /// `omni plant --seed SEED ARGS --out DIR/NAME`: the file's path.
@@ -35,6 +35,14 @@ std::string makePlant(const omni_test::TempDir& dir, const std::string& name,
   EXPECT_EQ(omni("plant " + args + " --out " + q(path), out), 0) << out;
   EXPECT_NE(out.find("wrote " + path), std::string::npos) << out;
   return path;
+}
+
+/// The report without its one wall-clock figure.
+std::string withoutWallTime(std::string json) {
+  const auto at = json.find("  \"wall_time_s\":");
+  EXPECT_NE(at, std::string::npos) << json;
+  if (at != std::string::npos) json.erase(at, json.find('\n', at) + 1 - at);
+  return json;
 }
 
 double jsonValue(const std::string& json, const std::string& key) {
@@ -53,7 +61,8 @@ omni::host::SimSensorTruth truthOf(const std::string& plant, std::uint64_t seed)
 }
 
 // The property the file exists for: a run with the file of seed S and seed S
-// is the run with seed S alone, every figure of the report bit for bit (the
+// is the run with seed S alone, every figure of the report bit for bit but
+// the wall time (the
 // robot's draws are a random stream of their own). The file says what made it.
 TEST(PlantFile, RunWithThePlantOfItsSeedIsTheSeedDrawnRun) {
   const omni_test::TempDir dir("omni_plant_run");
@@ -66,7 +75,7 @@ TEST(PlantFile, RunWithThePlantOfItsSeedIsTheSeedDrawnRun) {
   ASSERT_EQ(omni("run " + route + " --seed 5 --json --quiet", alone), 0) << alone;
   ASSERT_EQ(omni("run " + route + " --seed 5 --json --quiet --plant " + q(plant), with_file), 0)
       << with_file;
-  EXPECT_EQ(alone, with_file);
+  EXPECT_EQ(withoutWallTime(alone), withoutWallTime(with_file));
   ASSERT_EQ(omni("run " + route + " --seed 6 --json --quiet --plant " + q(plant), other_seed), 0);
   EXPECT_NE(jsonValue(other_seed, "final_heading_error_deg"),
             jsonValue(alone, "final_heading_error_deg"));
@@ -122,8 +131,7 @@ TEST(PlantFile, EveryFrontEndTakesThePlantFile) {
   const std::string plant = makePlant(dir, "p.yaml", "--seed 3 --noise paper-like");
   EXPECT_NE(readAll(plant).find("--noise paper-like"), std::string::npos);
   std::string out;
-  EXPECT_EQ(omni("mcu-emulator --plant " + q(plant) + " --duration 0.2 --speed 20", out), 0)
-      << out;
+  EXPECT_EQ(omni("mcu-emulator --plant " + q(plant) + " --duration 0.2 --speed 20", out), 0) << out;
   EXPECT_NE(out.find("/dev/pts/"), std::string::npos) << out;
   // The drawn terms of paper-like reach the host's backend.
   const omni::host::SimSensorTruth t = truthOf(plant, 99);

@@ -75,10 +75,9 @@ std::string errorWith(const std::function<void(DrawnSpec&)>& change) {
 }
 
 void expectRefused(const std::string& message, const std::string& key, const std::string& part) {
-  EXPECT_TRUE(std::regex_search(message, std::regex("^plant\\.yaml:[0-9]+:[0-9]+: key '" +
-                                                    std::regex_replace(key, std::regex("[.\\[\\]]"),
-                                                                       "\\$&") +
-                                                    "'")))
+  EXPECT_TRUE(std::regex_search(
+      message, std::regex("^plant\\.yaml:[0-9]+:[0-9]+: key '" +
+                          std::regex_replace(key, std::regex("[.\\[\\]]"), "\\$&") + "'")))
       << message;
   EXPECT_NE(message.find(part), std::string::npos) << message;
 }
@@ -108,7 +107,8 @@ TEST(DrawnSpec, WrittenAndReadBackExactly) {
   for (std::size_t k = 0; k < kNumFollowers; ++k) {
     for (std::size_t a = 0; a < 2; ++a) {
       EXPECT_TRUE(sameBits(b.followers[k].position_m[a], d.followers[k].position_m[a]));
-      EXPECT_TRUE(sameBits(b.followers[k].rolling_direction[a], d.followers[k].rolling_direction[a]));
+      EXPECT_TRUE(
+          sameBits(b.followers[k].rolling_direction[a], d.followers[k].rolling_direction[a]));
     }
     EXPECT_TRUE(sameBits(b.followers[k].diameter_m, d.followers[k].diameter_m));
     EXPECT_TRUE(sameBits(b.followers[k].slip_mean_rel, d.followers[k].slip_mean_rel));
@@ -121,13 +121,14 @@ TEST(DrawnSpec, BadMatricesAreRefused) {
                 "drawn.gyro.sensitivity", "1.25 (element [4], row-major): allowed diagonal");
   expectRefused(errorWith([](DrawnSpec& d) { d.accel_sensitivity[1] = -0.15; }),
                 "drawn.accel.sensitivity", "element [1], row-major): allowed off-diagonal");
-  expectRefused(
-      errorWith([](DrawnSpec& d) { d.mag_soft_iron[8] = std::numeric_limits<double>::quiet_NaN(); }),
-      "drawn.mag.soft_iron[8]", "nan");
+  expectRefused(errorWith([](DrawnSpec& d) {
+                  d.mag_soft_iron[8] = std::numeric_limits<double>::quiet_NaN();
+                }),
+                "drawn.mag.soft_iron[8]", "nan");
   expectRefused(errorWith([](DrawnSpec& d) {
                   d.gyro_bias_initial_rad_s[0] = std::numeric_limits<double>::infinity();
                 }),
-                "drawn.gyro.bias_initial_rad_s[0]", "allowed");
+                "drawn.gyro.bias_initial_rad_s[0]", "'inf'");
   expectRefused(errorWith([](DrawnSpec& d) { d.gyro_nonlinearity_rel_fs[2] = 0.06; }),
                 "drawn.gyro.nonlinearity_rel_fs[2]", "[-0.05, 0.05]");
 }
@@ -135,10 +136,12 @@ TEST(DrawnSpec, BadMatricesAreRefused) {
 TEST(DrawnSpec, FollowersFarFromNominalAreRefused) {
   // robot.yaml: follower 1 nominal 0.058 m; allowed within +-50 %.
   expectRefused(errorWith([](DrawnSpec& d) { d.followers[1].diameter_m = 0.0; }),
-                "drawn.followers[1].diameter_m", "[0.029, 0.087]");
+                "drawn.followers[1].diameter_m", "= 0: allowed [0.029, 0.087");
   expectRefused(errorWith([](DrawnSpec& d) { d.followers[1].diameter_m = 0.09; }),
                 "drawn.followers[1].diameter_m", "= 0.09");
-  expectRefused(errorWith([](DrawnSpec& d) { d.followers[0].rolling_direction = {0.9, 0.0}; }),
+  expectRefused(errorWith([](DrawnSpec& d) {
+                  d.followers[0].rolling_direction = {0.9, 0.0};
+                }),
                 "drawn.followers[0].rolling_direction", "norm 0.9");
   // A unit vector 0.5 rad off the nominal (limit 0.35 rad).
   expectRefused(errorWith([](DrawnSpec& d) {

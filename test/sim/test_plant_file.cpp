@@ -48,14 +48,13 @@ bool sameBits(const std::array<double, N>& a, const std::array<double, N>& b) {
 }
 
 bool sameTruth(const SensorTruth& a, const SensorTruth& b) {
-  bool same = sameBits(a.gyro_matrix, b.gyro_matrix) &&
-              sameBits(a.gyro_nonlinearity_rel_fs, b.gyro_nonlinearity_rel_fs) &&
-              sameBits(a.gyro_full_scale_rad_s, b.gyro_full_scale_rad_s) &&
-              sameBits(a.gyro_bias_initial_rad_s, b.gyro_bias_initial_rad_s) &&
-              sameBits(a.accel_matrix, b.accel_matrix) &&
-              sameBits(a.accel_bias_m_s2, b.accel_bias_m_s2) &&
-              sameBits(a.mag_hard_iron_t, b.mag_hard_iron_t) &&
-              sameBits(a.mag_soft_iron, b.mag_soft_iron);
+  bool same =
+      sameBits(a.gyro_matrix, b.gyro_matrix) &&
+      sameBits(a.gyro_nonlinearity_rel_fs, b.gyro_nonlinearity_rel_fs) &&
+      sameBits(a.gyro_full_scale_rad_s, b.gyro_full_scale_rad_s) &&
+      sameBits(a.gyro_bias_initial_rad_s, b.gyro_bias_initial_rad_s) &&
+      sameBits(a.accel_matrix, b.accel_matrix) && sameBits(a.accel_bias_m_s2, b.accel_bias_m_s2) &&
+      sameBits(a.mag_hard_iron_t, b.mag_hard_iron_t) && sameBits(a.mag_soft_iron, b.mag_soft_iron);
   for (std::size_t k = 0; k < a.followers.size(); ++k) {
     const FollowerTruth& fa = a.followers[k];
     const FollowerTruth& fb = b.followers[k];
@@ -158,7 +157,8 @@ TEST(PlantFile, TheRunProfileGivesOnlyTheNoise) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(sameSample(a[i], b[i])) << "sample " << i;
   // At rest the z gyro reads the file's bias plus its nonlinearity at w = 0,
-  // n FS 1.5 (0 - 1/3) (no white noise, no random walk on ideal).
+  // n FS 1.5 (0 - 1/3) (no white noise, no random walk on ideal), to the
+  // firmware's quantization: one LSB is 1/131 deg/s = 1.33e-4 rad/s.
   SimRobot robot(file, 3);
   const auto k = kinematics(file);
   SensorSample last;
@@ -168,7 +168,7 @@ TEST(PlantFile, TheRunProfileGivesOnlyTheNoise) {
   const config::DrawnSpec& d = *file.drawn;
   const double at_rest_rad_s =
       d.gyro_bias_initial_rad_s[2] - 0.5 * d.gyro_nonlinearity_rel_fs[2] * gyroFullScaleRadS();
-  EXPECT_NEAR(last.imu.gyro_rad_s[2], at_rest_rad_s, 1e-5);
+  EXPECT_NEAR(last.imu.gyro_rad_s[2], at_rest_rad_s, 1.4e-4);
   EXPECT_GT(std::abs(at_rest_rad_s), 1e-3);  // a term the test can see
 }
 
