@@ -35,4 +35,5 @@ target_include_directories(ros_test_two_drivers_in_process PRIVATE ${CMAKE_CURRE
 target_link_libraries(ros_test_two_drivers_in_process omni_ros_driver GTest::gtest)
 target_compile_definitions(ros_test_two_drivers_in_process PRIVATE
   OMNI_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-target_compile_definitions(ros_test_bad_param PRIVATE OMNI_DRIVER_EXECUTABLE="$<TARGET_FILE:omni_driver>")
+target_compile_definitions(ros_test_bad_param PRIVATE OMNI_DRIVER_EXECUTABLE="$<TARGET_FILE:omni_driver>"
+  OMNI_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -85,6 +85,31 @@ TEST(BadParameter, CalibrationFileOfAnotherFormat) {
   expectContains(r.output, path + ":1:9: key 'format' = 'omni_robot calibration 2'");
 }
 
+TEST(BadParameter, PlantFileOnlyWithTheSimBackend) {
+  ros::param::set("/bad_plant_serial/backend", std::string("serial"));
+  ros::param::set("/bad_plant_serial/plant_file", std::string("/tmp/plant.yaml"));
+  const Result r = runDriver("bad_plant_serial");
+  EXPECT_EQ(r.exit_code, 2);
+  expectContains(r.output, "'~plant_file' = '/tmp/plant.yaml'");
+  expectContains(r.output, "only with ~backend sim");
+}
+
+// ~plant_file reaches the simulator: a bad drawn value in it (the shipped
+// example with one diameter made negative) stops the node naming the key.
+TEST(BadParameter, PlantFileWithABadDrawnValue) {
+  std::string text = omni_test::readAll(OMNI_TEST_CONFIG_DIR "/robots/example_plant.yaml");
+  const auto at = text.find("      diameter_m: ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "      diameter_m: -0.058");
+  const std::string path = testing::TempDir() + "/bad_param_plant.yaml";
+  std::ofstream(path) << text;
+  ros::param::set("/bad_plant/plant_file", path);
+  const Result r = runDriver("bad_plant");
+  EXPECT_NE(r.exit_code, 0);
+  expectContains(r.output, path + ":");
+  expectContains(r.output, "drawn.followers[0].diameter_m");
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_bad_param");

@@ -67,10 +67,10 @@ struct DriverParams {
 
   // Simulation backend
   std::string sim_noise = "realistic";  ///< ~sim/noise: profile name or YAML path
+  int sim_seed = 1;                     ///< ~sim/seed, [0, 2^31)
   /// ~plant_file: the robot the simulator builds, e.g. an `omni plant` file
   /// (its drawn terms: the seed then draws only noise); "" = the robot.yaml.
   std::string plant_file;
-  int sim_seed = 1;  ///< ~sim/seed, [0, 2^31)
   std::array<double, 3> sim_initial_pose{0.0, 0.0,
                                          0.0};  ///< ~sim/initial_pose [x m, y m, yaw rad] in world
   bool sim_publish_clock = false;  ///< /use_sim_time (global): publish /clock from the simulation

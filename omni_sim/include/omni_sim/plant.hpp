@@ -66,7 +66,7 @@ struct SensorTruth {
 /// firmware/drivers/src/mpu9250.cpp; omni_protocol kGyroLsbRadS = 1/131 deg/s).
 double gyroFullScaleRadS();
 
-/// The systematic terms seed `seed` draws for `config`'s robot under its
+/// The systematic terms seed `seed` draws for `cfg`'s robot under its
 /// noise profile (docs/simulator.md): the IMU's sensitivity matrices,
 /// nonlinearity and initial biases, the followers' true diameters, contact
 /// points and rolling directions, and (not drawn, from the profile) the
@@ -74,7 +74,7 @@ double gyroFullScaleRadS();
 /// own: the run's noise (white noise, bias random walk, slip noise) does not
 /// depend on it. What `omni plant` writes; a Plant builds config.drawn if
 /// set, these otherwise.
-config::DrawnSpec drawSystematicTerms(const SimConfig& config, std::uint64_t seed);
+config::DrawnSpec drawSystematicTerms(const SimConfig& cfg, std::uint64_t seed);
 
 /// Arena extent, world frame: x in [-half_x, half_x], y in [-half_y, half_y]
 /// (inner faces of the walls).
