@@ -55,6 +55,17 @@ std::string fileText(const std::string& path) {
   return text.str();
 }
 
+/// The header records these values in YAML comments: a control character
+/// (a line break) would end the comment and put text into the robot.
+void requireOneLine(const std::string& option, const std::string& value) {
+  for (char c : value) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      throw UsageError(option + ": control characters (line breaks) are not allowed, got '" +
+                       value + "'");
+    }
+  }
+}
+
 /// The lines above the base robot: what made the file, and how to remake it.
 std::string header(const host::BackendOptions& o, const std::string& out_path) {
   return "# One simulated robot, made by\n"
@@ -82,6 +93,9 @@ int cmdPlant(int argc, char** argv) {
   o.plant_yaml = a.value("plant", "");
   o.noise = noiseOption(a);
   o.seed = seedOption(a);
+  requireOneLine("--out", out_path);
+  requireOneLine("--plant", host::plantYaml(o));
+  requireOneLine("--noise", o.noise);
   sim::SimConfig cfg;
   try {
     cfg = sim::loadPlantConfig(host::plantYaml(o), o.robot_yaml, o.noise);

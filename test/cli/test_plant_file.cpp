@@ -30,7 +30,7 @@ int omni(const std::string& args, std::string& output) {
 /// `omni plant --seed SEED ARGS --out DIR/NAME`: the file's path.
 std::string makePlant(const omni_test::TempDir& dir, const std::string& name,
                       const std::string& args) {
-  const std::string path = dir.file(name);
+  std::string path = dir.file(name);
   std::string out;
   EXPECT_EQ(omni("plant " + args + " --out " + q(path), out), 0) << out;
   EXPECT_NE(out.find("wrote " + path), std::string::npos) << out;
@@ -175,6 +175,8 @@ TEST(PlantFile, BadInputIsRefusedByName) {
   EXPECT_NE(out.find("--seed"), std::string::npos) << out;
   EXPECT_EQ(omni("plant --noise nosuch --out " + q(dir.file("x.yaml")), out), 2);
   EXPECT_NE(out.find("nosuch"), std::string::npos) << out;
+  EXPECT_EQ(omni("plant --out " + q(dir.file("two\nlines.yaml")), out), 2);
+  EXPECT_NE(out.find("--out: control characters"), std::string::npos) << out;
   EXPECT_EQ(omni("plant --out " + q(dir.file("no/such/dir/x.yaml")), out), 1);
   EXPECT_NE(out.find("no/such/dir"), std::string::npos) << out;
   // A plant file is one robot already: not a base for another.

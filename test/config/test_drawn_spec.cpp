@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -82,7 +83,12 @@ void expectRefused(const std::string& message, const std::string& key, const std
   EXPECT_NE(message.find(part), std::string::npos) << message;
 }
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameBits(double a, double b) {
+  std::uint64_t ua = 0, ub = 0;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  return ua == ub;
+}
 
 TEST(DrawnSpec, AbsentIsEmpty) {
   EXPECT_FALSE(parseRobotSpec(robotText(), "robot.yaml").drawn.has_value());

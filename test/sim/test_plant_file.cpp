@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -40,11 +41,18 @@ SimConfig plantFileConfig(std::uint64_t seed, const std::string& profile,
   return loadPlantConfig(path, robotYaml(), run_profile);
 }
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameBits(double a, double b) {
+  std::uint64_t ua = 0, ub = 0;
+  std::memcpy(&ua, &a, sizeof a);
+  std::memcpy(&ub, &b, sizeof b);
+  return ua == ub;
+}
 
 template <std::size_t N>
 bool sameBits(const std::array<double, N>& a, const std::array<double, N>& b) {
-  return std::memcmp(a.data(), b.data(), sizeof(double) * N) == 0;
+  bool same = true;
+  for (std::size_t i = 0; i < N; ++i) same = same && sameBits(a[i], b[i]);
+  return same;
 }
 
 bool sameTruth(const SensorTruth& a, const SensorTruth& b) {
