@@ -60,8 +60,10 @@ std::string fileText(const std::string& path) {
 void requireOneLine(const std::string& option, const std::string& value) {
   for (char c : value) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      throw UsageError(option + ": control characters (line breaks) are not allowed, got '" +
-                       value + "'");
+      std::string message = option;
+      message += ": control characters (line breaks) are not allowed, got '";
+      message += value;
+      throw UsageError(message + "'");
     }
   }
 }
