@@ -2,6 +2,7 @@
 // followed (omni_cli/runner.hpp drives, omni_cli/report.hpp writes).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "commands.hpp"
 #include "omni_calibration/calibration.hpp"
 #include "omni_cli/output_file.hpp"
+#include "omni_cli/parallel_runs.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_cli/route.hpp"
 #include "omni_cli/runner.hpp"
@@ -47,6 +49,9 @@ constexpr const char* kRunUsage =
     "                         (default: --config's file)\n"
     "  --seed N               seed of every random source (default 1)\n"
     "  --trials N             Monte Carlo over seeds N, N+1, ... (default 1)\n"
+    "  --jobs N               runs at once, each on its own thread and simulator, 1 to 256\n"
+    "                         (default: the processor count); results and their order do\n"
+    "                         not depend on it; the serial backend runs one at a time\n"
     "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
     "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg (checked before\n"
     "                         the runs; an unwritable DIR is exit 1)\n"
@@ -55,25 +60,13 @@ constexpr const char* kRunUsage =
     "\n"
     "<config> is $OMNI_ROBOT_CONFIG_DIR, else the installed share/omni_robot/config.\n";
 
-void progress(bool show, int done, int total) {
-  if (!show) return;
-  const int width = 30;
-  const int filled = total > 0 ? width * done / total : width;
-  std::fprintf(stderr, "\r[%.*s%*s] %d/%d runs", filled, "##############################",
-               width - filled, "", done, total);
-  if (done == total) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
-
 /// The trials of every file and where their artefacts go.
 struct RunPlan {
   std::uint64_t first_seed = 1;
   int trials = 1;
+  int jobs = 1;
   std::string out_dir;  ///< empty: no artefacts
   bool bar = false;     ///< progress bar on standard error
-  int done = 0;         ///< runs finished, for the bar
-  int total = 0;
-  std::vector<std::string> written;  ///< artefacts, in the order written
 };
 
 RunOptions readRunOptions(const Args& a) {
@@ -103,10 +96,18 @@ std::vector<Route> loadRoutes(const Args& a, const RunOptions& opt) {
   return routes;
 }
 
-/// One trial of `r` (seed first_seed + t), streamed to DIR/<name>.csv with --out;
-/// the first trial's rows are kept for the plot.
-RunResult runTrial(const Route& r, RunOptions& opt, RunPlan& plan, int t,
-                   std::vector<RunRow>& plotted) {
+/// One trial's result, its CSV (with --out) and, for a file's first trial,
+/// the rows its plot is drawn from.
+struct TrialOutput {
+  RunResult result;
+  std::string csv;
+  std::vector<RunRow> plotted;
+};
+
+/// One trial of `r` (seed first_seed + t) on its own copy of the options (a
+/// worker thread's), streamed to DIR/<name>.csv with --out.
+TrialOutput runTrial(const Route& r, RunOptions opt, const RunPlan& plan, int t) {
+  TrialOutput out;
   opt.backend.seed = plan.first_seed + static_cast<std::uint64_t>(t);
   std::optional<CsvArtefact> csv;
   if (opt.record) {
@@ -119,30 +120,43 @@ RunResult runTrial(const Route& r, RunOptions& opt, RunPlan& plan, int t,
     const std::string stem = artefactStem(r.name);
     const std::string name = plan.trials > 1 ? stem + "-seed" + std::to_string(header.seed) : stem;
     csv.emplace((std::filesystem::path(plan.out_dir) / (name + ".csv")).string(), header);
-    opt.row_sink = [&csv, &plotted, t](const RunRow& row) {
+    opt.row_sink = [&csv, &out, t](const RunRow& row) {
       csv->add(row);
-      if (t == 0) plotted.push_back(row);
+      if (t == 0) out.plotted.push_back(row);
     };
   }
-  RunResult result = runRoute(r, opt);
-  if (csv) plan.written.push_back(csv->close());
-  progress(plan.bar, ++plan.done, plan.total);
-  return result;
+  out.result = runRoute(r, opt);
+  if (csv) out.csv = csv->close();
+  return out;
 }
 
-/// Every trial of one file (until a signal), and its plot with --out.
-FileResults runFile(const Route& r, RunOptions& opt, RunPlan& plan) {
-  FileResults fr;
-  std::vector<RunRow> plotted;  // the first trial's rows, for the plot
-  for (int t = 0; t < plan.trials && host::StopSignals::pending() == 0; ++t) {
-    fr.trials.push_back(runTrial(r, opt, plan, t, plotted));
+/// Every trial of every file (file-major: run i is file i / trials, trial
+/// i % trials) on plan.jobs threads, until a signal. Results, artefacts and
+/// the plot of each file come out in that order whatever the thread count.
+std::vector<FileResults> runAll(const std::vector<Route>& routes, const RunOptions& opt,
+                                const RunPlan& plan, std::vector<std::string>& written) {
+  const std::size_t trials = static_cast<std::size_t>(plan.trials);
+  std::vector<TrialOutput> outs(routes.size() * trials);
+  ProgressBar bar(plan.bar, outs.size());
+  const std::size_t started = runIndexed(outs.size(), plan.jobs, [&](std::size_t i) {
+    outs[i] = runTrial(routes[i / trials], opt, plan, static_cast<int>(i % trials));
+    bar.step();
+  });
+  std::vector<FileResults> results;
+  for (std::size_t f = 0; f * trials < started; ++f) {
+    FileResults fr;
+    for (std::size_t i = f * trials; i < std::min(started, (f + 1) * trials); ++i) {
+      fr.trials.push_back(std::move(outs[i].result));
+      if (!outs[i].csv.empty()) written.push_back(outs[i].csv);
+    }
+    if (opt.record) {
+      const std::string svg = artefactStem(routes[f].name) + ".svg";
+      written.push_back(writeSvgPlot((std::filesystem::path(plan.out_dir) / svg).string(),
+                                     fr.first(), outs[f * trials].plotted));
+    }
+    results.push_back(std::move(fr));
   }
-  if (opt.record && !fr.trials.empty()) {
-    const std::string svg = artefactStem(r.name) + ".svg";
-    plan.written.push_back(
-        writeSvgPlot((std::filesystem::path(plan.out_dir) / svg).string(), fr.first(), plotted));
-  }
-  return fr;
+  return results;
 }
 
 /// 0, 3 if a waypoint was not reached, 130/143 after a signal.
@@ -164,32 +178,30 @@ int runExitCode(const std::vector<FileResults>& results) {
 
 int cmdRun(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
-               withBackendOptions({"calibration", "trials", "out"}));
+               withBackendOptions({"calibration", "trials", "out", "jobs"}));
   if (printedHelp(a, kRunUsage)) return 0;
   if (a.positional().empty()) throw UsageError("run: no waypoint file given (see omni run --help)");
   RunOptions opt = readRunOptions(a);
   RunPlan plan;
   plan.first_seed = opt.backend.seed;
   plan.trials = static_cast<int>(Args::count("--trials", a.value("trials", "1"), 1, 100000));
+  plan.jobs = jobsOption(a.value("jobs", ""));
+  // One serial link, one robot: its runs cannot overlap.
+  if (opt.backend.kind != host::BackendKind::Sim) plan.jobs = 1;
   plan.out_dir = a.value("out", "");
   const std::vector<Route> routes = loadRoutes(a, opt);
   // An unwritable --out fails now, not after the runs (exit 1, WriteError).
   if (!plan.out_dir.empty()) checkOutputDirectory(plan.out_dir);
 
   plan.bar = !a.flag("quiet") && isatty(STDERR_FILENO) && plan.trials > 1;
-  plan.total = plan.trials * static_cast<int>(routes.size());
-  std::vector<FileResults> results;
+  std::vector<std::string> written;  // artefacts, in the order of the runs
   const host::StopSignals stop_signals;  // Ctrl-C: wheels stopped, outputs written, exit 130/143
-  for (const Route& r : routes) {
-    FileResults fr = runFile(r, opt, plan);
-    if (!fr.trials.empty()) results.push_back(std::move(fr));
-    if (host::StopSignals::pending() != 0) break;
-  }
+  const std::vector<FileResults> results = runAll(routes, opt, plan, written);
   if (a.flag("json")) {
     printJson(std::cout, results);
   } else {
     printReport(std::cout, results);
-    for (const std::string& f : plan.written) std::cout << "  wrote " << f << "\n";
+    for (const std::string& f : written) std::cout << "  wrote " << f << "\n";
   }
   return runExitCode(results);
 }

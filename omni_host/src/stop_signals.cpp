@@ -1,14 +1,21 @@
 #include "omni_host/stop_signals.hpp"
 
+#include <atomic>
+
 namespace omni {
 namespace host {
 
 namespace {
 
-volatile std::sig_atomic_t g_signal = 0;
+// An atomic, not a volatile sig_atomic_t: the flag is read by every worker
+// thread of a parallel sweep (omni run --jobs), and only a lock-free atomic is
+// both async-signal-safe and free of data races between threads.
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
 extern "C" void onStopSignal(int sig) {
-  if (g_signal == 0) g_signal = sig;  // async-signal-safe: one store
+  int none = 0;
+  g_signal.compare_exchange_strong(none, sig);  // async-signal-safe: the first signal wins
 }
 
 }  // namespace
@@ -27,9 +34,9 @@ StopSignals::~StopSignals() {
   sigaction(SIGTERM, &old_term_, nullptr);
 }
 
-int StopSignals::pending() { return static_cast<int>(g_signal); }
+int StopSignals::pending() { return g_signal.load(); }
 
-void StopSignals::clear() { g_signal = 0; }
+void StopSignals::clear() { g_signal.store(0); }
 
 }  // namespace host
 }  // namespace omni

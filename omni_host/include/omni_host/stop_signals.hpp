@@ -21,7 +21,7 @@ class StopSignals {
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
 
-  /// The first signal received (SIGINT or SIGTERM), 0 if none.
+  /// The first signal received (SIGINT or SIGTERM), 0 if none; any thread may ask.
   static int pending();
   /// The shell convention for "ended by signal N": 128 + N (130, 143).
   static int exitCode() { return 128 + pending(); }
