@@ -9,7 +9,8 @@ add_library(omni_cli_lib STATIC
   src/report_text.cpp
   src/report_json.cpp
   src/artefacts.cpp
-  src/output_file.cpp)
+  src/output_file.cpp
+  src/parallel_runs.cpp)
 target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_cli_lib PUBLIC omni_host omni_calibration)
 if(TARGET omni_sim)
@@ -29,7 +30,11 @@ add_executable(omni
   src/probe.cpp
   src/calibrate.cpp
   src/calibrate_measurements.cpp
-  src/calibration_truth.cpp)
+  src/calibration_truth.cpp
+  src/sweep.cpp
+  src/sweep_file.cpp
+  src/sweep_results.cpp
+  src/sweep_merge.cpp)
 target_link_libraries(omni PRIVATE omni_cli_lib omni_emulator)
 if(TARGET omni_serial)
   target_link_libraries(omni PRIVATE omni_serial)

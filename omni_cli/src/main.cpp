@@ -30,6 +30,9 @@ constexpr const char* kUsage =
     "  calibrate           find the robot's follower and IMU errors, write a calibration file\n"
     "  probe               check the serial link to the microcontroller (versions, rates, "
     "counters)\n"
+    "  sweep FILE          a grid of routes x robots x controls x noise over seeds, "
+    "or a shard of it\n"
+    "  merge FILE...       join the shards of a sweep into its report\n"
     "\n"
     "'omni <command> --help' describes each command. Exit codes: 0 success,\n"
     "1 runtime failure, 2 bad input, 3 a waypoint was not reached.\n";
@@ -52,6 +55,8 @@ int dispatch(int argc, char** argv) {
   if (cmd == "mcu-emulator") return cmdMcuEmulator(argc, argv);
   if (cmd == "probe") return cmdProbe(argc, argv);
   if (cmd == "calibrate") return cmdCalibrate(argc, argv);
+  if (cmd == "sweep") return cmdSweep(argc, argv);
+  if (cmd == "merge") return cmdMerge(argc, argv);
   throw UsageError("unknown command '" + cmd + "' (see omni --help)");
 }
 

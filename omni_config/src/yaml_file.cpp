@@ -280,7 +280,7 @@ std::string Section::choice(const std::string& k, std::initializer_list<const ch
       rangeMessage(where(file(), markOf(k)), key(k), "'" + v + "'", "one of: " + list));
 }
 
-std::vector<Section> Section::list(const std::string& k, std::size_t min, std::size_t max) {
+YAML::Node Section::sequence(const std::string& k, std::size_t min, std::size_t max) {
   const YAML::Node n = value(k);
   if (!n.IsSequence()) fail(k, "expected a list, got " + describe(n));
   if (n.size() < min || n.size() > max) {
@@ -288,6 +288,11 @@ std::vector<Section> Section::list(const std::string& k, std::size_t min, std::s
                 (min == max ? std::to_string(min)
                             : std::to_string(min) + " to " + std::to_string(max)));
   }
+  return n;
+}
+
+std::vector<Section> Section::list(const std::string& k, std::size_t min, std::size_t max) {
+  const YAML::Node n = sequence(k, min, max);
   std::vector<Section> out;
   out.reserve(n.size());
   for (std::size_t i = 0; i < n.size(); ++i) {
@@ -298,6 +303,27 @@ std::vector<Section> Section::list(const std::string& k, std::size_t min, std::s
     }
     out.push_back(Section(n[i], p, marks_));
   }
+  return out;
+}
+
+std::vector<std::string> Section::texts(const std::string& k, std::size_t min, std::size_t max) {
+  const YAML::Node n = sequence(k, min, max);
+  std::vector<std::string> out;
+  out.reserve(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) {
+      throw ConfigError(where(file(), markOfNode(n[i]).line > 0 ? markOfNode(n[i]) : markOf(k)) +
+                        ": key '" + key(k) + "[" + std::to_string(i) +
+                        "]': expected a text, got " + describe(n[i]));
+    }
+    out.push_back(n[i].Scalar());
+  }
+  return out;
+}
+
+std::vector<std::string> Section::keys() const {
+  std::vector<std::string> out;
+  for (const auto& kv : node_) out.push_back(kv.first.Scalar());
   return out;
 }
 

@@ -95,6 +95,10 @@ class Section {
   }
   /// A list of maps with min..max entries; element i is section "k[i]".
   std::vector<Section> list(const std::string& k, std::size_t min, std::size_t max);
+  /// A list of min..max texts (scalars).
+  std::vector<std::string> texts(const std::string& k, std::size_t min, std::size_t max);
+  /// The keys of this map, in the file's order (for maps whose keys are data).
+  std::vector<std::string> keys() const;
 
   /// Throws now for the first key of this map not in `allowed` (before a
   /// missing key is reported, so that a misspelt key is named as such).
@@ -119,6 +123,7 @@ class Section {
   Section(const YAML::Node& node, std::string path, std::shared_ptr<KeyMarks> marks);
   YAML::Node get(const std::string& k) const;
   YAML::Node value(const std::string& k);  // required, marks it used
+  YAML::Node sequence(const std::string& k, std::size_t min, std::size_t max);  // min..max entries
   double toNumber(const YAML::Node& n, const std::string& full_key, const Range& range,
                   Shown shown = Shown::kAsWritten) const;
 
