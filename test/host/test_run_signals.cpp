@@ -147,6 +147,33 @@ TEST(RunSignals, SigintMidRouteOnTheSimulatorStopsTheWheelsWritesOutputsAndExits
   EXPECT_NE(log.find("NO"), std::string::npos) << log;  // a cut run is not "reached"
 }
 
+// With --jobs 2 both trials drive at once, on two threads: one SIGINT stops
+// both (each ends on zero set points) and no third trial starts.
+TEST(RunSignals, SigintStopsEveryThreadsRunAndStartsNoOther) {
+  TempDir dir;
+  const std::string route = writeLongRoute(dir);
+  const fs::path out = dir.file("out");
+  Child run({OMNI_CLI_EXE, "run", route, "--noise", "ideal", "--trials", "3", "--jobs", "2",
+             "--quiet", "--out", out.string()},
+            dir.file("log"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // both driving
+  run.signal(SIGINT);
+  const int rc = run.wait(60.0);
+  const std::string log = readAll(dir.file("log"));
+  EXPECT_EQ(rc, 130) << log;
+  EXPECT_NE(log.find("stopped by signal 2"), std::string::npos) << log;
+  for (const char* seed : {"1", "2"}) {
+    const fs::path csv = out / ("long-zigzag-seed" + std::string(seed) + ".csv");
+    std::vector<double> last, before;
+    ASSERT_TRUE(lastSetpoints(csv, last, before)) << csv << "\n" << log;
+    for (double w : last) EXPECT_EQ(w, 0.0) << csv;
+    double moving = 0.0;
+    for (double w : before) moving = std::max(moving, std::abs(w));
+    EXPECT_GT(moving, 0.1) << csv;  // cut mid-route, while driving
+  }
+  EXPECT_FALSE(fs::exists(out / "long-zigzag-seed3.csv")) << log;
+}
+
 TEST(RunSignals, SigtermMidRouteOnTheSerialBackendLeavesTheRobotStillAndExits143) {
   TempDir dir;
   const std::string route = writeLongRoute(dir);

@@ -96,13 +96,13 @@ class Args {
                              std::uint64_t max) {
     std::size_t used = 0;
     unsigned long long v = 0;
+    bool ok = !text.empty() && text[0] != '-';
     try {
-      if (!text.empty() && text[0] == '-') throw std::invalid_argument("negative");
-      v = std::stoull(text, &used);
+      if (ok) v = std::stoull(text, &used);
     } catch (const std::exception&) {
-      throw UsageError(what + ": expected a whole number, got '" + text + "'");
+      ok = false;
     }
-    if (used != text.size() || v < min || v > max) {
+    if (!ok || used != text.size() || v < min || v > max) {
       throw UsageError(what + ": expected a whole number in [" + std::to_string(min) + ", " +
                        std::to_string(max) + "], got '" + text + "'");
     }
