@@ -59,13 +59,15 @@ std::size_t runIndexed(std::size_t count, int jobs, const std::function<void(std
   IndexQueue q;
   q.count = count;
   q.errors.resize(count);
-  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), count);
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), count);
   if (threads <= 1) {
     worker(q, run);
   } else {
     std::vector<std::thread> pool;
     pool.reserve(threads);
-    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker, std::ref(q), std::cref(run));
+    for (std::size_t t = 0; t < threads; ++t)
+      pool.emplace_back(worker, std::ref(q), std::cref(run));
     for (std::thread& t : pool) t.join();
   }
   for (const std::exception_ptr& e : q.errors) {

@@ -194,7 +194,7 @@ int cmdRun(int argc, char** argv) {
   if (!plan.out_dir.empty()) checkOutputDirectory(plan.out_dir);
 
   plan.bar = !a.flag("quiet") && isatty(STDERR_FILENO) && plan.trials > 1;
-  std::vector<std::string> written;  // artefacts, in the order of the runs
+  std::vector<std::string> written;      // artefacts, in the order of the runs
   const host::StopSignals stop_signals;  // Ctrl-C: wheels stopped, outputs written, exit 130/143
   const std::vector<FileResults> results = runAll(routes, opt, plan, written);
   if (a.flag("json")) {

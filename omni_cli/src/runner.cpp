@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -43,6 +44,16 @@ host::SupervisorConfig supervisorConfig(const RunOptions& opt) {
   return sc;
 }
 
+/// Opens a backend, one at a time in the process. Bullet 3.24's rigid-body
+/// constructor bumps a global debug counter (btRigidBody's uniqueId) without
+/// a lock: two threads building their worlds at once (omni run --jobs) would
+/// race on it. Building takes milliseconds; the runs themselves overlap.
+host::Backend openBackendAlone(const host::BackendOptions& options) {
+  static std::mutex building;
+  const std::lock_guard<std::mutex> lock(building);
+  return host::openBackend(options);
+}
+
 /// One run: the backend, the supervisor on it, the route's place in the
 /// simulator's arena and the statistics against the ground truth.
 class RouteRun {
@@ -51,7 +62,7 @@ class RouteRun {
       : route_(route),
         opt_(opt),
         res_(res),
-        backend_(host::openBackend(opt.backend)),
+        backend_(openBackendAlone(opt.backend)),
         sim_(backend_.sim.get()),
         stats_(referencePolyline(route)) {
     res_.has_truth = sim_ != nullptr;

@@ -131,7 +131,8 @@ int cmdSweep(int argc, char** argv) {
   const int jobs = jobsOption(a.value("jobs", ""));
   const Shard shard = shardOption(a);
   if (a.has("shard") && !a.flag("json") && !a.has("out"))
-    throw UsageError("--shard: give --json or --out FILE for its raw results (omni merge reads them)");
+    throw UsageError(
+        "--shard: give --json or --out FILE for its raw results (omni merge reads them)");
   if (a.has("shard") && a.has("csv"))
     throw UsageError("--csv: not with --shard (omni merge --csv writes the report of all shards)");
   const SweepPlan plan = loadSweep(a.positional()[0]);

@@ -51,10 +51,9 @@ std::string besideSweep(const std::string& sweep_file, const std::string& p) {
 /// ConfigError at the key, before anything runs.
 std::string namedFile(const Section& s, const std::string& k, const std::string& p,
                       const std::string& sweep_file) {
-  const std::string f = besideSweep(sweep_file, p);
+  std::string f = besideSweep(sweep_file, p);
   std::error_code ec;
-  if (!fs::is_regular_file(f, ec) || !std::ifstream(f))
-    s.fail(k, "cannot read the file " + f);
+  if (!fs::is_regular_file(f, ec) || !std::ifstream(f)) s.fail(k, "cannot read the file " + f);
   return f;
 }
 
@@ -66,10 +65,10 @@ bool isNoiseFile(const std::string& p) {
 
 /// Names label the report's rows and CSV cells: letters, digits, '_', '-', '.'.
 std::string nameOf(Section& s, std::set<std::string>& seen, const std::string& list) {
-  const std::string n = s.text("name");
+  std::string n = s.text("name");
   bool ok = !n.empty() && n.size() <= 64;
-  for (const char c : n) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
-                                     c == '-' || c == '.');
+  for (const char c : n)
+    ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
   if (!ok) s.fail("name", "'" + n + "': expected 1 to 64 letters, digits, '_', '-' or '.'");
   if (!seen.insert(n).second) s.fail("name", "'" + n + "' is given twice in " + list);
   return n;
@@ -160,11 +159,12 @@ SweepGrid readSweepFile(const std::string& file) {
   g.control_yaml = root.has("control") ? namedFile(root, "control", root.text("control"), file)
                                        : (config_dir / "control.yaml").string();
   g.route_labels = root.texts("routes", 1, kMaxSweepEntries);
-  for (const std::string& r : g.route_labels) g.routes.push_back(namedFile(root, "routes", r, file));
+  for (const std::string& r : g.route_labels)
+    g.routes.push_back(namedFile(root, "routes", r, file));
   g.robots = readRobots(root, file);
   g.controls = readControls(root);
-  g.noise_labels =
-      root.has("noise") ? root.texts("noise", 1, kMaxSweepEntries) : std::vector<std::string>{"realistic"};
+  g.noise_labels = root.has("noise") ? root.texts("noise", 1, kMaxSweepEntries)
+                                     : std::vector<std::string>{"realistic"};
   for (const std::string& n : g.noise_labels)
     g.noise.push_back(isNoiseFile(n) ? namedFile(root, "noise", n, file) : n);
   readSeeds(root, g);
@@ -236,8 +236,7 @@ host::HostConfig sweepHostConfig(const SweepGrid& g, std::size_t robot, std::siz
     host::loadHostConfig(g.robot_yaml, g.control_yaml);  // the base file's own errors first
     const std::string control_text = overriddenControl(g, c.set);
     try {
-      h = host::parseHostConfig(readText(g.robot_yaml), g.robot_yaml, control_text,
-                                g.control_yaml);
+      h = host::parseHostConfig(readText(g.robot_yaml), g.robot_yaml, control_text, g.control_yaml);
     } catch (const ConfigError& e) {
       rethrowAtOverride(e, g, c);
     }

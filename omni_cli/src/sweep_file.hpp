@@ -26,10 +26,10 @@ struct SweepRobot {
 /// One `set:` entry of a control variant: a control.yaml key path and the
 /// value that replaces the base file's, as written in the sweep file.
 struct ControlOverride {
-  std::string key;       ///< "limits.max_vx_m_s"
-  std::string value;     ///< "0.08"
-  std::string sweep_key; ///< "controls[1].set.limits.max_vx_m_s", for messages
-  std::string at;        ///< "SWEEP:LINE:COL" of the value
+  std::string key;        ///< "limits.max_vx_m_s"
+  std::string value;      ///< "0.08"
+  std::string sweep_key;  ///< "controls[1].set.limits.max_vx_m_s", for messages
+  std::string at;         ///< "SWEEP:LINE:COL" of the value
 };
 
 struct SweepControl {
@@ -44,10 +44,11 @@ inline constexpr int kMaxSweepSeeds = 100000;
 /// A sweep file as read, paths resolved against its directory.
 struct SweepGrid {
   std::string file;
-  std::string robot_yaml;    ///< the robot the host believes (`config:`, default <config>/robot.yaml)
+  std::string robot_yaml;  ///< the robot the host believes (`config:`, default <config>/robot.yaml)
   std::string control_yaml;  ///< the base control file (`control:`, default <config>/control.yaml)
   std::vector<std::string> routes;  ///< resolved paths
-  std::vector<std::string> route_labels;  ///< as written in the sweep file (the report's route_file)
+  std::vector<std::string>
+      route_labels;  ///< as written in the sweep file (the report's route_file)
   std::vector<SweepRobot> robots;
   std::vector<SweepControl> controls;
   std::vector<std::string> noise;         ///< profile names, or resolved paths

@@ -46,9 +46,10 @@ void writeSweepRuns(std::ostream& o, const SweepResults& r, const std::string& s
     << ", \"count\": " << r.seed_count << "},\n  \"cells\": [\n";
   for (std::size_t c = 0; c < r.cells.size(); ++c) {
     const SweepCell& s = r.cells[c];
-    o << "    {\"route\": " << jsonString(s.route) << ", \"route_file\": " << jsonString(s.route_file)
-      << ", \"robot\": " << jsonString(s.robot) << ", \"control\": " << jsonString(s.control)
-      << ", \"noise\": " << jsonString(s.noise) << "}" << (c + 1 < r.cells.size() ? ",\n" : "\n");
+    o << "    {\"route\": " << jsonString(s.route)
+      << ", \"route_file\": " << jsonString(s.route_file) << ", \"robot\": " << jsonString(s.robot)
+      << ", \"control\": " << jsonString(s.control) << ", \"noise\": " << jsonString(s.noise) << "}"
+      << (c + 1 < r.cells.size() ? ",\n" : "\n");
   }
   o << "  ],\n  \"runs\": [\n";
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
@@ -177,9 +178,9 @@ void printSweepTable(std::ostream& o, const SweepResults& r) {
                 r.first_seed + r.seed_count - 1, notReached(cells));
   o << line;
   o << "each metric: mean / p95 / worst over the cell's seeds\n";
-  std::snprintf(line, sizeof line, "%-22s %-10s %-12s %-12s %4s %-22s %-22s %-22s %s\n",
-                "route", "robot", "control", "noise", "miss", "max cross-track [cm]",
-                "final position [cm]", "final heading [deg]", "odometry drift [cm]");
+  std::snprintf(line, sizeof line, "%-22s %-10s %-12s %-12s %4s %-22s %-22s %-22s %s\n", "route",
+                "robot", "control", "noise", "miss", "max cross-track [cm]", "final position [cm]",
+                "final heading [deg]", "odometry drift [cm]");
   o << line;
   for (const CellReport& c : cells) {
     std::snprintf(line, sizeof line, "%-22s %-10s %-12s %-12s %4d", c.cell->route.c_str(),

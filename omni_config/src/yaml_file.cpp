@@ -313,8 +313,8 @@ std::vector<std::string> Section::texts(const std::string& k, std::size_t min, s
   for (std::size_t i = 0; i < n.size(); ++i) {
     if (!n[i].IsScalar()) {
       throw ConfigError(where(file(), markOfNode(n[i]).line > 0 ? markOfNode(n[i]) : markOf(k)) +
-                        ": key '" + key(k) + "[" + std::to_string(i) +
-                        "]': expected a text, got " + describe(n[i]));
+                        ": key '" + key(k) + "[" + std::to_string(i) + "]': expected a text, got " +
+                        describe(n[i]));
     }
     out.push_back(n[i].Scalar());
   }

@@ -25,7 +25,9 @@ const std::string kOmni =
     std::string("OMNI_ROBOT_CONFIG_DIR=") + OMNI_TEST_CONFIG_DIR + " " + OMNI_CLI_EXE;
 
 /// The command's exit code and output (stdout and stderr).
-omni_test::CommandResult omni(const std::string& args) { return omni_test::run(kOmni + " " + args); }
+omni_test::CommandResult omni(const std::string& args) {
+  return omni_test::run(kOmni + " " + args);
+}
 
 /// `text` without its wall-clock lines (the only figure that differs run to run).
 std::string withoutWallTime(const std::string& text) {
@@ -42,9 +44,12 @@ void writeFile(const std::string& path, const std::string& text) { std::ofstream
 
 TEST(RunJobs, TrialsAndArtefactsAreTheSameAtOneAndTwoJobs) {
   TempDir dir;
-  const std::string routes = q(kData + "/short_forward.yaml") + " " + q(kData + "/short_strafe.yaml");
-  const auto one = omni("run " + routes + " --trials 3 --json --quiet --jobs 1 --out " + q(dir.file("j1")));
-  const auto two = omni("run " + routes + " --trials 3 --json --quiet --jobs 2 --out " + q(dir.file("j2")));
+  const std::string routes =
+      q(kData + "/short_forward.yaml") + " " + q(kData + "/short_strafe.yaml");
+  const auto one =
+      omni("run " + routes + " --trials 3 --json --quiet --jobs 1 --out " + q(dir.file("j1")));
+  const auto two =
+      omni("run " + routes + " --trials 3 --json --quiet --jobs 2 --out " + q(dir.file("j2")));
   ASSERT_EQ(one.exit_code, 0) << one.output;
   ASSERT_EQ(two.exit_code, 0) << two.output;
   EXPECT_NE(one.output.find("\"trial_count\": 3"), std::string::npos) << one.output;
@@ -74,8 +79,10 @@ TEST(RunJobs, JobsOutOfRangeIsAUsageErrorNamingOptionValueAndRange) {
 
 TEST(Sweep, ReportAndRawRunsAreTheSameAtOneAndTwoJobs) {
   TempDir dir;
-  const auto one = omni("sweep " + q(kGrid) + " --json --quiet --jobs 1 --out " + q(dir.file("1.json")));
-  const auto two = omni("sweep " + q(kGrid) + " --json --quiet --jobs 2 --out " + q(dir.file("2.json")));
+  const auto one =
+      omni("sweep " + q(kGrid) + " --json --quiet --jobs 1 --out " + q(dir.file("1.json")));
+  const auto two =
+      omni("sweep " + q(kGrid) + " --json --quiet --jobs 2 --out " + q(dir.file("2.json")));
   ASSERT_EQ(one.exit_code, 0) << one.output;
   EXPECT_EQ(one.output, two.output);
   EXPECT_EQ(readAll(dir.file("1.json")), readAll(dir.file("2.json")));
@@ -93,10 +100,12 @@ TEST(Sweep, ARunIsOmniRunWithTheCellsControlOverridesApplied) {
   const std::string raw = readAll(dir.file("all.json"));
   // Run 3 is cell 1 (short-forward, r0, slow), seed 1.
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(raw, m, std::regex("\"run\": 3, \"seed\": 1, .*\"max_cross_track_error_m\": ([0-9.e-]+),")));
+  ASSERT_TRUE(std::regex_search(
+      raw, m, std::regex("\"run\": 3, \"seed\": 1, .*\"max_cross_track_error_m\": ([0-9.e-]+),")));
   const std::string swept = m[1];
   std::string control = readAll(std::string(OMNI_TEST_CONFIG_DIR) + "/control.yaml");
-  control = std::regex_replace(control, std::regex("max_speed_m_s: 0\\.3 "), "max_speed_m_s: 0.15 ");
+  control =
+      std::regex_replace(control, std::regex("max_speed_m_s: 0\\.3 "), "max_speed_m_s: 0.15 ");
   control = std::regex_replace(control, std::regex("max_vx_m_s: 0\\.8 "), "max_vx_m_s: 0.4 ");
   writeFile(dir.file("slow.yaml"), control);
   const std::string run = "run " + q(kData + "/short_forward.yaml") + " --seed 1 --json --plant " +
@@ -104,7 +113,8 @@ TEST(Sweep, ARunIsOmniRunWithTheCellsControlOverridesApplied) {
   const auto slow = omni(run + " --control " + q(dir.file("slow.yaml")));
   const auto normal = omni(run);
   EXPECT_NE(slow.output.find("\"max_cross_track_error_m\": " + swept + ","), std::string::npos)
-      << swept << "\n" << slow.output;
+      << swept << "\n"
+      << slow.output;
   EXPECT_EQ(normal.output.find("\"max_cross_track_error_m\": " + swept + ","), std::string::npos);
 }
 
@@ -115,14 +125,16 @@ TEST(Sweep, ThreeShardsMergedAreTheUnshardedReportByteForByte) {
                         q(dir.file(std::string("s") + k + ".json")));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
-  const std::string shards = q(dir.file("s3.json")) + " " + q(dir.file("s1.json")) + " " + q(dir.file("s2.json"));
+  const std::string shards =
+      q(dir.file("s3.json")) + " " + q(dir.file("s1.json")) + " " + q(dir.file("s2.json"));
   for (const char* form : {" --json", ""}) {
     const auto whole = omni("sweep " + q(kGrid) + " --quiet" + form);
     const auto merged = omni("merge " + shards + form);
     ASSERT_EQ(merged.exit_code, 0) << merged.output;
     EXPECT_EQ(whole.output, merged.output);
   }
-  const auto csv_whole = omni("sweep " + q(kGrid) + " --quiet --json --csv " + q(dir.file("w.csv")));
+  const auto csv_whole =
+      omni("sweep " + q(kGrid) + " --quiet --json --csv " + q(dir.file("w.csv")));
   const auto csv_merged = omni("merge " + shards + " --json --csv " + q(dir.file("m.csv")));
   EXPECT_FALSE(readAll(dir.file("w.csv")).empty());
   EXPECT_EQ(readAll(dir.file("w.csv")), readAll(dir.file("m.csv")));
@@ -132,41 +144,53 @@ TEST(Sweep, MergeRefusesAMissingADoubledAndAForeignShard) {
   TempDir dir;
   for (const char* k : {"1", "2", "3"}) {
     ASSERT_EQ(omni("sweep " + q(kGrid) + " --quiet --shard " + k + "/3 --out " +
-                   q(dir.file(std::string("s") + k + ".json"))).exit_code, 0);
+                   q(dir.file(std::string("s") + k + ".json")))
+                  .exit_code,
+              0);
   }
   const auto missing = omni("merge " + q(dir.file("s1.json")) + " " + q(dir.file("s3.json")));
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   // Shard 2/3 holds runs 1, 4, 7, 10; run 1 is short-forward r0 default, seed 2.
   EXPECT_NE(missing.output.find("4 of 12 runs"), std::string::npos) << missing.output;
-  EXPECT_NE(missing.output.find("run 1 (short-forward r0 default realistic, seed 2)"), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find("run 1 (short-forward r0 default realistic, seed 2)"),
+            std::string::npos)
+      << missing.output;
   EXPECT_NE(missing.output.find("s3.json"), std::string::npos) << missing.output;
 
   const auto doubled = omni("merge " + q(dir.file("s1.json")) + " " + q(dir.file("s2.json")) + " " +
                             q(dir.file("s3.json")) + " " + q(dir.file("s2.json")));
   EXPECT_EQ(doubled.exit_code, 2) << doubled.output;
-  EXPECT_NE(doubled.output.find("is in both " + dir.file("s2.json") + " and " + dir.file("s2.json")),
-            std::string::npos) << doubled.output;
+  EXPECT_NE(
+      doubled.output.find("is in both " + dir.file("s2.json") + " and " + dir.file("s2.json")),
+      std::string::npos)
+      << doubled.output;
 
   // Another grid: the same sweep with other seeds, written elsewhere with absolute paths.
   std::string other = readAll(kGrid);
   other = std::regex_replace(other, std::regex("first: 1"), "first: 4");
   const std::string other_file = dir.file("other.yaml");
   other = std::regex_replace(other, std::regex("short_"), kData + "/short_");
-  other = std::regex_replace(other, std::regex("\\.\\./\\.\\./\\.\\./\\.\\./config"), std::string(OMNI_TEST_CONFIG_DIR));
+  other = std::regex_replace(other, std::regex("\\.\\./\\.\\./\\.\\./\\.\\./config"),
+                             std::string(OMNI_TEST_CONFIG_DIR));
   writeFile(other_file, other);
-  ASSERT_EQ(omni("sweep " + q(other_file) + " --quiet --shard 3/3 --out " + q(dir.file("o3.json"))).exit_code, 0);
-  const auto foreign = omni("merge " + q(dir.file("s1.json")) + " " + q(dir.file("s2.json")) + " " + q(dir.file("o3.json")));
+  ASSERT_EQ(omni("sweep " + q(other_file) + " --quiet --shard 3/3 --out " + q(dir.file("o3.json")))
+                .exit_code,
+            0);
+  const auto foreign = omni("merge " + q(dir.file("s1.json")) + " " + q(dir.file("s2.json")) + " " +
+                            q(dir.file("o3.json")));
   EXPECT_EQ(foreign.exit_code, 2) << foreign.output;
-  EXPECT_NE(foreign.output.find(dir.file("o3.json") + " is of another sweep"), std::string::npos) << foreign.output;
+  EXPECT_NE(foreign.output.find(dir.file("o3.json") + " is of another sweep"), std::string::npos)
+      << foreign.output;
 }
 
 TEST(Sweep, ShardsRunThroughGnuParallelMergeToTheUnshardedReport) {
-  if (omni_test::run("command -v parallel").exit_code != 0) GTEST_SKIP() << "GNU parallel is not installed";
+  if (omni_test::run("command -v parallel").exit_code != 0)
+    GTEST_SKIP() << "GNU parallel is not installed";
   TempDir dir;
-  const auto par = omni_test::run(
-      "OMNI_ROBOT_CONFIG_DIR=" + q(OMNI_TEST_CONFIG_DIR) + " parallel --will-cite --halt now,fail=1 " +
-      q(OMNI_CLI_EXE) + " sweep " + q(kGrid) + " --quiet --jobs 1 --shard {}/3 --out " +
-      q(dir.path) + "/shard{}.json ::: 1 2 3");
+  const auto par = omni_test::run("OMNI_ROBOT_CONFIG_DIR=" + q(OMNI_TEST_CONFIG_DIR) +
+                                  " parallel --will-cite --halt now,fail=1 " + q(OMNI_CLI_EXE) +
+                                  " sweep " + q(kGrid) + " --quiet --jobs 1 --shard {}/3 --out " +
+                                  q(dir.path) + "/shard{}.json ::: 1 2 3");
   ASSERT_EQ(par.exit_code, 0) << par.output;
   const auto merged = omni("merge " + q(dir.path) + "/shard*.json --json");
   const auto whole = omni("sweep " + q(kGrid) + " --quiet --json");
@@ -192,13 +216,16 @@ TEST(Sweep, BadSweepFilesGiveTheOneErrorFormat) {
   };
   for (const auto& c : cases) {
     const std::string file = dir.file("bad.yaml");
-    writeFile(file, std::regex_replace(std::string(c.text), std::regex("R"), kData + "/short_forward.yaml"));
+    writeFile(file, std::regex_replace(std::string(c.text), std::regex("R"),
+                                       kData + "/short_forward.yaml"));
     const auto r = omni("sweep " + q(file) + " --quiet");
     EXPECT_EQ(r.exit_code, 2) << c.text << r.output;
     EXPECT_TRUE(std::regex_search(r.output, std::regex("omni: " + file + ":" + c.message)))
-        << c.text << "\n" << r.output;
+        << c.text << "\n"
+        << r.output;
   }
   const auto shard = omni("sweep " + q(kGrid) + " --shard 4/3 --json");
   EXPECT_EQ(shard.exit_code, 2);
-  EXPECT_NE(shard.output.find("--shard: expected K/N with 1 <= K <= N"), std::string::npos) << shard.output;
+  EXPECT_NE(shard.output.find("--shard: expected K/N with 1 <= K <= N"), std::string::npos)
+      << shard.output;
 }
