@@ -146,3 +146,16 @@ TEST(YamlSection, FloatToIntConversionIsChecked) {
   EXPECT_NE(errorOf([] { config::toIntChecked("steps", std::nan("")); }).find("does not fit"),
             std::string::npos);
 }
+
+TEST(YamlSection, TextsAreAListOfScalarsWithItsBoundsAndKeysComeInFileOrder) {
+  Section root = Section::parse(
+      "routes: [a.yaml, b.yaml]\nbad: [a, [b]]\nnone: []\nset: {z.k: 1, a.k: 2, m: 3}\n", "s.yaml");
+  EXPECT_EQ(root.texts("routes", 1, 5), (std::vector<std::string>{"a.yaml", "b.yaml"}));
+  EXPECT_EQ(errorOf([&] { root.texts("bad", 1, 5); }),
+            "s.yaml:2:10: key 'bad[1]': expected a text, got a list");
+  EXPECT_EQ(errorOf([&] { root.texts("none", 1, 5); }),
+            "s.yaml:3:7: key 'none': a list of 0 entries; allowed 1 to 5");
+  EXPECT_EQ(errorOf([&] { root.texts("routes", 3, 5); }),
+            "s.yaml:1:9: key 'routes': a list of 2 entries; allowed 3 to 5");
+  EXPECT_EQ(root.section("set").keys(), (std::vector<std::string>{"z.k", "a.k", "m"}));
+}
