@@ -169,6 +169,11 @@ SweepGrid readSweepFile(const std::string& file) {
     g.noise.push_back(isNoiseFile(n) ? namedFile(root, "noise", n, file) : n);
   readSeeds(root, g);
   root.finish();
+  if (g.runCount() > kMaxSweepRuns) {
+    throw ConfigError(config::where(file, root.mark()) + ": the grid has " +
+                      std::to_string(g.runCount()) + " runs (cells x seeds); allowed at most " +
+                      std::to_string(kMaxSweepRuns));
+  }
   g.fingerprint = fingerprintOf(g);
   return g;
 }

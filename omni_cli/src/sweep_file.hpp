@@ -40,6 +40,8 @@ struct SweepControl {
 /// The bounds of a sweep file (each list and the seed count).
 inline constexpr std::size_t kMaxSweepEntries = 1000;
 inline constexpr int kMaxSweepSeeds = 100000;
+/// The bound of cells x seeds (one result of each is held in memory).
+inline constexpr std::size_t kMaxSweepRuns = 1000000;
 
 /// A sweep file as read, paths resolved against its directory.
 struct SweepGrid {
