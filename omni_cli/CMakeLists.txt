@@ -18,7 +18,8 @@ add_library(omni_cli_lib STATIC
   src/plot_path.cpp
   src/plot_time.cpp
   src/plot_figure.cpp
-  src/output_file.cpp)
+  src/output_file.cpp
+  src/parallel_runs.cpp)
 target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_cli_lib PUBLIC omni_host omni_calibration)
 if(TARGET omni_sim)
@@ -39,7 +40,11 @@ add_executable(omni
   src/calibrate.cpp
   src/calibrate_measurements.cpp
   src/calibration_truth.cpp
-  src/plant.cpp)
+  src/plant.cpp
+  src/sweep.cpp
+  src/sweep_file.cpp
+  src/sweep_results.cpp
+  src/sweep_merge.cpp)
 target_link_libraries(omni PRIVATE omni_cli_lib omni_emulator)
 if(TARGET omni_serial)
   target_link_libraries(omni PRIVATE omni_serial)
