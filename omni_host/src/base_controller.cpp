@@ -158,14 +158,11 @@ void validateDeceleration(const std::string& name, const Deceleration& d) {
 std::array<double, kNumWheels> BaseController::decelerate(const Deceleration& decel, double dt_s) {
   Twist2 t = limiter_.last();
   if (dt_s > 0.0 && std::isfinite(dt_s)) {
-    // inf * dt = inf: that axis stops in this step.
-    auto towardsZero = [dt_s](double v, double rate) {
-      const double step = rate * dt_s;
-      return std::abs(v) <= step ? 0.0 : v - std::copysign(step, v);
-    };
-    t.vx_m_s = towardsZero(t.vx_m_s, decel.ax_m_s2);
-    t.vy_m_s = towardsZero(t.vy_m_s, decel.ay_m_s2);
-    t.wz_rad_s = towardsZero(t.wz_rad_s, decel.alpha_rad_s2);
+    // One common factor for the three axes (omni_core/limits.hpp,
+    // stepTowards): the twist shrinks along its own direction, so the robot
+    // stops on the path it was on. inf * dt = inf: that axis does not bind.
+    t = stepTowards(t, Twist2{}, decel.ax_m_s2 * dt_s, decel.ay_m_s2 * dt_s,
+                    decel.alpha_rad_s2 * dt_s);
     limiter_.reset(t);
   }
   WheelVector<kNumWheels> w = kinematics_.inverse(t);

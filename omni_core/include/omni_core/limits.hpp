@@ -1,6 +1,7 @@
 /// @file limits.hpp
 /// @brief Wheel-speed saturation that keeps the direction of motion, and
-///        per-axis velocity and acceleration limits on twists.
+///        body-axis velocity and acceleration limits on twists that keep it
+///        too (one common factor for vx, vy and wz).
 #pragma once
 
 #include <algorithm>
@@ -49,10 +50,54 @@ inline void validateTwistLimits(const TwistLimits& l) {
   requireInRange("max_alpha_rad_s2", l.max_alpha_rad_s2, 0.0, Bound::kOpen, inf, Bound::kClosed);
 }
 
-/// Stateful limiter: clamps each axis to its velocity limit, then limits the
-/// change from the previous output to max_accel * dt per axis (the
-/// diff_drive_controller convention). Non-finite commands are rejected: the
-/// limiter then ramps towards zero and counts the rejection.
+/// Scales `twist` by the largest common factor k in [0, 1] for which
+/// |k vx| <= max_x, |k vy| <= max_y and |k wz| <= max_wz (bounds > 0; an
+/// infinite bound never binds). All three components get the same factor, so
+/// the result is parallel to `twist`: (vx : vy : wz) is kept.
+///
+/// Why one factor: clipping each axis on its own changes the ratios. A
+/// command (2.0, 1.0, 0) clipped to 0.5 per axis becomes (0.5, 0.5, 0), a
+/// 45 deg path instead of the 26.6 deg one asked for, and a ramp from rest
+/// under per-axis rate limits starts at 45 deg whatever was asked; clipping
+/// wz apart from (vx, vy) changes the curvature of the path. The common
+/// factor gives (0.5, 0.25, 0): slower, on the same line. The same function
+/// limits the change per step (the bounds are max_accel * dt), so a velocity
+/// ramp moves along the straight line from the old twist to the new one.
+/// `twist` must be finite (callers check); the result is then finite.
+inline Twist2 scaleIntoBox(const Twist2& twist, double max_x, double max_y, double max_wz) {
+  double k = 1.0;
+  // Written as comparisons so that an infinite bound or a zero component
+  // never forms inf / inf or 0 / 0.
+  auto bind = [&k](double v, double max_abs) {
+    const double a = std::abs(v);
+    if (a > max_abs) k = std::min(k, max_abs / a);
+  };
+  bind(twist.vx_m_s, max_x);
+  bind(twist.vy_m_s, max_y);
+  bind(twist.wz_rad_s, max_wz);
+  if (k == 1.0) return twist;  // within the box: untouched, bit for bit
+  return Twist2{k * twist.vx_m_s, k * twist.vy_m_s, k * twist.wz_rad_s};
+}
+
+/// One step from `from` towards `to`, the change scaled by one common
+/// factor so that no axis changes by more than its bound (max_accel * dt;
+/// inf * dt = inf: that axis has no rate limit). When the whole change fits
+/// the result is from + (to - from), i.e. `to` up to rounding, and exactly
+/// zero when `to` is zero. Used by TwistLimiter and by controlled stops.
+inline Twist2 stepTowards(const Twist2& from, const Twist2& to, double max_dvx, double max_dvy,
+                          double max_dwz) {
+  const Twist2 change = scaleIntoBox(
+      Twist2{to.vx_m_s - from.vx_m_s, to.vy_m_s - from.vy_m_s, to.wz_rad_s - from.wz_rad_s},
+      max_dvx, max_dvy, max_dwz);
+  return Twist2{from.vx_m_s + change.vx_m_s, from.vy_m_s + change.vy_m_s,
+                from.wz_rad_s + change.wz_rad_s};
+}
+
+/// Stateful limiter: scales the command into the velocity limits, then
+/// limits the change from the previous output to max_accel * dt per axis,
+/// both by one common factor for (vx, vy, wz) (scaleIntoBox: per-axis
+/// clipping bends the path). Non-finite commands are rejected: the limiter
+/// then ramps towards zero and counts the rejection.
 class TwistLimiter {
  public:
   explicit TwistLimiter(const TwistLimits& limits) : limits_(limits) {
@@ -69,10 +114,9 @@ class TwistLimiter {
       ++rejected_commands_;
       target = Twist2{};
     }
-    last_.vx_m_s = step(last_.vx_m_s, target.vx_m_s, limits_.max_vx_m_s, limits_.max_ax_m_s2, dt_s);
-    last_.vy_m_s = step(last_.vy_m_s, target.vy_m_s, limits_.max_vy_m_s, limits_.max_ay_m_s2, dt_s);
-    last_.wz_rad_s =
-        step(last_.wz_rad_s, target.wz_rad_s, limits_.max_wz_rad_s, limits_.max_alpha_rad_s2, dt_s);
+    target = scaleIntoBox(target, limits_.max_vx_m_s, limits_.max_vy_m_s, limits_.max_wz_rad_s);
+    last_ = stepTowards(last_, target, limits_.max_ax_m_s2 * dt_s, limits_.max_ay_m_s2 * dt_s,
+                        limits_.max_alpha_rad_s2 * dt_s);
     return last_;
   }
 
@@ -83,12 +127,6 @@ class TwistLimiter {
   const TwistLimits& limits() const { return limits_; }
 
  private:
-  static double step(double previous, double target, double max_abs, double max_rate, double dt_s) {
-    const double clamped = std::clamp(target, -max_abs, max_abs);
-    const double max_change = max_rate * dt_s;  // inf * dt = inf: no accel limit
-    return previous + std::clamp(clamped - previous, -max_change, max_change);
-  }
-
   TwistLimits limits_;
   Twist2 last_{};
   long rejected_commands_ = 0;

@@ -26,7 +26,9 @@ namespace omni {
 namespace host {
 
 /// Per-axis deceleration of a controlled stop (the watchdog stop), in body
-/// axes. Each value > 0; infinity makes that axis stop in one step.
+/// axes. Each value > 0; an infinite value does not limit its axis (all
+/// infinite: the stop takes one step). The three axes are slowed by one
+/// common factor, so the limits bind together (BaseController::decelerate).
 struct Deceleration {
   double ax_m_s2 = 2.0;       ///< |dvx/dt| while stopping [m/s^2]
   double ay_m_s2 = 2.0;       ///< |dvy/dt| while stopping [m/s^2]
@@ -112,8 +114,9 @@ class BaseController {
   /// reset(): it belongs to the sensor, not to the odometry).
   const StandstillGyroMean& standstillGyroMean() const { return gyro_mean_; }
 
-  /// Body twist command -> wheel set points [rad/s]: per-axis limits (with
-  /// acceleration limits over dt_s), IK, saturation keeping the direction.
+  /// Body twist command -> wheel set points [rad/s]: body-axis limits (with
+  /// acceleration limits over dt_s; TwistLimiter scales all three axes by one
+  /// factor, keeping the direction), IK, saturation keeping the direction.
   /// Non-finite commands give zero wheel speeds.
   std::array<double, kNumWheels> command(const Twist2& body_twist, double dt_s);
 
@@ -123,7 +126,10 @@ class BaseController {
   /// Controlled stop: moves the last limited twist towards zero by at most
   /// `decel` * dt_s per axis (independently of the acceleration limits, so a
   /// deceleration stronger than them is honoured) and returns its set points.
-  /// Reaches exactly zero; dt_s <= 0 or non-finite repeats the last twist.
+  /// All three axes shrink by one common factor (stepTowards), so the twist
+  /// keeps its direction and the robot stops on its path; the axis that needs
+  /// longest sets the pace. Reaches exactly zero; dt_s <= 0 or non-finite
+  /// repeats the last twist.
   std::array<double, kNumWheels> decelerate(const Deceleration& decel, double dt_s);
 
   /// Replaces the twist limits at run time (validated: throws
