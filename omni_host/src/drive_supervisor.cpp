@@ -390,6 +390,7 @@ void DriveSupervisor::setCommandTimeout(double cmd_timeout_s) {
 
 void DriveSupervisor::setLimits(const TwistLimits& limits) {
   base_.setLimits(limits);
+  route_cfg_.controller.limits = limits;  // routes started from now on plan within them
   if (!cfg_.watchdog_deceleration) decel_ = decelerationOf(limits);
 }
 

@@ -668,4 +668,123 @@ TEST(WaypointFollower, RandomRoutesAreAllReached) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Profiles planned within lowered body-frame limits
+// ---------------------------------------------------------------------------
+
+// A 1 m line at 45 deg, heading 0, max_vx 0.08 m/s: the body-x share of the
+// speed is cos 45 deg = 0.70711, so the cruise speed is capped at
+// 0.8 * 0.08 / 0.70711 = 0.090510 m/s (kProfileLimitMargin = 0.8), below the
+// route's 0.3. Planned: 1 / 0.090510 + 0.090510 / 0.5 = 11.2296 s (the
+// acceleration, 0.5, is within 0.8 * 2 / 0.70711 = 2.26).
+TEST(WaypointFollowerLimits, HandDerivedDiagonalCruisesWithinMaxVx) {
+  WaypointFollowerConfig c = config(MotionMode::kTrajectory);
+  c.controller.limits.max_vx_m_s = 0.08;
+  WaypointFollower<4> f(c);
+  const double s = std::sqrt(0.5);
+  const Waypoint target{s, s};
+  f.start(Pose2{}, &target, 1);
+  const double v = 0.8 * 0.08 / s;
+  ASSERT_NEAR(v, 0.090510, 1e-6);
+  EXPECT_NEAR(f.plannedDurationS(), 1.0 / v + v / 0.5, 1e-9);
+  EXPECT_NEAR(f.plannedDurationS(), 11.2296, 1e-4);
+  EXPECT_EQ(omni::kProfileLimitMargin, 0.8);
+}
+
+// The worst body-frame direction over a turn: a line at 45 deg while the
+// heading turns 0 -> 90 deg sweeps phi over [-45, 45] deg, which holds 0:
+// body x carries all of the speed at some point (|cos| = 1), body y at most
+// |sin 45 deg|.
+TEST(WaypointFollowerLimits, WorstBodyAxisShareOverATurn) {
+  const double q = omni::kPi / 4.0;
+  const omni::BodyAxisShare turn = omni::worstBodyAxisShare(q, 0.0, 2.0 * q);
+  EXPECT_EQ(turn.x, 1.0);
+  EXPECT_NEAR(turn.y, std::sqrt(0.5), 1e-15);
+  const omni::BodyAxisShare fixed = omni::worstBodyAxisShare(q, 0.0, 0.0);
+  EXPECT_NEAR(fixed.x, std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(fixed.y, std::sqrt(0.5), 1e-15);
+  const omni::BodyAxisShare strafe = omni::worstBodyAxisShare(omni::kPi / 2.0, 0.0, 0.0);
+  EXPECT_NEAR(strafe.x, 0.0, 1e-15);
+  EXPECT_EQ(strafe.y, 1.0);
+  // Turning the other way, phi from 0.1 to 3.3 rad: through pi / 2 and pi,
+  // so both axes see all of it.
+  const omni::BodyAxisShare half = omni::worstBodyAxisShare(0.1, 0.0, -3.2);
+  EXPECT_EQ(half.x, 1.0);
+  EXPECT_EQ(half.y, 1.0);
+}
+
+// Seeded random routes in every mode, with random lowered limits: the
+// reference the follower moves (finite differences of FollowerOutput::reference,
+// rotated into the body frame at the step's mid heading) never asks for more
+// than kProfileLimitMargin of any velocity or acceleration limit, and the
+// ideal robot still reaches every waypoint on the line.
+TEST(WaypointFollowerLimits, ProfilesWithLoweredLimitsNeverAskForMoreThanThem) {
+  const unsigned seed = 99u;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> coord(-0.6, 0.6), yaw(-omni::kPi, omni::kPi);
+  std::uniform_real_distribution<double> speed(0.03, 0.4), accel(0.1, 1.0), rate(0.2, 2.0);
+  std::uniform_int_distribution<int> count(1, 3), coin(0, 1);
+  const MotionMode modes[] = {MotionMode::kTrajectory, MotionMode::kCenteredTurn,
+                              MotionMode::kDriveForward};
+  const double m = omni::kProfileLimitMargin;
+  for (int route = 0; route < 12; ++route) {
+    const Pose2 start{coord(rng), coord(rng), yaw(rng)};
+    std::vector<Waypoint> w(count(rng));
+    for (Waypoint& p : w) {
+      p.x_m = coord(rng);
+      p.y_m = coord(rng);
+      p.has_yaw = coin(rng) == 1;
+      p.yaw_rad = p.has_yaw ? yaw(rng) : 0.0;
+    }
+    omni::TwistLimits l;
+    l.max_vx_m_s = speed(rng);
+    l.max_vy_m_s = speed(rng);
+    l.max_wz_rad_s = rate(rng);
+    l.max_ax_m_s2 = accel(rng);
+    l.max_ay_m_s2 = accel(rng);
+    l.max_alpha_rad_s2 = rate(rng);
+    for (MotionMode mode : modes) {
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << ", route " << route << ", mode "
+                                        << static_cast<int>(mode) << ": " << describe(start, w));
+      WaypointFollowerConfig c = config(mode);
+      c.controller.limits = l;
+      WaypointFollower<8> f(c);
+      f.start(start, w.data(), static_cast<int>(w.size()));
+      const RunLog r = run(f, start, timeBudget(f));
+      ASSERT_TRUE(f.done());
+      for (int i = 0; i < f.numWaypoints(); ++i) EXPECT_TRUE(f.reached(i)) << "waypoint " << i;
+      if (mode == MotionMode::kTrajectory) {
+        EXPECT_LT(maxDistanceFromPolyline(r, start, w), lagBoundWithTurnsM(f.config()));
+      }
+      Pose2 prev = start;
+      Twist2 v_prev{};     // body twist of the reference over the previous step
+      double worst = 0.0;  // largest share of a limit asked for
+      for (const Sample& s : r.samples) {
+        const Pose2& ref = s.out.reference;
+        const double dyaw = omni::angleDifference(ref.yaw_rad, prev.yaw_rad);
+        const double mid = prev.yaw_rad + 0.5 * dyaw;  // the step's mid heading
+        const double wx = (ref.x_m - prev.x_m) / kDt, wy = (ref.y_m - prev.y_m) / kDt;
+        const Twist2 v{std::cos(mid) * wx + std::sin(mid) * wy,
+                       -std::sin(mid) * wx + std::cos(mid) * wy, dyaw / kDt};
+        // The change of the body twist is what the limiter limits: the
+        // profile's acceleration and, while turning, the rotation of the
+        // body-frame velocity.
+        worst = std::max({worst, std::abs(v.vx_m_s) / (m * l.max_vx_m_s),
+                          std::abs(v.vy_m_s) / (m * l.max_vy_m_s),
+                          std::abs(v.wz_rad_s) / (m * l.max_wz_rad_s),
+                          std::abs(v.vx_m_s - v_prev.vx_m_s) / kDt / (m * l.max_ax_m_s2),
+                          std::abs(v.vy_m_s - v_prev.vy_m_s) / kDt / (m * l.max_ay_m_s2),
+                          std::abs(v.wz_rad_s - v_prev.wz_rad_s) / kDt / (m * l.max_alpha_rad_s2)});
+        v_prev = v;
+        prev = ref;
+      }
+      // Finite differences over 10 ms steps sample each rate between two
+      // instants: within the planned peak but for rounding and the step's
+      // discretization of the rotating frame (of order wz dt / 2 < 1 %).
+      EXPECT_LE(worst, 1.01);
+      EXPECT_GT(worst, 0.5);  // the limits did shape the profile
+    }
+  }
+}
+
 }  // namespace

@@ -154,6 +154,38 @@ TEST(DriveSupervisor, WatchdogDecelerationIsConfigurable) {
   EXPECT_NEAR(v - f.sup->lastTwist().vy_m_s, 0.005, 1e-12);
 }
 
+// The watchdog stop of a diagonal command with spin, (0.3, 0.15, 0.6): per
+// axis at 1.5, 1.5, 6 per s^2 vy would reach zero after 0.1 s, vx after 0.2 s
+// and the robot would curve; with one common factor the twist shrinks along
+// its own direction (vy / vx and wz / vx constant), vx setting the pace.
+TEST(DriveSupervisor, WatchdogStopKeepsTheDirectionOfTheTwist) {
+  Fixture f;
+  f.calibrated();
+  const Twist2 cmd{0.3, 0.15, 0.6};
+  ASSERT_TRUE(f.sup->velocity(cmd).accepted());
+  int i = 0;
+  while (f.sup->watchdogTrips() == 0 && i++ < 100) f.tick();
+  ASSERT_EQ(f.sup->watchdogTrips(), 1u);
+  Twist2 t = f.sup->lastTwist();
+  ASSERT_GT(t.vx_m_s, 0.2);
+  EXPECT_NEAR(t.vy_m_s / t.vx_m_s, 0.5, 1e-12);  // the ramp up kept it too
+  int steps = 0;
+  while (t.vx_m_s > 0.0 && steps++ < 100) {
+    f.tick();
+    const Twist2 n = f.sup->lastTwist();
+    EXPECT_NEAR(t.vx_m_s - n.vx_m_s, std::min(t.vx_m_s, 1.5 * 0.01), 1e-12);
+    if (n.vx_m_s > 0.0) {
+      EXPECT_NEAR(n.vy_m_s / n.vx_m_s, 0.5, 1e-12) << "step " << steps;
+      EXPECT_NEAR(n.wz_rad_s / n.vx_m_s, 2.0, 1e-12) << "step " << steps;
+    }
+    t = n;
+  }
+  EXPECT_EQ(t.vx_m_s, 0.0);
+  EXPECT_EQ(t.vy_m_s, 0.0);
+  EXPECT_EQ(t.wz_rad_s, 0.0);
+  EXPECT_TRUE(allZero(f.robot.sent.back()));
+}
+
 TEST(DriveSupervisor, LimitsAndTimeoutChangeAtRunTime) {
   Fixture f;
   f.calibrated();

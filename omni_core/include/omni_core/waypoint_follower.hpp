@@ -15,14 +15,21 @@
 /// longer than settle_timeout_s after the profile ends, the follower moves on
 /// and marks the waypoint as not reached.
 ///
+/// Each profile is planned within the body-frame limits the commands pass
+/// through (controller.limits, the robot's TwistLimits): a robot with
+/// lowered limits follows a slower profile on the same line instead of
+/// having its commands scaled down behind a reference that runs away.
+///
 /// Storage is fixed (MaxWaypoints); update() does not allocate.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
 #include "omni_core/angles.hpp"
+#include "omni_core/limits.hpp"
 #include "omni_core/motion_profile.hpp"
 #include "omni_core/position_controller.hpp"
 #include "omni_core/se2.hpp"
@@ -60,6 +67,87 @@ inline void validateFollowerConfig(const WaypointFollowerConfig& c) {
   requirePositive("position_tolerance_m", c.position_tolerance_m);
   requirePositive("heading_tolerance_rad", c.heading_tolerance_rad);
   requireNonNegative("settle_timeout_s", c.settle_timeout_s);
+}
+
+/// Share of the body-frame limits a planned profile may use; the rest
+/// (20 %) is headroom for the position controller's feedback, which is added
+/// to the profile's feed-forward before the limiter. A profile at 100 % of a
+/// limit leaves the feedback nothing: every correction would be scaled away.
+inline constexpr double kProfileLimitMargin = 0.8;
+
+/// The largest shares |cos phi| (body x) and |sin phi| (body y) of a speed
+/// along a line, over the body-frame directions phi = line - yaw the line
+/// takes while the heading turns from `yaw_from_rad` by `turn_rad` (the
+/// worst case over a primitive; turn 0 gives the one direction).
+struct BodyAxisShare {
+  double x = 0.0;  ///< max |cos phi| over the primitive, [0, 1]
+  double y = 0.0;  ///< max |sin phi| over the primitive, [0, 1]
+};
+
+inline BodyAxisShare worstBodyAxisShare(double line_rad, double yaw_from_rad, double turn_rad) {
+  const double a = line_rad - yaw_from_rad;
+  const double b = a - turn_rad;
+  const double lo = std::min(a, b);
+  const double hi = std::max(a, b);
+  // Whether [lo, hi] holds an angle offset + k pi, where |cos| or |sin| is 1.
+  auto holds = [lo, hi](double offset) {
+    return std::floor((hi - offset) / kPi) * kPi + offset >= lo;
+  };
+  BodyAxisShare s;
+  s.x = holds(0.0) ? 1.0 : std::max(std::abs(std::cos(lo)), std::abs(std::cos(hi)));
+  s.y = holds(0.5 * kPi) ? 1.0 : std::max(std::abs(std::sin(lo)), std::abs(std::sin(hi)));
+  return s;
+}
+
+/// `wanted` (a speed or an acceleration along a line), lowered so that its
+/// body-axis parts share.x * v and share.y * v stay within
+/// kProfileLimitMargin of max_x and max_y. Returned unchanged (bit for bit)
+/// when within; an infinite limit never binds.
+inline double capToBodyLimits(double wanted, const BodyAxisShare& share, double max_x,
+                              double max_y) {
+  double v = wanted;
+  if (share.x * v > kProfileLimitMargin * max_x) v = kProfileLimitMargin * max_x / share.x;
+  if (share.y * v > kProfileLimitMargin * max_y) v = kProfileLimitMargin * max_y / share.y;
+  return v;
+}
+
+/// The profile limits of one primitive.
+struct ProfileLimits {
+  double speed_m_s = 0.0;          ///< cruise speed along the line [m/s]
+  double accel_m_s2 = 0.0;         ///< acceleration along the line [m/s^2]
+  double yaw_rate_rad_s = 0.0;     ///< cruise turn rate [rad/s]
+  double yaw_accel_rad_s2 = 0.0;   ///< turn acceleration [rad/s^2]
+};
+
+/// The route's speeds and accelerations (c.max_*), lowered where the
+/// body-frame limits c.controller.limits need it, for a line at world angle
+/// `line_rad` driven while the heading turns from `yaw_from_rad` by
+/// `turn_rad`. Within the limits every value is returned unchanged.
+/// Turning while translating rotates the body-frame velocity, whose parts
+/// then change at wz * v * share on top of the profile's acceleration; that
+/// term is kept within half of each acceleration budget and the profile gets
+/// the rest.
+inline ProfileLimits profileLimits(const WaypointFollowerConfig& c, double line_rad,
+                                   double yaw_from_rad, double turn_rad) {
+  const TwistLimits& l = c.controller.limits;
+  const BodyAxisShare share = worstBodyAxisShare(line_rad, yaw_from_rad, turn_rad);
+  ProfileLimits p;
+  p.yaw_rate_rad_s = std::min(c.max_yaw_rate_rad_s, kProfileLimitMargin * l.max_wz_rad_s);
+  p.yaw_accel_rad_s2 =
+      std::min(c.max_yaw_accel_rad_s2, kProfileLimitMargin * l.max_alpha_rad_s2);
+  p.speed_m_s = capToBodyLimits(c.max_speed_m_s, share, l.max_vx_m_s, l.max_vy_m_s);
+  double max_ax = l.max_ax_m_s2;
+  double max_ay = l.max_ay_m_s2;
+  if (turn_rad != 0.0) {
+    const double w = p.yaw_rate_rad_s;
+    // d(vx_body)/dt has wz * vy_body (share.y), d(vy_body)/dt has wz * vx_body (share.x).
+    p.speed_m_s = capToBodyLimits(p.speed_m_s, BodyAxisShare{w * share.y, w * share.x},
+                                  0.5 * max_ax, 0.5 * max_ay);
+    max_ax -= w * p.speed_m_s * share.y / kProfileLimitMargin;
+    max_ay -= w * p.speed_m_s * share.x / kProfileLimitMargin;
+  }
+  p.accel_m_s2 = capToBodyLimits(c.max_accel_m_s2, share, max_ax, max_ay);
+  return p;
 }
 
 /// What the follower wants this step.
@@ -206,9 +294,9 @@ class WaypointFollower {
     }
     const double turn = angleDifference(to.yaw_rad, from.yaw_rad);
     p.yaw_sign = turn >= 0.0 ? 1.0 : -1.0;
-    p.translation = TrapezoidalProfile(length, cfg_.max_speed_m_s, cfg_.max_accel_m_s2);
-    p.rotation =
-        TrapezoidalProfile(std::abs(turn), cfg_.max_yaw_rate_rad_s, cfg_.max_yaw_accel_rad_s2);
+    const ProfileLimits lim = profileLimits(cfg_, std::atan2(dy, dx), from.yaw_rad, turn);
+    p.translation = TrapezoidalProfile(length, lim.speed_m_s, lim.accel_m_s2);
+    p.rotation = TrapezoidalProfile(std::abs(turn), lim.yaw_rate_rad_s, lim.yaw_accel_rad_s2);
     p.duration_s = std::max(p.translation.duration(), p.rotation.duration());
     p.waypoint_index = waypoint_index;
     p.completes_waypoint = completes;
