@@ -3,12 +3,15 @@
 # unknown or missing keys are start-up errors naming the key, file and line.
 # The robot's geometry (wheels, followers, encoders) comes from robot.yaml.
 
-limits:                       # applied to every body twist before IK (TwistLimiter)
+limits:                       # applied to every body twist before IK (TwistLimiter); routes are planned within 0.8 of them
+  # Velocity limits: all three (vx, vy, wz) scaled together by one factor, so a
+  # limited twist keeps its direction (docs/kinematics.md, "Limits keep the
+  # direction"); the acceleration limits the same for the change per step.
   max_wheel_speed_rad_s: 20.9 # wheel set point limit [rad/s] (200 rpm, the paper's top set point); all wheels scaled together
   max_vx_m_s: 0.8             # |vx| [m/s]
   max_vy_m_s: 0.8             # |vy| [m/s]
   max_wz_rad_s: 3.0           # |wz| [rad/s]
-  max_ax_m_s2: 1.5            # |dvx/dt| [m/s^2]
+  max_ax_m_s2: 1.5            # |dvx/dt| [m/s^2]; all three scaled together, as above (and the watchdog stop)
   max_ay_m_s2: 1.5            # |dvy/dt| [m/s^2]
   max_alpha_rad_s2: 6.0       # |dwz/dt| [rad/s^2]
 
