@@ -464,6 +464,24 @@ TEST(DriverSim, ReconfigureLimitsAtRunTime) {
     f->stopAndSettle(0.3);
   }
   EXPECT_NEAR(vx, 0.1, 0.01) << "max_vx_m_s 0.1 (9 refused) but the robot drove " << vx;
+  // A diagonal command keeps its direction under the lowered limit: (0.3,
+  // 0.15) is scaled by one factor, 0.1 / 0.3, to (0.1, 0.05), the commanded
+  // 26.6 deg (per-axis clipping drove (0.1, 0.15), 56 deg).
+  ok = false;
+  for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
+    drive(f->cmd, 0.3, 0.15, 0.0, 0.6);
+    const ros::Time t0 = ros::Time::now();
+    drive(f->cmd, 0.3, 0.15, 0.0, 0.6);
+    const ros::Time t1 = ros::Time::now();
+    ros::WallDuration(0.2).sleep();
+    const auto w = f->odom.stamped(t0, t1);
+    meanTwist(w, vx, vy, wz);
+    ok = w.size() > 20 && std::abs(vx - 0.1) < 0.01 && std::abs(vy - 0.05) < 0.01;
+    drive(f->cmd, -0.1, -0.05, 0.0, 1.2);  // back
+    f->stopAndSettle(0.3);
+  }
+  EXPECT_NEAR(vx, 0.1, 0.01) << "diagonal under max_vx_m_s 0.1";
+  EXPECT_NEAR(vy, 0.05, 0.01) << "diagonal under max_vx_m_s 0.1: vy / vx not kept";
   ASSERT_TRUE(setVx(0.8));
 }
 
