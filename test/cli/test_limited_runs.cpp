@@ -37,7 +37,7 @@ std::string controlWith(const omni_test::TempDir& dir, const std::string& key,
     ADD_FAILURE() << key << " not in control.yaml";
     return "";
   }
-  const std::string path = dir.file("control.yaml");
+  std::string path = dir.file("control.yaml");
   std::ofstream(path) << text.substr(0, m.position(1)) << value
                       << text.substr(m.position(1) + m.length(1));
   return path;
