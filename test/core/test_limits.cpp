@@ -422,9 +422,11 @@ TEST(TwistLimiterDirection, RampFromRestKeepsTheRatiosAtEveryStep) {
       ASSERT_GE(dot(out, cmd), 0.0) << "step " << k;
       if (cmd.vx_m_s != 0.0) {
         ASSERT_NEAR(out.vy_m_s / out.vx_m_s, cmd.vy_m_s / cmd.vx_m_s,
-                    1e-12 * std::abs(cmd.vy_m_s / cmd.vx_m_s)) << "step " << k;
+                    1e-12 * std::abs(cmd.vy_m_s / cmd.vx_m_s))
+            << "step " << k;
         ASSERT_NEAR(out.wz_rad_s / out.vx_m_s, cmd.wz_rad_s / cmd.vx_m_s,
-                    1e-12 * std::abs(cmd.wz_rad_s / cmd.vx_m_s)) << "step " << k;
+                    1e-12 * std::abs(cmd.wz_rad_s / cmd.vx_m_s))
+            << "step " << k;
       }
       ASSERT_TRUE(within(out.vx_m_s - prev.vx_m_s, l.max_ax_m_s2 * kDt)) << "step " << k;
       ASSERT_TRUE(within(out.vy_m_s - prev.vy_m_s, l.max_ay_m_s2 * kDt)) << "step " << k;

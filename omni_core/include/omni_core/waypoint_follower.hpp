@@ -49,6 +49,8 @@ struct Waypoint {
 
 struct WaypointFollowerConfig {
   MotionMode mode = MotionMode::kTrajectory;
+  // The four profile limits below are lowered per primitive where
+  // controller.limits need it (profileLimits()).
   double max_speed_m_s = 0.3;                    ///< cruise speed along a line [m/s]
   double max_accel_m_s2 = 0.5;                   ///< profile acceleration [m/s^2]
   double max_yaw_rate_rad_s = 1.0;               ///< cruise turn rate [rad/s]
@@ -113,10 +115,10 @@ inline double capToBodyLimits(double wanted, const BodyAxisShare& share, double 
 
 /// The profile limits of one primitive.
 struct ProfileLimits {
-  double speed_m_s = 0.0;          ///< cruise speed along the line [m/s]
-  double accel_m_s2 = 0.0;         ///< acceleration along the line [m/s^2]
-  double yaw_rate_rad_s = 0.0;     ///< cruise turn rate [rad/s]
-  double yaw_accel_rad_s2 = 0.0;   ///< turn acceleration [rad/s^2]
+  double speed_m_s = 0.0;         ///< cruise speed along the line [m/s]
+  double accel_m_s2 = 0.0;        ///< acceleration along the line [m/s^2]
+  double yaw_rate_rad_s = 0.0;    ///< cruise turn rate [rad/s]
+  double yaw_accel_rad_s2 = 0.0;  ///< turn acceleration [rad/s^2]
 };
 
 /// The route's speeds and accelerations (c.max_*), lowered where the
@@ -133,8 +135,7 @@ inline ProfileLimits profileLimits(const WaypointFollowerConfig& c, double line_
   const BodyAxisShare share = worstBodyAxisShare(line_rad, yaw_from_rad, turn_rad);
   ProfileLimits p;
   p.yaw_rate_rad_s = std::min(c.max_yaw_rate_rad_s, kProfileLimitMargin * l.max_wz_rad_s);
-  p.yaw_accel_rad_s2 =
-      std::min(c.max_yaw_accel_rad_s2, kProfileLimitMargin * l.max_alpha_rad_s2);
+  p.yaw_accel_rad_s2 = std::min(c.max_yaw_accel_rad_s2, kProfileLimitMargin * l.max_alpha_rad_s2);
   p.speed_m_s = capToBodyLimits(c.max_speed_m_s, share, l.max_vx_m_s, l.max_vy_m_s);
   double max_ax = l.max_ax_m_s2;
   double max_ay = l.max_ay_m_s2;
