@@ -1,7 +1,8 @@
 /// @file position_controller.hpp
 /// @brief Pose error -> body twist: one PID per world axis (x, y, yaw) plus
-///        the reference's own velocity as feed-forward, then per-axis body
-///        velocity and acceleration limits.
+///        the reference's own velocity as feed-forward, then the body-axis
+///        velocity and acceleration limits (TwistLimiter: one common factor
+///        for vx, vy, wz, so the limited twist keeps its direction).
 ///
 /// The paper (Sec. III.C, Fig. 4) closes the position loop on the external
 /// encoders and the IMU with hand-tuned PIDs but gives no structure. Here the
