@@ -5,7 +5,28 @@
 # load. Below the simulator and the host layer; no ROS, no Bullet.
 find_package(yaml-cpp REQUIRED)
 
-add_library(omni_config src/yaml_file.cpp src/robot_spec.cpp src/config_dir.cpp)
+add_library(omni_config src/yaml_file.cpp src/robot_spec.cpp src/config_dir.cpp
+  src/number_syntax.cpp src/terminal_text.cpp src/help_text.cpp src/version.cpp)
+# The version (version.hpp): package.xml's, and git describe at configure time.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/package.xml)
+file(READ ${PROJECT_SOURCE_DIR}/package.xml omni_package_xml)
+string(REGEX MATCH "<version>([^<]+)</version>" omni_version_match "${omni_package_xml}")
+set(omni_package_version "${CMAKE_MATCH_1}")
+if(NOT omni_package_version)
+  set(omni_package_version "unknown")
+endif()
+set(omni_git_describe "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE omni_git_out
+    RESULT_VARIABLE omni_git_rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(omni_git_rc EQUAL 0 AND omni_git_out MATCHES "^[A-Za-z0-9._+-]+$")
+    set(omni_git_describe "${omni_git_out}")
+  endif()
+endif()
+set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "OMNI_ROBOT_PACKAGE_VERSION=\"${omni_package_version}\";OMNI_ROBOT_GIT_DESCRIBE=\"${omni_git_describe}\"")
 target_include_directories(omni_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

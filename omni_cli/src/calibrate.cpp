@@ -20,6 +20,7 @@
 #include "omni_cli/output_file.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
 #include "omni_core/angles.hpp"
 #include "omni_core/arena.hpp"
 #include "omni_core/se2.hpp"
@@ -47,10 +48,12 @@ constexpr const char* kCalibrateUsage =
     "values and reports Borenstein's E_max,syst before and after.\n"
     "\n"
     "options:\n"
-    "  --out FILE             calibration file to write (required; checked before driving)\n"
+    "  --out FILE             calibration file to write (required; checked before driving:\n"
+    "                         its directory must exist and be writable; an existing\n"
+    "                         device, FIFO, socket, symlink or directory is refused)\n"
     "  --backend sim|serial   robot I/O backend (default sim)\n"
     "  --port DEV             serial device (with --backend serial)\n"
-    "  --baud N               serial line rate (default 115200)\n"
+    "  --baud N               serial line rate [bit/s] (default 115200)\n"
     "  --config FILE          the robot the host believes (default <config>/robot.yaml)\n"
     "  --control FILE         control parameters (default <config>/control.yaml)\n"
     "  --plant FILE           sim: the robot the simulator builds (default: --config)\n"
@@ -63,8 +66,7 @@ constexpr const char* kCalibrateUsage =
     "                         Borenstein drives 5: the centroid averages the random part)\n"
     "  --json                 print the result as one JSON object\n"
     "\n"
-    "Exit codes: 0 written, 1 runtime failure, 2 bad input, 130/143 stopped by a signal\n"
-    "(robot stopped, nothing written).\n";
+    "Stopped by a signal, the robot stops and nothing is written.\n";
 
 /// What `omni calibrate` reads and checks before the robot moves.
 struct CalibrateSetup {
@@ -111,12 +113,13 @@ void readMeasurements(const Args& a, CalibrateSetup& s) {
 
 CalibrateSetup readSetup(const Args& a) {
   if (!a.positional().empty()) {
-    throw UsageError("calibrate: unexpected argument '" + a.positional().front() +
+    throw UsageError("unexpected argument '" + a.positional().front() +
                      "' (see omni calibrate --help)");
   }
-  if (!a.has("out")) throw UsageError("calibrate: --out FILE is required");
+  if (!a.has("out")) throw UsageError("--out FILE is required");
   CalibrateSetup s;
   s.out_path = a.value("out", "");
+  checkOutputFile("--out", s.out_path);  // nothing is driven before the output can be written
   s.nominal = hostConfig(a);
   s.backend = backendOptions(a, s.nominal);
   readLegs(a, s);
@@ -154,7 +157,7 @@ host::Measurer measurer(const CalibrateSetup& s, host::SimulationView* sim, cons
 }
 
 int stoppedBySignal() {
-  std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
+  std::cerr << "omni calibrate: stopped by signal " << host::StopSignals::pending()
             << " (wheels stopped, nothing written)\n";
   return host::StopSignals::exitCode();
 }
@@ -174,7 +177,7 @@ host::FitResult fitRoutine(const CalibrateSetup& s, const host::RoutineResult& r
   try {
     fit = host::fitCalibration(s.nominal, run.record);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("omni calibrate: ") + e.what());
+    throw std::runtime_error(std::string("the fit failed: ") + e.what());
   }
   host::Calibration& cal = fit.calibration;
   cal.created_utc = utcNow();
@@ -269,15 +272,14 @@ void printCalibrateText(std::ostream& o, const CalibrateSetup& s, const Calibrat
 int cmdCalibrate(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json", "ask"},
                withBackendOptions({"out", "measurements", "side", "validation-runs"}));
-  if (printedHelp(a, kCalibrateUsage)) return 0;
+  if (printedHelp(a, kCalibrateUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage, config::kExitSigint, config::kExitSigterm})) return 0;
   const CalibrateSetup s = readSetup(a);
-  { OutputFile probe(s.out_path); }  // nothing is driven before the output can be written
 
   host::Backend backend = host::openBackend(s.backend);
   host::SimulationView* sim = backend.sim.get();
   const Pose2 frame = placeAtStart(sim, s.routine);
   if (!s.ask && !s.from_file && sim == nullptr) {
-    throw UsageError("calibrate: no measurements: give --measurements FILE or answer the prompts");
+    throw UsageError("no measurements: give --measurements FILE or answer the prompts");
   }
   const host::StopSignals stop_signals;
   auto aborted = [] { return host::StopSignals::pending() != 0; };

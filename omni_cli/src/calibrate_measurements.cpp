@@ -24,7 +24,7 @@ double askNumber(const std::string& question, double lo, double hi) {
     std::cerr << "  " << question << ": " << std::flush;
     std::string line;
     if (!std::getline(std::cin, line)) {
-      throw std::runtime_error("omni calibrate: end of input while waiting for a measurement");
+      throw std::runtime_error("end of input while waiting for a measurement");
     }
     try {
       const double v = Args::number(question, line.empty() ? std::string("x") : line);
@@ -34,7 +34,7 @@ double askNumber(const std::string& question, double lo, double hi) {
       std::cerr << "  (expected a number, e.g. 2.5 or -1)\n";
     }
   }
-  throw std::runtime_error("omni calibrate: no valid answer to '" + question + "' after 5 tries");
+  throw std::runtime_error("no valid answer to '" + question + "' after 5 tries");
 }
 
 }  // namespace

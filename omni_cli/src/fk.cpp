@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
 #include "options.hpp"
 #include "wheel_kinematics.hpp"
 
@@ -23,7 +24,11 @@ constexpr const char* kFkUsage =
     "Least-squares body twist for four wheel speeds [rad/s] (wheel order as in omni ik).\n"
     "With '-' the speeds are read from standard input: four numbers, or the output of\n"
     "'omni ik ... --json' (so that 'omni ik VX VY WZ --json | omni fk - --json' gives the\n"
-    "twist back; JSON numbers are printed so that they read back to the same double).\n";
+    "twist back; JSON numbers are printed so that they read back to the same double).\n"
+    "\n"
+    "options:\n"
+    "  --json                 one JSON object: the twist vx [m/s], vy [m/s], wz [rad/s]\n"
+    "  --config FILE          robot.yaml for R [m], d [m] (default <config>/robot.yaml)\n";
 
 /// Least-squares twist computed in long double and rounded once, so that the
 /// wheel speeds printed by `omni ik` give back the twist it was asked for
@@ -84,14 +89,14 @@ WheelVector<4> wheelSpeedsFromStdin() {
 
 int cmdFk(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config"});
-  if (printedHelp(a, kFkUsage)) return 0;
+  if (printedHelp(a, kFkUsage, {config::kExitOk, config::kExitUsage})) return 0;
   WheelVector<4> w;
   if (a.positional().size() == 1 && a.positional()[0] == "-") {
     w = wheelSpeedsFromStdin();
   } else if (a.positional().size() == 4) {
     for (int i = 0; i < 4; ++i) w[i] = Args::number("W" + std::to_string(i + 1), a.positional()[i]);
   } else {
-    throw UsageError("fk: expected W1 W2 W3 W4 (rad/s), or - to read them from standard input");
+    throw UsageError("expected W1 W2 W3 W4 (rad/s), or - to read them from standard input");
   }
   const OmniKinematics<4> kin = kinematicsFor(wheelGeometry(a));
   const Twist2 t = forwardRounded(kin, w);

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
 #include "omni_core/units.hpp"
 #include "options.hpp"
 #include "wheel_kinematics.hpp"
@@ -19,7 +20,11 @@ constexpr const char* kIkUsage =
     "usage: omni ik VX VY WZ [--json] [--config FILE]\n\n"
     "Wheel speeds for a body twist: VX forward [m/s], VY left [m/s], WZ counter-clockwise\n"
     "[rad/s] (REP-103). Wheel order of the paper's eq. (5): 1 front-right, 2 rear-right,\n"
-    "3 rear-left, 4 front-left; w_i = (sin a_i vx + cos a_i vy + d wz) / R.\n";
+    "3 rear-left, 4 front-left; w_i = (sin a_i vx + cos a_i vy + d wz) / R.\n"
+    "\n"
+    "options:\n"
+    "  --json                 one JSON object: wheel_speeds_rad_s, wheel_speeds_rpm, ...\n"
+    "  --config FILE          robot.yaml for R [m], d [m] (default <config>/robot.yaml)\n";
 
 void printIkJson(const double* rads, const double* rpm, const host::WheelGeometry& g) {
   std::cout << "{\"wheel_speeds_rad_s\": " << jsonArray(rads, 4)
@@ -44,8 +49,8 @@ void printIkText(const Twist2& t, const double* rads, const double* rpm,
 
 int cmdIk(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config"});
-  if (printedHelp(a, kIkUsage)) return 0;
-  if (a.positional().size() != 3) throw UsageError("ik: expected VX VY WZ (m/s, m/s, rad/s)");
+  if (printedHelp(a, kIkUsage, {config::kExitOk, config::kExitUsage})) return 0;
+  if (a.positional().size() != 3) throw UsageError("expected VX VY WZ (m/s, m/s, rad/s)");
   const Twist2 t{Args::number("VX", a.positional()[0]), Args::number("VY", a.positional()[1]),
                  Args::number("WZ", a.positional()[2])};
   const host::WheelGeometry g = wheelGeometry(a);
@@ -55,7 +60,7 @@ int cmdIk(int argc, char** argv) {
     rads[i] = w[i];
     rpm[i] = radPerSecToRpm(w[i]);
     if (!std::isfinite(rpm[i])) {
-      throw UsageError("ik: the twist (" + a.positional()[0] + ", " + a.positional()[1] + ", " +
+      throw UsageError("the twist (" + a.positional()[0] + ", " + a.positional()[1] + ", " +
                        a.positional()[2] + ") gives wheel speeds beyond the range of a double");
     }
   }

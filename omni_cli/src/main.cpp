@@ -1,17 +1,21 @@
 // The `omni` command: the dispatcher to the commands (one file each, see
-// commands.hpp) and the help. Waypoint runs in the simulator (or on the
-// robot), the paper's tests, kinematics, the motor table, the
+// commands.hpp), the help and the version. Waypoint runs in the simulator (or
+// on the robot), the paper's tests, kinematics, the motor table, the
 // Ziegler-Nichols tuning, the emulator, the link probe and the calibration.
-// Exit codes: 0 success, 1 runtime failure, 2 bad input (usage or file),
-// 3 a run completed but some waypoint was not reached.
+// Exit codes: omni_config/help_text.hpp's table (omni --help lists them all).
+// Every error is printed here, once, as "omni COMMAND: MESSAGE".
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
+#include "omni_config/terminal_text.hpp"
+#include "omni_config/version.hpp"
 
 namespace omni {
 namespace cli {
@@ -19,6 +23,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: omni <command> [options]\n"
+    "       omni --version\n"
     "\n"
     "commands:\n"
     "  run FILE...         execute waypoint files and report how well they were followed\n"
@@ -31,19 +36,15 @@ constexpr const char* kUsage =
     "  probe               check the serial link to the microcontroller (versions, rates, "
     "counters)\n"
     "\n"
-    "'omni <command> --help' describes each command. Exit codes: 0 success,\n"
-    "1 runtime failure, 2 bad input, 3 a waypoint was not reached.\n";
+    "options:\n"
+    "  -h, --help          this text ('omni <command> --help' describes each command)\n"
+    "  --version           the version (package.xml and git describe at build time)\n"
+    "\n"
+    "'omni <command> --help' lists the exit codes that command uses; below, all of them.\n";
 
-int dispatch(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << kUsage;
-    return 2;
-  }
-  const std::string cmd = argv[1];
-  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-    std::cout << kUsage;
-    return 0;
-  }
+std::string topHelp() { return config::helpText(kUsage, config::allExitCodes()); }
+
+int dispatch(const std::string& cmd, int argc, char** argv) {
   if (cmd == "run") return cmdRun(argc, argv);
   if (cmd == "ik") return cmdIk(argc, argv);
   if (cmd == "fk") return cmdFk(argc, argv);
@@ -55,26 +56,74 @@ int dispatch(int argc, char** argv) {
   throw UsageError("unknown command '" + cmd + "' (see omni --help)");
 }
 
+bool isCommand(const std::string& cmd) {
+  for (const char* c :
+       {"run", "ik", "fk", "motor-test", "tune", "mcu-emulator", "probe", "calibrate"}) {
+    if (cmd == c) return true;
+  }
+  return false;
+}
+
+/// `message` without the prefixes lower layers put on their messages
+/// ("omni: ", "omni CMD: ", "CMD: "): main prints the one prefix.
+std::string withoutPrefixes(std::string message, const std::string& cmd) {
+  std::vector<std::string> prefixes = {"omni: "};
+  if (!cmd.empty()) prefixes.insert(prefixes.end(), {"omni " + cmd + ": ", cmd + ": "});
+  for (bool stripped = true; stripped;) {
+    stripped = false;
+    for (const std::string& p : prefixes) {
+      if (message.rfind(p, 0) != 0) continue;
+      message.erase(0, p.size());
+      stripped = true;
+    }
+  }
+  return message;
+}
+
+/// "omni CMD: MESSAGE" (or "omni: MESSAGE" before a command is known), its
+/// control characters escaped: a message may quote a file's text.
+void printError(const std::string& cmd, const std::string& message) {
+  std::cerr << (cmd.empty() ? std::string("omni") : "omni " + cmd) << ": "
+            << config::escapeForTerminal(withoutPrefixes(message, cmd)) << "\n";
+}
+
+int runCommand(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << topHelp();
+    return config::kExitUsage;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+    std::cout << topHelp();
+    return config::kExitOk;
+  }
+  if (cmd == "--version" || (argc == 3 && isCommand(cmd) && std::string(argv[2]) == "--version")) {
+    std::cout << "omni " << config::versionString() << "\n";
+    return config::kExitOk;
+  }
+  const std::string shown = isCommand(cmd) ? cmd : "";
+  try {
+    return dispatch(cmd, argc, argv);
+  } catch (const UsageError& e) {
+    printError(shown, e.what());
+    return config::kExitUsage;
+  } catch (const std::exception& e) {
+    printError(shown, e.what());
+    return config::kExitFailure;
+  }
+}
+
 }  // namespace
 }  // namespace cli
 }  // namespace omni
 
 int main(int argc, char** argv) {
-  int rc = 0;
-  try {
-    rc = omni::cli::dispatch(argc, argv);
-  } catch (const omni::cli::UsageError& e) {
-    std::cerr << "omni: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "omni: " << e.what() << "\n";
-    return 1;
-  }
+  const int rc = omni::cli::runCommand(argc, argv);
   // A report that did not reach its reader is a failure (stdout on a full disk, a closed pipe).
   std::cout.flush();
   if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
     std::cerr << "omni: cannot write the standard output: " << std::strerror(errno) << "\n";
-    return 1;
+    return omni::config::kExitFailure;
   }
   return rc;
 }

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
 #include "omni_core/units.hpp"
 #include "omni_sim/sim_robot.hpp"
 #include "options.hpp"
@@ -22,7 +23,15 @@ constexpr const char* kMotorTestUsage =
     "The paper's Table II in the simulator: all four motors at set points 110, 120, ...,\n"
     "200 rpm (the robot spins in place), after 1 s of settling the mean of SAMPLES\n"
     "speed readings (10 ms encoder windows, as the wheel loops see them), averaged over\n"
-    "RUNS runs with seeds N, N+1, ...\n";
+    "RUNS runs with seeds N, N+1, ...\n"
+    "\n"
+    "options:\n"
+    "  --json                 one JSON object: set points and mean speeds [rpm]\n"
+    "  --config FILE          robot parameters (default <config>/robot.yaml)\n"
+    "  --noise PROFILE        ideal | realistic | paper-like | FILE (default realistic)\n"
+    "  --seed N               seed of the first run (default 1)\n"
+    "  --runs N               runs averaged per set point (default 10, 1..1000)\n"
+    "  --samples N            speed readings per run (default 100, 1..100000)\n";
 
 constexpr int kSetpoints = 10;
 /// Table II of the paper [rpm]: set points 110..200 by 10, motors 1..4.
@@ -103,7 +112,7 @@ void printTableText(const MotorTable& t, const sim::SimConfig& cfg, std::uint64_
 
 int cmdMotorTest(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config", "noise", "seed", "runs", "samples"});
-  if (printedHelp(a, kMotorTestUsage)) return 0;
+  if (printedHelp(a, kMotorTestUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage})) return 0;
   const sim::SimConfig cfg = simConfig(a, noiseOption(a));
   const std::uint64_t seed = seedOption(a);
   const int runs = static_cast<int>(Args::count("--runs", a.value("runs", "10"), 1, 1000));

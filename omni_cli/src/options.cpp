@@ -6,6 +6,7 @@
 
 #include "omni_config/args.hpp"
 #include "omni_config/config_dir.hpp"
+#include "omni_config/help_text.hpp"
 
 namespace omni {
 namespace cli {
@@ -45,9 +46,9 @@ sim::SimConfig simConfig(const Args& a, const std::string& noise) {
   }
 }
 
-bool printedHelp(const Args& a, const char* usage) {
+bool printedHelp(const Args& a, const char* usage, std::initializer_list<int> exit_codes) {
   if (!a.flag("help")) return false;
-  std::cout << usage;
+  std::cout << config::helpText(usage, exit_codes);
   return true;
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <set>
 #include <string>
 
@@ -18,9 +19,12 @@ namespace cli {
 
 class Args;
 
-/// true after printing `usage` to stdout if --help (or -h) was given: the
-/// command then returns 0.
-bool printedHelp(const Args& a, const char* usage);
+/// true after printing the command's help to stdout if --help (or -h) was
+/// given: the command then returns 0. The one help format
+/// (omni_config/help_text.hpp): `usage` (usage line, description, options
+/// with units), then the command's `exit_codes` from the one table, then the
+/// version.
+bool printedHelp(const Args& a, const char* usage, std::initializer_list<int> exit_codes);
 
 /// `own` and the options hostConfig() and backendOptions() read, for a
 /// command's Args.

@@ -1,24 +1,56 @@
 #include "omni_cli/output_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <vector>
 
 namespace omni {
 namespace cli {
 
+namespace {
+
+/// What is at `path` if it is not a regular file, else nullptr (also when
+/// nothing is there). lstat: a symlink is named as such, never followed.
+const char* notRegular(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return nullptr;
+  switch (st.st_mode & S_IFMT) {
+    case S_IFREG: return nullptr;
+    case S_IFDIR: return "a directory";
+    case S_IFLNK: return "a symbolic link";
+    case S_IFIFO: return "a FIFO";
+    case S_IFSOCK: return "a socket";
+    case S_IFCHR: return "a character device";
+    case S_IFBLK: return "a block device";
+    default: return "not a regular file";
+  }
+}
+
+}  // namespace
+
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
-  std::string pattern = path_ + ".tmp.XXXXXX";
-  std::vector<char> buf(pattern.begin(), pattern.end());
-  buf.push_back('\0');
-  const int fd = ::mkstemp(buf.data());
-  if (fd < 0) fail("cannot create a file", errno);
-  tmp_ = buf.data();
+  if (const char* what = notRegular(path_)) {
+    throw WriteError("cannot write " + path_ + ": it is " + what +
+                     "; only a regular file is replaced");
+  }
+  // O_CREAT | O_EXCL with 0666: the kernel applies the umask, as for any new
+  // file (mkstemp would make it 0600, unreadable to another user's driver).
+  int fd = -1;
+  for (int n = 0; fd < 0 && n < 100; ++n) {
+    tmp_ = path_ + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(n);
+    fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
+  if (fd < 0) {
+    const int err = errno;
+    tmp_.clear();
+    fail("cannot create a file", err);
+  }
   f_ = ::fdopen(fd, "wb");
   if (f_ == nullptr) {
     const int err = errno;
@@ -47,9 +79,33 @@ void OutputFile::commit() {
   std::FILE* f = f_;
   f_ = nullptr;
   if (std::fclose(f) != 0) fail("close failed", errno);
+  // Checked again: something may have appeared at the path while writing.
+  if (const char* what = notRegular(path_)) {
+    throw WriteError("cannot write " + path_ + ": it is " + what +
+                     "; only a regular file is replaced");
+  }
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
     fail("cannot rename " + tmp_ + " to it", errno);
   committed_ = true;
+}
+
+void checkOutputFile(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  try {
+    if (path.empty()) throw WriteError("an empty file name");
+    const fs::path parent = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+      throw WriteError("its directory " + parent.string() + " does not exist");
+    // Creating the temporary file checks the directory is writable (and not
+    // full); the file is removed at once.
+    OutputFile probe(path);
+  } catch (const WriteError& e) {
+    const std::string what = e.what();
+    const std::string own = "cannot write " + path + ": ";
+    throw WriteError(option + " " + path + ": " +
+                     (what.rfind(own, 0) == 0 ? what.substr(own.size()) : what));
+  }
 }
 
 void checkOutputDirectory(const std::string& dir) {

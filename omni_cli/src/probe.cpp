@@ -21,6 +21,10 @@
 
 #include "commands.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
+#include "omni_config/terminal_text.hpp"
+#include "omni_config/version.hpp"
+#include "omni_cli/report.hpp"
 #include "omni_protocol/protocol.hpp"
 #include "omni_serial/link_session.hpp"
 #include "omni_serial/serial_port.hpp"
@@ -47,19 +51,18 @@ constexpr const char* kProbeUsage =
     "\n"
     "options:\n"
     "  --port DEV          serial device (required)\n"
-    "  --baud N            line rate (default 115200)\n"
-    "  --seconds S         how long to listen after the handshake (default 2, 0.5..600)\n"
+    "  --baud N            line rate [bit/s] (default 115200)\n"
+    "  --seconds S         how long to listen after the handshake [s] (default 2, 0.5..600)\n"
     "  --json              one JSON object: protocol_version, firmware_version, boot_id,\n"
     "                      telemetry_hz, heartbeat_rtt_ms_p50, heartbeat_rtt_ms_p99,\n"
     "                      watchdog_ms, frames_ok, crc_errors, frames_lost\n"
     "  --hello-version N   offer protocol version N in HELLO (default 1; for testing\n"
-    "                      that an MCU refuses a version it does not speak)\n"
-    "\n"
-    "exit codes: 0 healthy link, 2 bad option, 4 no device (cannot open DEV),\n"
-    "5 no answer to HELLO within 3 s, 6 protocol version mismatch, 7 link unhealthy\n"
-    "(no telemetry or no heartbeat echo after the handshake).\n";
+    "                      that an MCU refuses a version it does not speak)\n";
 
-constexpr int kExitNoDevice = 4, kExitNoAnswer = 5, kExitWrongVersion = 6, kExitUnhealthy = 7;
+using config::kExitNoAnswer;
+using config::kExitNoDevice;
+using config::kExitUnhealthy;
+using config::kExitWrongVersion;
 constexpr double kConnectTimeoutS = 3.0;
 constexpr double kHeartbeatPeriodS = 0.1;
 
@@ -218,8 +221,9 @@ std::string hex32(std::uint32_t v) {
 void printText(std::ostream& os, const std::string& port, int baud, const ProbeResult& r,
                bool healthy) {
   char line[256];
-  os << "omni probe " << port << " at " << baud << " baud: " << (healthy ? "healthy" : "UNHEALTHY")
+  os << "omni probe " << config::escapeForTerminal(port) << " at " << baud << " baud: " << (healthy ? "healthy" : "UNHEALTHY")
      << "\n";
+  os << "  omni version       " << config::versionString() << "\n";
   os << "  protocol version   " << int(r.info.version) << " (host " << int(ps::kProtocolVersion)
      << ")\n";
   os << "  firmware version   " << int(r.info.firmware_major) << "." << int(r.info.firmware_minor)
@@ -268,7 +272,7 @@ void printJson(std::ostream& os, const ProbeResult& r) {
     std::snprintf(b, sizeof b, "%.3f", v);
     return std::string(b);
   };
-  os << "{\"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
+  os << "{\"version\": " << jsonString(config::versionString()) << ", \"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
      << int(r.info.firmware_major) << "." << int(r.info.firmware_minor)
      << "\", \"boot_id\": " << r.info.boot_id << ", \"telemetry_hz\": " << num(r.telemetry_hz)
      << ", \"heartbeat_rtt_ms_p50\": " << num(r.rtt_p50_ms)
@@ -282,11 +286,11 @@ void printJson(std::ostream& os, const ProbeResult& r) {
 
 int cmdProbe(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"port", "baud", "seconds", "hello-version"});
-  if (printedHelp(a, kProbeUsage)) return 0;
+  if (printedHelp(a, kProbeUsage, {config::kExitOk, config::kExitUsage, config::kExitNoDevice, config::kExitNoAnswer, config::kExitWrongVersion, config::kExitUnhealthy})) return 0;
   if (!a.positional().empty())
-    throw UsageError("probe: unexpected argument '" + a.positional()[0] + "'");
+    throw UsageError("unexpected argument '" + a.positional()[0] + "'");
   const std::string port = a.value("port", "");
-  if (port.empty()) throw UsageError("probe: --port DEV is required (see omni probe --help)");
+  if (port.empty()) throw UsageError("--port DEV is required (see omni probe --help)");
   const int baud =
       static_cast<int>(Args::count("--baud", a.value("baud", "115200"), 1200, 4000000));
   if (serial::baudConstant(baud) == 0)
@@ -312,7 +316,7 @@ int cmdProbe(int argc, char** argv) {
     }
     return 0;
   } catch (const ProbeFailure& e) {
-    std::cerr << "omni probe: " << e.what() << "\n";
+    std::cerr << "omni probe: " << config::escapeForTerminal(e.what()) << "\n";
     return e.code();
   }
 }

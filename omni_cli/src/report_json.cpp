@@ -8,6 +8,7 @@
 #include <string>
 
 #include "omni_cli/report.hpp"
+#include "omni_config/version.hpp"
 #include "omni_core/angles.hpp"
 
 namespace omni {
@@ -20,6 +21,7 @@ void objectBody(std::ostream& o, const RunResult& r, const std::string& indent,
   auto kv = [&](const char* k, const std::string& v, bool comma = true) {
     o << indent << "\"" << k << "\": " << v << (comma ? ",\n" : "\n");
   };
+  kv("version", jsonString(config::versionString()));
   kv("name", jsonString(r.name));
   kv("file", jsonString(r.file));
   kv("mode", jsonString(r.mode));

@@ -12,6 +12,8 @@
 #include <string>
 
 #include "omni_cli/report.hpp"
+#include "omni_config/terminal_text.hpp"
+#include "omni_config/version.hpp"
 #include "omni_core/units.hpp"
 
 namespace omni {
@@ -64,8 +66,11 @@ double mean(const FileResults& f, const std::function<double(const RunResult&)>&
 void printHeading(std::ostream& o, const FileResults& f) {
   const RunResult& r = f.first();
   const bool many = f.trials.size() > 1;
-  o << "\n" << r.name << "  (" << r.file << ")\n";
-  o << "  mode " << r.mode << ", backend " << r.backend << ", noise " << r.noise << ", estimator "
+  // Names and file names come from input files: shown, never sent to the terminal.
+  o << "\n" << config::escapeForTerminal(r.name) << "  (" << config::escapeForTerminal(r.file)
+    << ")\n";
+  o << "  mode " << r.mode << ", backend " << r.backend << ", noise "
+    << config::escapeForTerminal(r.noise) << ", estimator "
     << r.estimator << ", seed " << r.seed;
   if (many) o << ".." << f.trials.back().seed << " (" << f.trials.size() << " trials)";
   o << "\n";
@@ -86,7 +91,8 @@ void printLink(std::ostream& o, const RunResult& r) {
   if (!(r.backend != "sim" || r.link.samples_lost > 0 || r.link.fault)) return;
   o << "  link: " << r.link.samples_received << " samples received, " << r.link.samples_lost
     << " lost" << (r.link.fault ? ", FAULT" : "")
-    << (r.link.message.empty() ? std::string() : "; " + r.link.message) << "\n";
+    << (r.link.message.empty() ? std::string() : "; " + config::escapeForTerminal(r.link.message))
+    << "\n";
   if (r.link.num_counters > 0) {
     o << "  link counters:";
     for (int i = 0; i < r.link.num_counters; ++i) {
@@ -187,6 +193,7 @@ std::optional<PaperFigures> paperFiguresFor(const RunResult& r) {
 }
 
 void printReport(std::ostream& o, const std::vector<FileResults>& files) {
+  o << "omni " << config::versionString() << "\n";
   for (const FileResults& f : files) {
     printHeading(o, f);
     printLink(o, f.first());

@@ -16,6 +16,8 @@
 #include "omni_cli/route.hpp"
 #include "omni_cli/runner.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
+#include "omni_config/terminal_text.hpp"
 #include "omni_host/stop_signals.hpp"
 #include "options.hpp"
 #include "plant_checks.hpp"
@@ -35,7 +37,7 @@ constexpr const char* kRunUsage =
     "options:\n"
     "  --backend sim|serial   robot I/O backend (default sim)\n"
     "  --port DEV             serial device (with --backend serial)\n"
-    "  --baud N               serial line rate (default 115200)\n"
+    "  --baud N               serial line rate [bit/s] (default 115200)\n"
     "  --config FILE          robot parameters (default <config>/robot.yaml)\n"
     "  --control FILE         control parameters (default <config>/control.yaml)\n"
     "  --calibration FILE     this robot's calibration (omni calibrate --out): follower\n"
@@ -49,7 +51,8 @@ constexpr const char* kRunUsage =
     "  --trials N             Monte Carlo over seeds N, N+1, ... (default 1)\n"
     "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
     "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg (checked before\n"
-    "                         the runs; an unwritable DIR is exit 1)\n"
+    "                         the runs; an unwritable DIR is exit 1; only regular files\n"
+    "                         are replaced in it)\n"
     "  --json                 print one JSON object per file (an array for several)\n"
     "  --quiet                no progress bar\n"
     "\n"
@@ -148,7 +151,7 @@ FileResults runFile(const Route& r, RunOptions& opt, RunPlan& plan) {
 /// 0, 3 if a waypoint was not reached, 130/143 after a signal.
 int runExitCode(const std::vector<FileResults>& results) {
   if (host::StopSignals::pending() != 0) {
-    std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
+    std::cerr << "omni run: stopped by signal " << host::StopSignals::pending()
               << " (wheels stopped)\n";
     return host::StopSignals::exitCode();
   }
@@ -165,8 +168,8 @@ int runExitCode(const std::vector<FileResults>& results) {
 int cmdRun(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
                withBackendOptions({"calibration", "trials", "out"}));
-  if (printedHelp(a, kRunUsage)) return 0;
-  if (a.positional().empty()) throw UsageError("run: no waypoint file given (see omni run --help)");
+  if (printedHelp(a, kRunUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage, config::kExitNotReached, config::kExitSigint, config::kExitSigterm})) return 0;
+  if (a.positional().empty()) throw UsageError("no waypoint file given (see omni run --help)");
   RunOptions opt = readRunOptions(a);
   RunPlan plan;
   plan.first_seed = opt.backend.seed;
@@ -189,7 +192,8 @@ int cmdRun(int argc, char** argv) {
     printJson(std::cout, results);
   } else {
     printReport(std::cout, results);
-    for (const std::string& f : plan.written) std::cout << "  wrote " << f << "\n";
+    for (const std::string& f : plan.written)
+      std::cout << "  wrote " << config::escapeForTerminal(f) << "\n";
   }
   return runExitCode(results);
 }

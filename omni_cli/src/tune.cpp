@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
 #include "omni_core/units.hpp"
 #include "omni_core/ziegler_nichols.hpp"
 #include "omni_sim/tuning.hpp"
@@ -23,7 +24,13 @@ constexpr const char* kTuneUsage =
     "off, raise Kp until the wheel speed oscillates steadily (bisection on the full\n"
     "Bullet simulation, robot spinning in place): Ku and Pu; then Kp = 0.6 Ku, Ti = Pu/2,\n"
     "Td = Pu/8. Beside it, relay feedback (Astrom-Hagglund) on the same motor model.\n"
-    "Gains are in the ideal form: Kp in V per rad/s of speed error, Ti and Td in seconds.\n";
+    "Gains are in the ideal form: Kp in V per rad/s of speed error, Ti and Td in seconds.\n"
+    "\n"
+    "options:\n"
+    "  --setpoint-rpm RPM     wheel speed set point [rpm] (default 100, 0 < RPM < 300)\n"
+    "  --relay-amplitude-v V  relay output [V] (default 4, 0 < V <= motor.voltage_limit_v)\n"
+    "  --json                 one JSON object: Ku, Pu [s] and the gains\n"
+    "  --config FILE          robot parameters (default <config>/robot.yaml)\n";
 
 struct Tuning {
   sim::UltimateGain ultimate;
@@ -72,7 +79,7 @@ void printTuningText(const Tuning& r, const sim::SimConfig& cfg, double sp_rpm, 
 
 int cmdTune(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config", "setpoint-rpm", "relay-amplitude-v"});
-  if (printedHelp(a, kTuneUsage)) return 0;
+  if (printedHelp(a, kTuneUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage})) return 0;
   const sim::SimConfig cfg = simConfig(a, "ideal");
   const double sp_rpm = Args::number("--setpoint-rpm", a.value("setpoint-rpm", "100"));
   const double amp = Args::number("--relay-amplitude-v", a.value("relay-amplitude-v", "4"));

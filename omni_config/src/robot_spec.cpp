@@ -18,13 +18,45 @@ namespace config {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr Range kPositive{0.0, Bound::kOpen, kInf, Bound::kOpen};
-constexpr Range kNonNegative{0.0, Bound::kClosed, kInf, Bound::kOpen};
-/// The firmware holds its loop settings in single precision: larger values
-/// would be infinite there.
-constexpr double kRealMax = static_cast<double>(std::numeric_limits<omni_fw::Real>::max());
-constexpr Range kPositiveReal{0.0, Bound::kOpen, kRealMax, Bound::kClosed};
-constexpr Range kNonNegativeReal{0.0, Bound::kClosed, kRealMax, Bound::kClosed};
+
+// Every physical value has an upper bound, with its reason (stated in every
+// refusal, and in docs/simulator.md): far above any robot of this kind (a
+// warehouse or Robocon omni base of a few to a few hundred kilograms), low
+// enough that a unit slip (mm for m, g for kg) or a stray exponent (1e12) is
+// refused instead of giving a run of NaN.
+constexpr Range kFriction = closed(0.0, 10.0, "Coulomb coefficients of real surfaces are below 2");
+constexpr Range kFieldSizeM = aboveUpTo(0.0, 100.0, "no indoor field is larger than 100 m");
+constexpr Range kBodySizeM =
+    aboveUpTo(0.0, 10.0, "a robot of this kind is under 10 m; larger is a unit error");
+constexpr Range kChassisMassKg =
+    aboveUpTo(0.0, 1000.0, "1 t is beyond any four-omni-wheel base's rollers");
+constexpr Range kInertiaKgM2 =
+    aboveUpTo(0.0, 1000.0, "1000 kg m^2 is a 1 t block 2.4 m wide; larger is a unit error");
+constexpr Range kWheelMassKg = aboveUpTo(0.0, 100.0, "no omni wheel weighs 100 kg");
+constexpr Range kGravityM_S2 = closed(0.0, 30.0, "Jupiter's surface is 24.8 m/s^2");
+// The motor: a DC gear motor driving a wheel (docs/simulator.md, "motor").
+constexpr Range kVoltageV = aboveUpTo(0.0, 1000.0, "no robot battery reaches 1 kV");
+constexpr Range kMotorConstant =
+    aboveUpTo(0.0, 10.0, "10 is a large industrial servo; a 775-size motor is 0.04");
+constexpr Range kResistanceOhm = aboveUpTo(0.0, 1000.0, "a 1 kOhm winding could not turn a drive");
+constexpr Range kInductanceH = closed(0.0, 10.0, "motor windings are micro- to millihenries");
+constexpr Range kGearRatio =
+    aboveUpTo(0.0, 1000.0, "no gearhead of a warehouse drive exceeds 1000:1; a PG45 tops at 264:1");
+constexpr Range kRotorInertiaKgM2 =
+    closed(0.0, 1.0, "1 kg m^2 is a 50 cm steel disc; a motor rotor is about 1e-6");
+constexpr Range kMotorFriction =
+    closed(0.0, 100.0, "at the motor shaft; beyond it no motor of this kind could turn");
+constexpr Range kCurrentA = aboveUpTo(0.0, 1000.0, "a 1 kA driver exceeds any robot battery");
+// The wheel PID: volts out, the firmware holds them in single precision.
+constexpr Range kPidKp = aboveUpTo(
+    0.0, 1e4, "at 1e4 V per rad/s the driver saturates at a few mrad/s of error: a relay");
+constexpr Range kPidTimeS =
+    closed(0.0, 10.0, "a 10 s derivative time on a wheel speed loop is a unit error (ms)");
+constexpr Range kSpeedWindowS =
+    aboveUpTo(0.0, 1.0, "a speed estimate over more than 1 s is no speed loop");
+constexpr double kMaxFiniteTiS = 1e4;
+constexpr Range kMagneticFieldT =
+    closed(-1e-3, 1e-3, "Earth's field is below 70 uT; 1 mT is beside a magnet");
 
 /// a / b as a whole number in [lo, hi] (within kWholeRatioTolerance), if it is one.
 std::optional<long long> wholeRatio(double a, double b, long long lo, long long hi) {
@@ -71,54 +103,54 @@ void simulationKeys(K& k, SimulationSpec& s) {
                  " s), 1 to " + std::to_string(omni_fw::kMaxTelemetryPeriodTicks));
   }
   k.integer("solver_iterations", s.solver_iterations, 1, 1000);
-  k.number("gravity_m_s2", s.gravity_m_s2, kNonNegative);
+  k.number("gravity_m_s2", s.gravity_m_s2, kGravityM_S2);
 }
 
 template <class K>
 void arenaKeys(K& k, ArenaSpec& a) {
-  k.number("size_x_m", a.size_x_m, kPositive);
-  k.number("size_y_m", a.size_y_m, kPositive);
-  k.number("wall_height_m", a.wall_height_m, kPositive);
-  k.number("wall_thickness_m", a.wall_thickness_m, kPositive);
-  k.number("floor_friction", a.floor_friction, kNonNegative);
-  k.number("wall_friction", a.wall_friction, kNonNegative);
+  k.number("size_x_m", a.size_x_m, kFieldSizeM);
+  k.number("size_y_m", a.size_y_m, kFieldSizeM);
+  k.number("wall_height_m", a.wall_height_m, kBodySizeM);
+  k.number("wall_thickness_m", a.wall_thickness_m, kBodySizeM);
+  k.number("floor_friction", a.floor_friction, kFriction);
+  k.number("wall_friction", a.wall_friction, kFriction);
 }
 
 template <class K>
 void chassisKeys(K& k, ChassisSpec& c) {
-  k.number("mass_kg", c.mass_kg, kPositive);
-  k.numbers("inertia_kg_m2", c.inertia_kg_m2, kPositive);
-  k.number("length_m", c.length_m, kPositive);
-  k.number("width_m", c.width_m, kPositive);
+  k.number("mass_kg", c.mass_kg, kChassisMassKg);
+  k.numbers("inertia_kg_m2", c.inertia_kg_m2, kInertiaKgM2);
+  k.number("length_m", c.length_m, kBodySizeM);
+  k.number("width_m", c.width_m, kBodySizeM);
   k.number("corner_cut_m", c.corner_cut_m,
            closed(0.0, 0.5 * std::min(c.length_m, c.width_m) - 1e-3));
-  k.number("height_m", c.height_m, kPositive);
-  k.number("ground_clearance_m", c.ground_clearance_m, kPositive);
-  k.number("friction", c.friction, kNonNegative);
+  k.number("height_m", c.height_m, kBodySizeM);
+  k.number("ground_clearance_m", c.ground_clearance_m, kBodySizeM);  // and below the wheels
+  k.number("friction", c.friction, kFriction);
 }
 
 template <class K>
 void wheelsKeys(K& k, WheelsSpec& w) {
   k.number("radius_m", w.radius_m, aboveUpTo(0.0, 1.0));
   k.number("distance_m", w.distance_m, aboveUpTo(0.0, 10.0));
-  k.number("mass_kg", w.mass_kg, kPositive);
-  k.number("friction", w.friction, kPositive);
+  k.number("mass_kg", w.mass_kg, kWheelMassKg);
+  k.number("friction", w.friction, aboveUpTo(0.0, 10.0, kFriction.why));
 }
 
 template <class K>
 void motorKeys(K& k, MotorSpec& m) {
-  k.number("supply_voltage_v", m.supply_voltage_v, kPositiveReal);
+  k.number("supply_voltage_v", m.supply_voltage_v, kVoltageV);
   k.number("voltage_limit_v", m.voltage_limit_v, closed(1e-6, m.supply_voltage_v));
-  k.number("torque_constant_nm_per_a", m.torque_constant_nm_per_a, kPositive);
-  k.number("back_emf_v_s_per_rad", m.back_emf_v_s_per_rad, kPositive);
-  k.number("winding_resistance_ohm", m.winding_resistance_ohm, kPositive);
-  k.number("winding_inductance_h", m.winding_inductance_h, kNonNegative);
-  k.number("gear_ratio", m.gear_ratio, kPositive);
+  k.number("torque_constant_nm_per_a", m.torque_constant_nm_per_a, kMotorConstant);
+  k.number("back_emf_v_s_per_rad", m.back_emf_v_s_per_rad, kMotorConstant);
+  k.number("winding_resistance_ohm", m.winding_resistance_ohm, kResistanceOhm);
+  k.number("winding_inductance_h", m.winding_inductance_h, kInductanceH);
+  k.number("gear_ratio", m.gear_ratio, kGearRatio);
   k.number("gear_efficiency", m.gear_efficiency, closed(1e-3, 1.0));
-  k.number("rotor_inertia_kg_m2", m.rotor_inertia_kg_m2, kNonNegative);
-  k.number("coulomb_friction_nm", m.coulomb_friction_nm, kNonNegative);
-  k.number("viscous_friction_nm_s_per_rad", m.viscous_friction_nm_s_per_rad, kNonNegative);
-  k.number("current_limit_a", m.current_limit_a, kPositive);
+  k.number("rotor_inertia_kg_m2", m.rotor_inertia_kg_m2, kRotorInertiaKgM2);
+  k.number("coulomb_friction_nm", m.coulomb_friction_nm, kMotorFriction);
+  k.number("viscous_friction_nm_s_per_rad", m.viscous_friction_nm_s_per_rad, kMotorFriction);
+  k.number("current_limit_a", m.current_limit_a, kCurrentA);
   k.number("encoder_counts_per_wheel_rev", m.encoder_counts_per_wheel_rev, closed(1.0, 1e9));
   k.integer("counter_bits", m.counter_bits, omni_fw::kMinCounterBits,
             omni_fw::kMaxMotorCounterBits);
@@ -137,15 +169,20 @@ void motorKeys(K& k, MotorSpec& m) {
 
 template <class K>
 void wheelPidKeys(K& k, WheelPidSpec& p, double control_rate_hz) {
-  k.number("kp_v_per_rad_s", p.kp_v_per_rad_s, kPositiveReal);
+  k.number("kp_v_per_rad_s", p.kp_v_per_rad_s, kPidKp);
   if (!(static_cast<omni_fw::Real>(p.kp_v_per_rad_s) > omni_fw::Real(0))) {
     k.reject("kp_v_per_rad_s", formatNumber(p.kp_v_per_rad_s),
              "values > 0 in the firmware's single precision");
   }
   k.number("ti_s", p.ti_s, aboveUpTo(0.0, kInf));  // .inf disables the I term
-  k.number("td_s", p.td_s, kNonNegativeReal);
-  k.number("derivative_filter_tau_s", p.derivative_filter_tau_s, kNonNegativeReal);
-  k.number("speed_window_s", p.speed_window_s, kPositive);
+  if (std::isfinite(p.ti_s) && p.ti_s > kMaxFiniteTiS) {
+    k.reject("ti_s", formatNumber(p.ti_s),
+             "(0, " + formatNumber(kMaxFiniteTiS) +
+                 "] or .inf (an integral time of hours is no I term: write .inf to disable it)");
+  }
+  k.number("td_s", p.td_s, kPidTimeS);
+  k.number("derivative_filter_tau_s", p.derivative_filter_tau_s, kPidTimeS);
+  k.number("speed_window_s", p.speed_window_s, kSpeedWindowS);
   const double tick_s = 1.0 / control_rate_hz;
   if (!wholeRatio(p.speed_window_s, tick_s, 1, omni_fw::kMaxSpeedWindowTicks)) {
     k.reject("speed_window_s", formatNumber(p.speed_window_s),
@@ -197,7 +234,7 @@ void imuKeys(K& k, ImuSpec& m, double physics_rate_hz) {
     k.reject("rate_hz", formatNumber(m.rate_hz),
              "rates that divide simulation.physics_rate_hz = " + formatNumber(physics_rate_hz));
   }
-  k.numbers("magnetic_field_world_t", m.magnetic_field_world_t, finite());
+  k.numbers("magnetic_field_world_t", m.magnetic_field_world_t, kMagneticFieldT);
 }
 
 template <class K>

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "omni_config/number_syntax.hpp"
+
 namespace omni {
 namespace config {
 
@@ -208,13 +210,13 @@ double Section::toNumber(const YAML::Node& n, const std::string& full_key, const
     throw ConfigError(at + ": key '" + full_key + "': expected a number in " + range.text() +
                       ", got " + describe(n));
   }
-  double v = 0.0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
+  // One number syntax with the command line (number_syntax.hpp): no hex, no nan.
+  const std::optional<double> parsed = parseNumber(n.Scalar());
+  if (!parsed) {
     throw ConfigError(at + ": key '" + full_key + "' = '" + n.Scalar() +
                       "': expected a number in " + range.text());
   }
+  const double v = *parsed;
   // NaN never lies in a range; inf only in one with an infinite closed end.
   if (!range.contains(v) ||
       (std::isinf(v) && !(v > 0 ? range.hi_kind == Bound::kClosed && std::isinf(range.hi)
@@ -240,14 +242,13 @@ std::optional<double> Section::optionalNumber(const std::string& k, const Range&
 int Section::integer(const std::string& k, int lo, int hi) {
   const YAML::Node n = value(k);
   const std::string allowed = integersText(lo, hi);
-  long long v = 0;
-  try {
-    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-    v = n.as<long long>();
-  } catch (const YAML::Exception&) {
+  const std::optional<long long> parsed =
+      n.IsScalar() ? parseInteger(n.Scalar()) : std::optional<long long>();
+  if (!parsed) {
     throw ConfigError(rangeMessage(where(file(), markOf(k)), key(k),
                                    n.IsScalar() ? "'" + n.Scalar() + "'" : describe(n), allowed));
   }
+  const long long v = *parsed;
   if (v < lo || v > hi)
     throw ConfigError(rangeMessage(where(file(), markOf(k)), key(k), n.Scalar(), allowed));
   return static_cast<int>(v);

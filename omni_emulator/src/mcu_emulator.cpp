@@ -4,6 +4,7 @@
 #include <exception>
 #include <string>
 
+#include "omni_config/terminal_text.hpp"
 #include "omni_emulator/signals.hpp"
 
 namespace omni {
@@ -25,7 +26,7 @@ int runMcuEmulatorCli(int argc, char** argv) {
     if (stopSignal() != 0) return 128 + stopSignal();
     return code;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "omni mcu-emulator: %s\n", e.what());
+    std::fprintf(stderr, "omni mcu-emulator: %s\n", config::escapeForTerminal(e.what()).c_str());
     return 2;
   }
 }

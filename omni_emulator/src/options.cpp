@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
+#include "omni_config/terminal_text.hpp"
 #include "omni_core/angles.hpp"
 
 namespace omni {
@@ -17,9 +19,12 @@ using cli::Args;
 using cli::UsageError;
 
 constexpr const char* kUsage =
-    "usage: omni mcu-emulator [flags]\n"
+    "usage: omni mcu-emulator [options]\n"
+    "\n"
     "Emulates the robot's master microcontroller on a pseudo-terminal (path printed\n"
     "on the first stdout line), with the Bullet simulator as its plant.\n"
+    "\n"
+    "options:\n"
     "  --robot FILE        robot.yaml (default: the package's config/robot.yaml)\n"
     "  --plant FILE        robot.yaml of the robot simulated (plant and board) when it differs\n"
     "                      from --robot's, which the host believes (default: --robot's file)\n"
@@ -28,25 +33,25 @@ constexpr const char* kUsage =
     "  --noise NAME|FILE   noise profile (default realistic)\n"
     "  --seed N            seed of every random source (default 1)\n"
     "  --start X,Y,YAW     world start pose [m, m, deg] (default 0,0,0)\n"
-    "  --baud N            emulated UART rate, limits telemetry bytes/s; 0 = unlimited (default "
-    "115200)\n"
-    "  --speed X           time scale, plant seconds per wall second (default 1)\n"
-    "  --period-ms N       telemetry period (default robot.yaml sample_period_s)\n"
-    "  --watchdog-ms N     stop the motors after N ms without a set point (default 500)\n"
+    "  --baud N            emulated UART rate [bit/s], limits telemetry bytes/s; 0 = unlimited\n"
+    "                      (default 115200)\n"
+    "  --speed X           time scale, plant seconds per wall second (default 1, 0.01..100)\n"
+    "  --period-ms N       telemetry period [ms] (default robot.yaml sample_period_s)\n"
+    "  --watchdog-ms N     stop the motors after N ms without a set point [ms] (default 500)\n"
     "  --drop F            drop a fraction F of bytes (0..1)\n"
     "  --corrupt F         flip one bit in a fraction F of bytes (0..1)\n"
     "  --fault-dir D       drop/corrupt direction: tx (MCU->host), rx, both (default both)\n"
     "  --silence-at S      stop transmitting at plant time S [s] ...\n"
-    "  --silence-ms N      ... for N ms\n"
+    "  --silence-ms N      ... for N ms [ms]\n"
     "  --silence-rx        also ignore received bytes while silent\n"
     "  --reset-at S        emulate a microcontroller reset at plant time S [s]\n"
     "  --unplug-at S       close the pty at plant time S [s] (the device disappears) ...\n"
-    "  --unplug-ms N       ... and create a new one after N ms\n"
+    "  --unplug-ms N       ... and create a new one after N ms [ms]\n"
     "  --link PATH         keep a symlink PATH pointing at the current pty\n"
     "  --truth-out FILE    ground-truth trace (evaluation only): 10 Hz 'T' lines, final 'F' line\n"
-    "  --duration S        exit after S plant seconds (default: until SIGINT/SIGTERM)\n"
+    "  --duration S        exit after S plant seconds [s] (default: until SIGINT/SIGTERM)\n"
     "  --verbose           events on stderr\n"
-    "  --help              this text\n";
+    "  -h, --help          this text\n";
 
 const std::set<std::string> kFlags = {"help", "silence-rx", "verbose"};
 const std::set<std::string> kOptions = {
@@ -122,7 +127,9 @@ int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
   try {
     const Args a(argc, argv, 1, kFlags, kOptions);
     if (a.flag("help")) {
-      std::fputs(kUsage, stdout);
+      const std::string help = config::helpText(
+          kUsage, {config::kExitOk, config::kExitUsage, config::kExitSigint, config::kExitSigterm});
+      std::fputs(help.c_str(), stdout);
       return 1;
     }
     readRobotAndLine(a, o);
@@ -132,7 +139,8 @@ int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
       o.verbose = true;  // the short form of --verbose
     }
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "omni mcu-emulator: %s\n(try --help)\n", e.what());
+    std::fprintf(stderr, "omni mcu-emulator: %s\n(try --help)\n",
+                 config::escapeForTerminal(e.what()).c_str());
     return 2;
   }
   return 0;

@@ -11,10 +11,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "omni_config/number_syntax.hpp"
 
 namespace omni {
 namespace cli {
@@ -67,18 +70,18 @@ class Args {
   }
   const std::vector<std::string>& positional() const { return positional_; }
 
+  /// A finite number in the syntax of number_syntax.hpp (decimal: no hex,
+  /// inf or nan), as YAML files spell it.
   static double number(const std::string& what, const std::string& text) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(text, &used);
-    } catch (const std::exception&) {
-      throw UsageError(what + ": expected a number, got '" + text + "'");
+    const std::optional<double> v = config::parseNumber(text);
+    if (!v) {
+      throw UsageError(what + ": expected a decimal number (such as -0.25 or 1e3), got '" + text +
+                       "'");
     }
-    if (used != text.size() || !std::isfinite(v)) {
+    if (!std::isfinite(*v)) {
       throw UsageError(what + ": expected a finite number, got '" + text + "'");
     }
-    return v;
+    return *v;
   }
 
   /// A finite number in [min, max].
@@ -92,21 +95,16 @@ class Args {
     return v;
   }
 
+  /// A whole number in [min, max] (max at most 2^63 - 1), decimal digits only.
   static std::uint64_t count(const std::string& what, const std::string& text, std::uint64_t min,
                              std::uint64_t max) {
-    std::size_t used = 0;
-    unsigned long long v = 0;
-    try {
-      if (!text.empty() && text[0] == '-') throw std::invalid_argument("negative");
-      v = std::stoull(text, &used);
-    } catch (const std::exception&) {
-      throw UsageError(what + ": expected a whole number, got '" + text + "'");
-    }
-    if (used != text.size() || v < min || v > max) {
+    const std::optional<long long> v = config::parseInteger(text);
+    if (!v || *v < 0 || static_cast<std::uint64_t>(*v) < min ||
+        static_cast<std::uint64_t>(*v) > max) {
       throw UsageError(what + ": expected a whole number in [" + std::to_string(min) + ", " +
                        std::to_string(max) + "], got '" + text + "'");
     }
-    return v;
+    return static_cast<std::uint64_t>(*v);
   }
 
  private:

@@ -12,25 +12,39 @@
 namespace omni {
 namespace config {
 
-/// An interval, each end closed or open; infinite ends allowed.
+/// An interval, each end closed or open; infinite ends allowed. `why`, if
+/// given, says why the bounds are where they are; it is part of text(), so
+/// every refusal states it.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
   Bound lo_kind = Bound::kOpen;
   double hi = std::numeric_limits<double>::infinity();
   Bound hi_kind = Bound::kOpen;
+  const char* why = nullptr;
 
   bool contains(double v) const {
     const bool lo_ok = lo_kind == Bound::kClosed ? v >= lo : v > lo;
     const bool hi_ok = hi_kind == Bound::kClosed ? v <= hi : v < hi;
     return lo_ok && hi_ok;  // false for NaN
   }
-  std::string text() const { return detail::formatRange(lo, lo_kind, hi, hi_kind); }
+  std::string text() const {
+    const std::string r = detail::formatRange(lo, lo_kind, hi, hi_kind);
+    return why == nullptr ? r : r + " (" + why + ")";
+  }
 };
 
 /// [lo, hi]
 constexpr Range closed(double lo, double hi) { return {lo, Bound::kClosed, hi, Bound::kClosed}; }
 /// (lo, hi]
 constexpr Range aboveUpTo(double lo, double hi) { return {lo, Bound::kOpen, hi, Bound::kClosed}; }
+/// [lo, hi], and why.
+constexpr Range closed(double lo, double hi, const char* why) {
+  return {lo, Bound::kClosed, hi, Bound::kClosed, why};
+}
+/// (lo, hi], and why.
+constexpr Range aboveUpTo(double lo, double hi, const char* why) {
+  return {lo, Bound::kOpen, hi, Bound::kClosed, why};
+}
 /// any finite number
 constexpr Range finite() {
   return {-std::numeric_limits<double>::infinity(), Bound::kOpen,
