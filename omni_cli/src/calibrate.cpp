@@ -272,7 +272,10 @@ void printCalibrateText(std::ostream& o, const CalibrateSetup& s, const Calibrat
 int cmdCalibrate(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json", "ask"},
                withBackendOptions({"out", "measurements", "side", "validation-runs"}));
-  if (printedHelp(a, kCalibrateUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage, config::kExitSigint, config::kExitSigterm})) return 0;
+  if (printedHelp(a, kCalibrateUsage,
+                  {config::kExitOk, config::kExitFailure, config::kExitUsage, config::kExitSigint,
+                   config::kExitSigterm}))
+    return 0;
   const CalibrateSetup s = readSetup(a);
 
   host::Backend backend = host::openBackend(s.backend);

@@ -44,6 +44,12 @@ constexpr const char* kUsage =
 
 std::string topHelp() { return config::helpText(kUsage, config::allExitCodes()); }
 
+/// argv[1] names no command: its error has no command prefix.
+class UnknownCommand : public UsageError {
+ public:
+  using UsageError::UsageError;
+};
+
 int dispatch(const std::string& cmd, int argc, char** argv) {
   if (cmd == "run") return cmdRun(argc, argv);
   if (cmd == "ik") return cmdIk(argc, argv);
@@ -53,19 +59,12 @@ int dispatch(const std::string& cmd, int argc, char** argv) {
   if (cmd == "mcu-emulator") return cmdMcuEmulator(argc, argv);
   if (cmd == "probe") return cmdProbe(argc, argv);
   if (cmd == "calibrate") return cmdCalibrate(argc, argv);
-  throw UsageError("unknown command '" + cmd + "' (see omni --help)");
-}
-
-bool isCommand(const std::string& cmd) {
-  for (const char* c :
-       {"run", "ik", "fk", "motor-test", "tune", "mcu-emulator", "probe", "calibrate"}) {
-    if (cmd == c) return true;
-  }
-  return false;
+  throw UnknownCommand("unknown command '" + cmd + "' (see omni --help)");
 }
 
 /// `message` without the prefixes lower layers put on their messages
-/// ("omni: ", "omni CMD: ", "CMD: "): main prints the one prefix.
+/// ("omni: ", "omni CMD: ", "CMD: " at the start; "omni: " after a ": "
+/// inside, e.g. "--side: omni: parameter ..."): main prints the one prefix.
 std::string withoutPrefixes(std::string message, const std::string& cmd) {
   std::vector<std::string> prefixes = {"omni: "};
   if (!cmd.empty()) prefixes.insert(prefixes.end(), {"omni " + cmd + ": ", cmd + ": "});
@@ -77,6 +76,10 @@ std::string withoutPrefixes(std::string message, const std::string& cmd) {
       stripped = true;
     }
   }
+  for (auto at = message.find(": omni: "); at != std::string::npos;
+       at = message.find(": omni: ", at)) {
+    message.erase(at + 2, 6);
+  }
   return message;
 }
 
@@ -85,6 +88,12 @@ std::string withoutPrefixes(std::string message, const std::string& cmd) {
 void printError(const std::string& cmd, const std::string& message) {
   std::cerr << (cmd.empty() ? std::string("omni") : "omni " + cmd) << ": "
             << config::escapeForTerminal(withoutPrefixes(message, cmd)) << "\n";
+}
+
+/// The command argv[1] names (the prefix of its errors), "" if none.
+std::string shownCommand(int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return "";
+  return argv[1];
 }
 
 int runCommand(int argc, char** argv) {
@@ -97,13 +106,16 @@ int runCommand(int argc, char** argv) {
     std::cout << topHelp();
     return config::kExitOk;
   }
-  if (cmd == "--version" || (argc == 3 && isCommand(cmd) && std::string(argv[2]) == "--version")) {
+  if (cmd == "--version") {  // `omni COMMAND --version`: printedHelp
     std::cout << "omni " << config::versionString() << "\n";
     return config::kExitOk;
   }
-  const std::string shown = isCommand(cmd) ? cmd : "";
+  const std::string shown = shownCommand(argc, argv);
   try {
     return dispatch(cmd, argc, argv);
+  } catch (const UnknownCommand& e) {
+    printError("", e.what());
+    return config::kExitUsage;
   } catch (const UsageError& e) {
     printError(shown, e.what());
     return config::kExitUsage;
@@ -122,7 +134,8 @@ int main(int argc, char** argv) {
   // A report that did not reach its reader is a failure (stdout on a full disk, a closed pipe).
   std::cout.flush();
   if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::cerr << "omni: cannot write the standard output: " << std::strerror(errno) << "\n";
+    omni::cli::printError(omni::cli::shownCommand(argc, argv),
+                          std::string("cannot write the standard output: ") + std::strerror(errno));
     return omni::config::kExitFailure;
   }
   return rc;

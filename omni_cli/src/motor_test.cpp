@@ -112,7 +112,8 @@ void printTableText(const MotorTable& t, const sim::SimConfig& cfg, std::uint64_
 
 int cmdMotorTest(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config", "noise", "seed", "runs", "samples"});
-  if (printedHelp(a, kMotorTestUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage})) return 0;
+  if (printedHelp(a, kMotorTestUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage}))
+    return 0;
   const sim::SimConfig cfg = simConfig(a, noiseOption(a));
   const std::uint64_t seed = seedOption(a);
   const int runs = static_cast<int>(Args::count("--runs", a.value("runs", "10"), 1, 1000));

@@ -7,6 +7,7 @@
 #include "omni_config/args.hpp"
 #include "omni_config/config_dir.hpp"
 #include "omni_config/help_text.hpp"
+#include "omni_config/version.hpp"
 
 namespace omni {
 namespace cli {
@@ -47,6 +48,10 @@ sim::SimConfig simConfig(const Args& a, const std::string& noise) {
 }
 
 bool printedHelp(const Args& a, const char* usage, std::initializer_list<int> exit_codes) {
+  if (a.flag("version")) {
+    std::cout << "omni " << config::versionString() << "\n";
+    return true;
+  }
   if (!a.flag("help")) return false;
   std::cout << config::helpText(usage, exit_codes);
   return true;

@@ -20,7 +20,7 @@ namespace cli {
 class Args;
 
 /// true after printing the command's help to stdout if --help (or -h) was
-/// given: the command then returns 0. The one help format
+/// given, or the version if --version was: the command then returns 0. The one help format
 /// (omni_config/help_text.hpp): `usage` (usage line, description, options
 /// with units), then the command's `exit_codes` from the one table, then the
 /// version.

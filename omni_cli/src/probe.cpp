@@ -20,11 +20,11 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "omni_cli/report.hpp"
 #include "omni_config/args.hpp"
 #include "omni_config/help_text.hpp"
 #include "omni_config/terminal_text.hpp"
 #include "omni_config/version.hpp"
-#include "omni_cli/report.hpp"
 #include "omni_protocol/protocol.hpp"
 #include "omni_serial/link_session.hpp"
 #include "omni_serial/serial_port.hpp"
@@ -221,8 +221,8 @@ std::string hex32(std::uint32_t v) {
 void printText(std::ostream& os, const std::string& port, int baud, const ProbeResult& r,
                bool healthy) {
   char line[256];
-  os << "omni probe " << config::escapeForTerminal(port) << " at " << baud << " baud: " << (healthy ? "healthy" : "UNHEALTHY")
-     << "\n";
+  os << "omni probe " << config::escapeForTerminal(port) << " at " << baud
+     << " baud: " << (healthy ? "healthy" : "UNHEALTHY") << "\n";
   os << "  omni version       " << config::versionString() << "\n";
   os << "  protocol version   " << int(r.info.version) << " (host " << int(ps::kProtocolVersion)
      << ")\n";
@@ -272,7 +272,8 @@ void printJson(std::ostream& os, const ProbeResult& r) {
     std::snprintf(b, sizeof b, "%.3f", v);
     return std::string(b);
   };
-  os << "{\"version\": " << jsonString(config::versionString()) << ", \"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
+  os << "{\"version\": " << jsonString(config::versionString())
+     << ", \"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
      << int(r.info.firmware_major) << "." << int(r.info.firmware_minor)
      << "\", \"boot_id\": " << r.info.boot_id << ", \"telemetry_hz\": " << num(r.telemetry_hz)
      << ", \"heartbeat_rtt_ms_p50\": " << num(r.rtt_p50_ms)
@@ -286,9 +287,11 @@ void printJson(std::ostream& os, const ProbeResult& r) {
 
 int cmdProbe(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"port", "baud", "seconds", "hello-version"});
-  if (printedHelp(a, kProbeUsage, {config::kExitOk, config::kExitUsage, config::kExitNoDevice, config::kExitNoAnswer, config::kExitWrongVersion, config::kExitUnhealthy})) return 0;
-  if (!a.positional().empty())
-    throw UsageError("unexpected argument '" + a.positional()[0] + "'");
+  if (printedHelp(a, kProbeUsage,
+                  {config::kExitOk, config::kExitUsage, config::kExitNoDevice,
+                   config::kExitNoAnswer, config::kExitWrongVersion, config::kExitUnhealthy}))
+    return 0;
+  if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
   const std::string port = a.value("port", "");
   if (port.empty()) throw UsageError("--port DEV is required (see omni probe --help)");
   const int baud =

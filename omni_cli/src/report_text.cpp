@@ -67,11 +67,10 @@ void printHeading(std::ostream& o, const FileResults& f) {
   const RunResult& r = f.first();
   const bool many = f.trials.size() > 1;
   // Names and file names come from input files: shown, never sent to the terminal.
-  o << "\n" << config::escapeForTerminal(r.name) << "  (" << config::escapeForTerminal(r.file)
-    << ")\n";
+  o << "\n"
+    << config::escapeForTerminal(r.name) << "  (" << config::escapeForTerminal(r.file) << ")\n";
   o << "  mode " << r.mode << ", backend " << r.backend << ", noise "
-    << config::escapeForTerminal(r.noise) << ", estimator "
-    << r.estimator << ", seed " << r.seed;
+    << config::escapeForTerminal(r.noise) << ", estimator " << r.estimator << ", seed " << r.seed;
   if (many) o << ".." << f.trials.back().seed << " (" << f.trials.size() << " trials)";
   o << "\n";
   int reached = 0;

@@ -148,6 +148,20 @@ FileResults runFile(const Route& r, RunOptions& opt, RunPlan& plan) {
   return fr;
 }
 
+/// --out DIR takes the files: each plot and the first trial's CSV of each
+/// route are checked now (nothing but a regular file in their place).
+void checkArtefactPaths(const RunPlan& plan, const std::vector<Route>& routes) {
+  checkOutputDirectory(plan.out_dir);
+  for (const Route& r : routes) {
+    const std::string stem = artefactStem(r.name);
+    const std::string csv =
+        plan.trials > 1 ? stem + "-seed" + std::to_string(plan.first_seed) : stem;
+    for (const std::string& name : {csv + ".csv", stem + ".svg"}) {
+      checkOutputFile("--out", (std::filesystem::path(plan.out_dir) / name).string());
+    }
+  }
+}
+
 /// 0, 3 if a waypoint was not reached, 130/143 after a signal.
 int runExitCode(const std::vector<FileResults>& results) {
   if (host::StopSignals::pending() != 0) {
@@ -168,7 +182,10 @@ int runExitCode(const std::vector<FileResults>& results) {
 int cmdRun(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
                withBackendOptions({"calibration", "trials", "out"}));
-  if (printedHelp(a, kRunUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage, config::kExitNotReached, config::kExitSigint, config::kExitSigterm})) return 0;
+  if (printedHelp(a, kRunUsage,
+                  {config::kExitOk, config::kExitFailure, config::kExitUsage,
+                   config::kExitNotReached, config::kExitSigint, config::kExitSigterm}))
+    return 0;
   if (a.positional().empty()) throw UsageError("no waypoint file given (see omni run --help)");
   RunOptions opt = readRunOptions(a);
   RunPlan plan;
@@ -177,7 +194,7 @@ int cmdRun(int argc, char** argv) {
   plan.out_dir = a.value("out", "");
   const std::vector<Route> routes = loadRoutes(a, opt);
   // An unwritable --out fails now, not after the runs (exit 1, WriteError).
-  if (!plan.out_dir.empty()) checkOutputDirectory(plan.out_dir);
+  if (!plan.out_dir.empty()) checkArtefactPaths(plan, routes);
 
   plan.bar = !a.flag("quiet") && isatty(STDERR_FILENO) && plan.trials > 1;
   plan.total = plan.trials * static_cast<int>(routes.size());

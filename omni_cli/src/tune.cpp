@@ -79,7 +79,8 @@ void printTuningText(const Tuning& r, const sim::SimConfig& cfg, double sp_rpm, 
 
 int cmdTune(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"config", "setpoint-rpm", "relay-amplitude-v"});
-  if (printedHelp(a, kTuneUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage})) return 0;
+  if (printedHelp(a, kTuneUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage}))
+    return 0;
   const sim::SimConfig cfg = simConfig(a, "ideal");
   const double sp_rpm = Args::number("--setpoint-rpm", a.value("setpoint-rpm", "100"));
   const double amp = Args::number("--relay-amplitude-v", a.value("relay-amplitude-v", "4"));

@@ -22,7 +22,8 @@ constexpr ExitCodeRow kTable[] = {
     {kExitNoDevice, "omni probe: no device: the serial port cannot be opened"},
     {kExitNoAnswer, "omni probe: no answer to HELLO within 3 s"},
     {kExitWrongVersion, "omni probe: protocol version mismatch"},
-    {kExitUnhealthy, "omni probe: link unhealthy: no telemetry or no heartbeat echo after the handshake"},
+    {kExitUnhealthy,
+     "omni probe: link unhealthy: no telemetry or no heartbeat echo after the handshake"},
     {kExitSigint, "stopped by SIGINT (Ctrl-C): wheels stopped"},
     {kExitSigterm, "stopped by SIGTERM: wheels stopped"},
 };
@@ -38,8 +39,8 @@ const char* exitCodeMeaning(int code) {
 
 std::initializer_list<int> allExitCodes() {
   static constexpr std::initializer_list<int> kAll = {
-      kExitOk,         kExitFailure,      kExitUsage,     kExitNotReached, kExitNoDevice,
-      kExitNoAnswer,   kExitWrongVersion, kExitUnhealthy, kExitSigint,     kExitSigterm};
+      kExitOk,       kExitFailure,      kExitUsage,     kExitNotReached, kExitNoDevice,
+      kExitNoAnswer, kExitWrongVersion, kExitUnhealthy, kExitSigint,     kExitSigterm};
   return kAll;
 }
 

@@ -8,6 +8,7 @@
 #include "omni_config/args.hpp"
 #include "omni_config/help_text.hpp"
 #include "omni_config/terminal_text.hpp"
+#include "omni_config/version.hpp"
 #include "omni_core/angles.hpp"
 
 namespace omni {
@@ -126,6 +127,10 @@ void readFaults(const Args& a, EmulatorOptions& o) {
 int parseEmulatorArgs(int argc, char** argv, EmulatorOptions& o) {
   try {
     const Args a(argc, argv, 1, kFlags, kOptions);
+    if (a.flag("version")) {
+      std::printf("omni %s\n", config::versionString().c_str());
+      return 1;
+    }
     if (a.flag("help")) {
       const std::string help = config::helpText(
           kUsage, {config::kExitOk, config::kExitUsage, config::kExitSigint, config::kExitSigterm});

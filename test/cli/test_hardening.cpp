@@ -114,7 +114,7 @@ TEST(Writes, OutThatIsAFileFailsBeforeTheRun) {
   std::string out;
   EXPECT_EQ(runOmni("run " + q(kConfig + "/waypoints/square.yaml") + " --out " + q(file), out), 1)
       << out;
-  EXPECT_NE(out.find("omni: cannot write to --out " + file), std::string::npos) << out;
+  EXPECT_NE(out.find("omni run: cannot write to --out " + file), std::string::npos) << out;
   EXPECT_EQ(out.find("reached every waypoint"), std::string::npos) << "ran before checking --out:\n"
                                                                    << out;
 }
@@ -141,7 +141,7 @@ TEST(Writes, StandardOutputOnAFullDiskExitsOne) {
                               q(kConfig + "/robot.yaml") + " >/dev/full 2>" + q(err))
                                  .c_str());
   EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 1);
-  EXPECT_NE(readAll(err).find("omni: cannot write the standard output: No space left on device"),
+  EXPECT_NE(readAll(err).find("omni ik: cannot write the standard output: No space left on device"),
             std::string::npos)
       << readAll(err);
 }
@@ -307,16 +307,16 @@ TEST(BadInput, EveryBadInputNamesItsFileAndExitsTwo) {
     std::string args;
     std::string expect;
   } cases[] = {
-      {"run /tmp", "omni: /tmp: is a directory, expected a YAML file"},
+      {"run /tmp", "omni run: /tmp: is a directory, expected a YAML file"},
       {"run " + q(complex),
        complex + ":1:3: key a list in '(top level)': expected a plain name as key"},
       {"run " + q(deep), deep + ":1:"},
       {"run " + q(dup), dup + ":2:1: key 'units': given twice (first at line 1)"},
       {"ik 0 0 0 --config /nonexistent",
-       "omni: /nonexistent: cannot open the file: No such file or directory"},
-      {"fk 1 1 1 1 --config /nonexistent", "omni: /nonexistent: cannot open the file"},
+       "omni ik: /nonexistent: cannot open the file: No such file or directory"},
+      {"fk 1 1 1 1 --config /nonexistent", "omni fk: /nonexistent: cannot open the file"},
       {"run " + q(kConfig + "/waypoints/square.yaml") + " --config /nonexistent",
-       "omni: /nonexistent: cannot open"},
+       "omni run: /nonexistent: cannot open"},
   };
   for (const auto& c : cases) {
     std::string out;

@@ -91,7 +91,7 @@ TEST(RouteFile, BadFilesNameLineAndColumn) {
   expectError("missing_y.yaml", 2, "key 'waypoints[0].y': missing");
   expectError("not_a_number.yaml", 2,
               "key 'waypoints[0].x' = 'ten': expected a number in [-1e+06, 1e+06]");
-  expectError("nan.yaml", 2, "key 'waypoints[0].x' = .nan: allowed [-1e+06, 1e+06]");
+  expectError("nan.yaml", 2, "key 'waypoints[0].x' = '.nan': expected a number in [-1e+06, 1e+06]");
   expectError("inf.yaml", 2, "key 'waypoints[0].y' = .inf: allowed");
   expectError("empty.yaml", 2, "key 'waypoints': a list of 0 entries; allowed 1 to 64");
   expectError("bad_units.yaml", 1, "key 'units' = 'inches': allowed one of: cm, m");

@@ -1,6 +1,8 @@
 # omni_config: the YAML reader every file goes through, and robot.yaml's schema.
 catkin_add_gtest(config_test_yaml_file test_yaml_file.cpp)
 target_link_libraries(config_test_yaml_file omni_config GTest::gtest_main)
+catkin_add_gtest(config_test_number_syntax test_number_syntax.cpp)
+target_link_libraries(config_test_number_syntax omni_config GTest::gtest_main)
 catkin_add_gtest(config_test_robot_spec test_robot_spec.cpp)
 target_link_libraries(config_test_robot_spec omni_config GTest::gtest_main)
 target_compile_definitions(config_test_robot_spec PRIVATE

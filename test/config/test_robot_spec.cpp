@@ -142,10 +142,11 @@ TEST(RobotSpec, ABadValueOfEveryKeyFamilyNamesFileLineColumnAndRange) {
        "key 'simulation.physics_rate_hz' = 500: allowed [1000, 100000]"},
       {"solver_iterations: 10 ", "solver_iterations: 0 ",
        "key 'simulation.solver_iterations' = 0: allowed integers [1, 1000]"},
-      {"size_x_m: 2.4", "size_x_m: 0", "key 'arena.size_x_m' = 0: allowed (0, inf)"},
-      {"mass_kg: 8.0", "mass_kg: -8.0", "key 'chassis.mass_kg' = -8: allowed (0, inf)"},
+      {"size_x_m: 2.4", "size_x_m: 0",
+       "key 'arena.size_x_m' = 0: allowed (0, 100] (no indoor field is larger than 100 m)"},
+      {"mass_kg: 8.0", "mass_kg: -8.0", "key 'chassis.mass_kg' = -8: allowed (0, 1000]"},
       {"inertia_kg_m2: [0.208, 0.208, 0.403]", "inertia_kg_m2: [0.208, 0, 0.403]",
-       "key 'chassis.inertia_kg_m2[1]' = 0: allowed (0, inf)"},
+       "key 'chassis.inertia_kg_m2[1]' = 0: allowed (0, 1000]"},
       {"corner_cut_m: 0.161", "corner_cut_m: 0.3",
        "key 'chassis.corner_cut_m' = 0.3: allowed [0, 0.274"},
       {"ground_clearance_m: 0.03", "ground_clearance_m: 0.2",
@@ -177,6 +178,25 @@ TEST(RobotSpec, ABadValueOfEveryKeyFamilyNamesFileLineColumnAndRange) {
        "key 'followers.list[1].counts_per_rev' = 4000: allowed only the value of "
        "followers.list[0].counts_per_rev = 2000"},
       {"rate_hz: 100 ", "rate_hz: 300 ", "key 'imu.rate_hz' = 300: allowed rates that divide"},
+      // Every physical value has an upper bound, stated with its reason.
+      {"gear_ratio: 19.2 ", "gear_ratio: 1e12 ",
+       "key 'motor.gear_ratio' = 1e+12: allowed (0, 1000] (no gearhead of a warehouse drive "
+       "exceeds 1000:1"},
+      {"gear_ratio: 19.2 ", "gear_ratio: 1000.5 ",
+       "key 'motor.gear_ratio' = 1000.5: allowed (0, 1000]"},
+      {"mass_kg: 8.0", "mass_kg: 8000", "key 'chassis.mass_kg' = 8000: allowed (0, 1000] (1 t"},
+      {"supply_voltage_v: 24.0", "supply_voltage_v: 2400",
+       "key 'motor.supply_voltage_v' = 2400: allowed (0, 1000] (no robot battery reaches 1 kV)"},
+      {"kp_v_per_rad_s: 4.56", "kp_v_per_rad_s: 1e5",
+       "key 'wheel_pid.kp_v_per_rad_s' = 100000: allowed (0, 10000]"},
+      {"ti_s: 0.0076", "ti_s: 1e5", "key 'wheel_pid.ti_s' = 100000: allowed (0, 10000] or .inf"},
+      {"td_s: 0.0019", "td_s: 19", "key 'wheel_pid.td_s' = 19: allowed [0, 10]"},
+      {"magnetic_field_world_t: [3.8e-5, 0.0, 2.3e-5]", "magnetic_field_world_t: [3.8e-5, 0.0, 23]",
+       "key 'imu.magnetic_field_world_t[2]' = 23: allowed [-0.001, 0.001] (Earth's field"},
+      {"gravity_m_s2: 9.80665", "gravity_m_s2: 98.0665",
+       "key 'simulation.gravity_m_s2' = 98.0665: allowed [0, 30]"},
+      {"floor_friction: 1.0", "floor_friction: 100",
+       "key 'arena.floor_friction' = 100: allowed [0, 10]"},
   };
   for (const auto& c : cases) {
     const std::string msg = errorOf(replaceOnce(base, c.from, c.to));
@@ -246,7 +266,9 @@ TEST(RobotSpec, ASpecBuiltInCodeIsCheckedByTheSameSchema) {
     checkRobotSpec(spec, "(code)");
     FAIL() << "negative mass accepted";
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "(code): key 'chassis.mass_kg' = -1: allowed (0, inf)");
+    EXPECT_STREQ(e.what(),
+                 "(code): key 'chassis.mass_kg' = -1: allowed (0, 1000] (1 t is beyond any "
+                 "four-omni-wheel base's rollers)");
   }
   spec = RobotSpec{};
   spec.simulation.control_rate_hz = 3000;

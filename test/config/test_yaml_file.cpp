@@ -103,7 +103,8 @@ TEST(YamlSection, InfinityOnlyWhereTheRangeEndsClosedAtInfinity) {
   EXPECT_EQ(errorOf([&] { root.number("a", config::closed(0.0, 1e9)); }),
             "f.yaml:1:4: key 'a' = .inf: allowed [0, 1e+09]");
   EXPECT_EQ(errorOf([&] { root.number("a"); }), "f.yaml:1:4: key 'a' = .inf: allowed (-inf, inf)");
-  EXPECT_EQ(errorOf([&] { root.number("b"); }), "f.yaml:2:4: key 'b' = .nan: allowed (-inf, inf)");
+  EXPECT_EQ(errorOf([&] { root.number("b"); }),
+            "f.yaml:2:4: key 'b' = '.nan': expected a number in (-inf, inf)");
 }
 
 TEST(YamlSection, WrongTypesMissingAndUnknownKeys) {

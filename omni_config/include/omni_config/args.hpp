@@ -34,7 +34,9 @@ class Args {
        const std::set<std::string>& options) {
     for (int i = first; i < argc; ++i) {
       const std::string a = argv[i];
-      if (a.size() > 2 && a.rfind("--", 0) == 0) {
+      if (a == "--version") {  // every program's, as --help (help_text.hpp)
+        flags_.insert("version");
+      } else if (a.size() > 2 && a.rfind("--", 0) == 0) {
         std::string key = a.substr(2), value;
         const auto eq = key.find('=');
         const bool inline_value = eq != std::string::npos;

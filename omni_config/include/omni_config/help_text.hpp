@@ -15,15 +15,15 @@ namespace config {
 
 /// Every exit code a program of the project returns, once.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;      ///< runtime failure, an output not written
-inline constexpr int kExitUsage = 2;        ///< bad option, argument or input file
-inline constexpr int kExitNotReached = 3;   ///< omni run: a waypoint was not reached
-inline constexpr int kExitNoDevice = 4;     ///< omni probe
-inline constexpr int kExitNoAnswer = 5;     ///< omni probe
-inline constexpr int kExitWrongVersion = 6; ///< omni probe
-inline constexpr int kExitUnhealthy = 7;    ///< omni probe
-inline constexpr int kExitSigint = 130;     ///< 128 + SIGINT, the shell's convention
-inline constexpr int kExitSigterm = 143;    ///< 128 + SIGTERM
+inline constexpr int kExitFailure = 1;       ///< runtime failure, an output not written
+inline constexpr int kExitUsage = 2;         ///< bad option, argument or input file
+inline constexpr int kExitNotReached = 3;    ///< omni run: a waypoint was not reached
+inline constexpr int kExitNoDevice = 4;      ///< omni probe
+inline constexpr int kExitNoAnswer = 5;      ///< omni probe
+inline constexpr int kExitWrongVersion = 6;  ///< omni probe
+inline constexpr int kExitUnhealthy = 7;     ///< omni probe
+inline constexpr int kExitSigint = 130;      ///< 128 + SIGINT, the shell's convention
+inline constexpr int kExitSigterm = 143;     ///< 128 + SIGTERM
 
 /// What exit code `code` means (the table's text), "" if it is not in the table.
 const char* exitCodeMeaning(int code);

@@ -46,6 +46,7 @@ TEST(OmniProbe, AHealthyLinkReportsEveryFieldAndExitsZero) {
     EXPECT_FALSE(std::isnan(jsonNumber(json, key))) << key << " missing in " << json;
   }
   EXPECT_NE(json.find("\"firmware_version\": \""), std::string::npos) << json;
+  EXPECT_EQ(json.rfind("{\"version\": \"", 0), 0U) << json;  // the build's version first
   EXPECT_EQ(jsonNumber(json, "protocol_version"), 1);
   EXPECT_EQ(jsonNumber(json, "watchdog_ms"), 500);
   EXPECT_NEAR(jsonNumber(json, "telemetry_hz"), 100.0, 2.0)
@@ -56,6 +57,7 @@ TEST(OmniProbe, AHealthyLinkReportsEveryFieldAndExitsZero) {
   EXPECT_EQ(rc, 0) << text;
   EXPECT_NE(text.find("healthy"), std::string::npos) << text;
   EXPECT_NE(text.find("rx_crc_errors"), std::string::npos) << text;
+  EXPECT_NE(text.find("  omni version       "), std::string::npos) << text;
   EXPECT_NE(text.find("watchdog           500 ms"), std::string::npos) << text;
 }
 
