@@ -33,7 +33,7 @@ int omni(const std::string& args, std::string& out, const std::string& prefix = 
 }
 
 std::string freshDir(const std::string& tag) {
-  const std::string d = testing::TempDir() + "/omni_cli_style_" + tag;
+  std::string d = testing::TempDir() + "/omni_cli_style_" + tag;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
