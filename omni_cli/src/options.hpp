@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "omni_config/help_text.hpp"
 #include "omni_host/backend.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_sim/sim_config.hpp"
@@ -24,7 +25,11 @@ class Args;
 /// (omni_config/help_text.hpp): `usage` (usage line, description, options
 /// with units), then the command's `exit_codes` from the one table, then the
 /// version.
-bool printedHelp(const Args& a, const char* usage, std::initializer_list<int> exit_codes);
+/// Without `exit_codes`: 0, 1 and 2 (a command written before the table
+/// still compiles and prints the one format).
+bool printedHelp(const Args& a, const char* usage,
+                 std::initializer_list<int> exit_codes = {config::kExitOk, config::kExitFailure,
+                                                          config::kExitUsage});
 
 /// `own` and the options hostConfig() and backendOptions() read, for a
 /// command's Args.
