@@ -6,9 +6,11 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <set>
 #include <string>
 
+#include "omni_config/help_text.hpp"
 #include "omni_host/backend.hpp"
 #include "omni_host/host_config.hpp"
 #include "omni_sim/sim_config.hpp"
@@ -18,9 +20,16 @@ namespace cli {
 
 class Args;
 
-/// true after printing `usage` to stdout if --help (or -h) was given: the
-/// command then returns 0.
-bool printedHelp(const Args& a, const char* usage);
+/// true after printing the command's help to stdout if --help (or -h) was
+/// given, or the version if --version was: the command then returns 0. The one help format
+/// (omni_config/help_text.hpp): `usage` (usage line, description, options
+/// with units), then the command's `exit_codes` from the one table, then the
+/// version.
+/// Without `exit_codes`: 0, 1 and 2 (a command written before the table
+/// still compiles and prints the one format).
+bool printedHelp(const Args& a, const char* usage,
+                 std::initializer_list<int> exit_codes = {config::kExitOk, config::kExitFailure,
+                                                          config::kExitUsage});
 
 /// `own` and the options hostConfig() and backendOptions() read, for a
 /// command's Args.

@@ -43,9 +43,7 @@ constexpr const char* kPlantUsage =
     "  --plant BASE       the robot drawn around (default: --config; it must not hold\n"
     "                     a drawn: section itself)\n"
     "  --config FILE      robot.yaml; profile names resolve next to it\n"
-    "                     (default <config>/robot.yaml)\n"
-    "\n"
-    "Exit codes: 0 written, 1 cannot write FILE, 2 bad input.\n";
+    "                     (default <config>/robot.yaml)\n";
 
 std::string fileText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -86,7 +84,8 @@ std::string header(const host::BackendOptions& o, const std::string& out_path) {
 
 int cmdPlant(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help"}, {"out", "seed", "noise", "plant", "config"});
-  if (printedHelp(a, kPlantUsage)) return 0;
+  if (printedHelp(a, kPlantUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage}))
+    return 0;
   if (!a.positional().empty()) throw UsageError("plant: unexpected argument " + a.positional()[0]);
   const std::string out_path = a.value("out", "");
   if (out_path.empty()) throw UsageError("plant: --out FILE is required");

@@ -18,6 +18,8 @@
 #include "omni_cli/route.hpp"
 #include "omni_cli/runner.hpp"
 #include "omni_config/args.hpp"
+#include "omni_config/help_text.hpp"
+#include "omni_config/terminal_text.hpp"
 #include "omni_host/stop_signals.hpp"
 #include "options.hpp"
 #include "plant_checks.hpp"
@@ -42,7 +44,7 @@ constexpr const char* kRunUsage =
     "options:\n"
     "  --backend sim|serial   robot I/O backend (default sim)\n"
     "  --port DEV             serial device (with --backend serial)\n"
-    "  --baud N               serial line rate (default 115200)\n"
+    "  --baud N               serial line rate [bit/s] (default 115200)\n"
     "  --config FILE          robot parameters (default <config>/robot.yaml)\n"
     "  --control FILE         control parameters (default <config>/control.yaml)\n"
     "  --calibration FILE     this robot's calibration (omni calibrate --out): follower\n"
@@ -59,9 +61,10 @@ constexpr const char* kRunUsage =
     "                         not depend on it; the serial backend runs one at a time\n"
     "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
     "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg (checked before\n"
-    "                         the runs; an unwritable DIR is exit 1): the path with its\n"
-    "                         deviation magnified, the tracking error [cm] and the\n"
-    "                         estimate's error [cm] over time [s] (docs/plots.md)\n"
+    "                         the runs; an unwritable DIR is exit 1; only regular files\n"
+    "                         are replaced in it): the path with its deviation\n"
+    "                         magnified, the tracking error [cm] and the estimate's\n"
+    "                         error [cm] over time [s] (docs/plots.md)\n"
     "  --json                 print one JSON object per file (an array for several)\n"
     "  --quiet                no progress bar\n"
     "\n"
@@ -168,10 +171,24 @@ std::vector<FileResults> runAll(const std::vector<Route>& routes, const RunOptio
   return results;
 }
 
+/// --out DIR takes the files: each plot and the first trial's CSV of each
+/// route are checked now (nothing but a regular file in their place).
+void checkArtefactPaths(const RunPlan& plan, const std::vector<Route>& routes) {
+  checkOutputDirectory(plan.out_dir);
+  for (const Route& r : routes) {
+    const std::string stem = artefactStem(r.name);
+    const std::string csv =
+        plan.trials > 1 ? stem + "-seed" + std::to_string(plan.first_seed) : stem;
+    for (const std::string& name : {csv + ".csv", stem + ".svg"}) {
+      checkOutputFile("--out", (std::filesystem::path(plan.out_dir) / name).string());
+    }
+  }
+}
+
 /// 0, 3 if a waypoint was not reached, 130/143 after a signal.
 int runExitCode(const std::vector<FileResults>& results) {
   if (host::StopSignals::pending() != 0) {
-    std::cerr << "omni: stopped by signal " << host::StopSignals::pending()
+    std::cerr << "omni run: stopped by signal " << host::StopSignals::pending()
               << " (wheels stopped)\n";
     return host::StopSignals::exitCode();
   }
@@ -188,8 +205,11 @@ int runExitCode(const std::vector<FileResults>& results) {
 int cmdRun(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
                withBackendOptions({"calibration", "trials", "out", "jobs"}));
-  if (printedHelp(a, kRunUsage)) return 0;
-  if (a.positional().empty()) throw UsageError("run: no waypoint file given (see omni run --help)");
+  if (printedHelp(a, kRunUsage,
+                  {config::kExitOk, config::kExitFailure, config::kExitUsage,
+                   config::kExitNotReached, config::kExitSigint, config::kExitSigterm}))
+    return 0;
+  if (a.positional().empty()) throw UsageError("no waypoint file given (see omni run --help)");
   RunOptions opt = readRunOptions(a);
   RunPlan plan;
   plan.first_seed = opt.backend.seed;
@@ -200,7 +220,7 @@ int cmdRun(int argc, char** argv) {
   plan.out_dir = a.value("out", "");
   const std::vector<Route> routes = loadRoutes(a, opt);
   // An unwritable --out fails now, not after the runs (exit 1, WriteError).
-  if (!plan.out_dir.empty()) checkOutputDirectory(plan.out_dir);
+  if (!plan.out_dir.empty()) checkArtefactPaths(plan, routes);
 
   plan.bar = !a.flag("quiet") && isatty(STDERR_FILENO) && plan.trials > 1;
   std::vector<std::string> written;      // artefacts, in the order of the runs
@@ -210,7 +230,8 @@ int cmdRun(int argc, char** argv) {
     printJson(std::cout, results);
   } else {
     printReport(std::cout, results);
-    for (const std::string& f : written) std::cout << "  wrote " << f << "\n";
+    for (const std::string& f : written)
+      std::cout << "  wrote " << config::escapeForTerminal(f) << "\n";
   }
   return runExitCode(results);
 }

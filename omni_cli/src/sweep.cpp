@@ -45,9 +45,8 @@ constexpr const char* kSweepUsage =
     "  --csv FILE      also write the report as CSV (not with --shard)\n"
     "  --quiet         no progress bar\n"
     "\n"
-    "Exit codes: 0 every run done (routes not reached are counted in the report),\n"
-    "2 bad input, 1 a run failed, 130/143 stopped by a signal (wheels stopped,\n"
-    "nothing written).\n";
+    "Routes not reached are counted in the report, not in the exit code (0 once every\n"
+    "run is done); after a signal the wheels are stopped and nothing is written.\n";
 
 /// --shard K/N.
 struct Shard {
@@ -125,7 +124,10 @@ RunResult runOne(const SweepPlan& p, std::size_t index) {
 
 int cmdSweep(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json", "quiet"}, {"jobs", "shard", "out", "csv"});
-  if (printedHelp(a, kSweepUsage)) return 0;
+  if (printedHelp(a, kSweepUsage,
+                  {config::kExitOk, config::kExitFailure, config::kExitUsage,
+                   config::kExitSigint, config::kExitSigterm}))
+    return 0;
   if (a.positional().size() != 1)
     throw UsageError("sweep: expected one sweep file (see omni sweep --help)");
   const int jobs = jobsOption(a.value("jobs", ""));

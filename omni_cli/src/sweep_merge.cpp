@@ -28,7 +28,7 @@ constexpr const char* kMergeUsage =
     "  --json          the report as JSON\n"
     "  --csv FILE      also write the report as CSV\n"
     "\n"
-    "Exit codes: 0 merged, 2 bad input (a missing, duplicated or foreign shard).\n";
+    "A missing, duplicated or foreign shard is bad input (exit 2).\n";
 
 /// How many missing runs a message lists by name.
 constexpr std::size_t kListedMissing = 10;
@@ -88,7 +88,8 @@ SweepResults mergeShards(const std::vector<std::string>& files) {
 
 int cmdMerge(int argc, char** argv) {
   const Args a(argc, argv, 2, {"help", "json"}, {"csv"});
-  if (printedHelp(a, kMergeUsage)) return 0;
+  if (printedHelp(a, kMergeUsage, {config::kExitOk, config::kExitFailure, config::kExitUsage}))
+    return 0;
   if (a.positional().empty())
     throw UsageError("merge: no shard file given (see omni merge --help)");
   std::optional<OutputFile> csv;
