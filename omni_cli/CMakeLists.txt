@@ -18,7 +18,6 @@ add_library(omni_cli_lib STATIC
   src/plot_path.cpp
   src/plot_time.cpp
   src/plot_figure.cpp
-  src/output_file.cpp
   src/parallel_runs.cpp)
 target_include_directories(omni_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_cli_lib PUBLIC omni_host omni_calibration)

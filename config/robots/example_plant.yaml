@@ -6,7 +6,7 @@
 
 # omni_robot: the simulated robot (omni_sim, docs/simulator.md).
 # Every value is SI; the unit is in the key name. Unknown or missing keys are
-# start-up errors naming the key, this file and the line.
+# start-up errors naming the key, this file and the line; each value's range (upper bound and why): docs/simulator.md.
 # Frames: base_link REP-103 (x forward, y left, z up); world origin at the
 # arena centre, z up.
 

@@ -17,7 +17,7 @@
 #include "omni_calibration/calibration.hpp"
 #include "omni_calibration/calibration_fit.hpp"
 #include "omni_calibration/calibration_routine.hpp"
-#include "omni_cli/output_file.hpp"
+#include "omni_config/output_file.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_config/args.hpp"
 #include "omni_config/help_text.hpp"
@@ -119,7 +119,7 @@ CalibrateSetup readSetup(const Args& a) {
   if (!a.has("out")) throw UsageError("--out FILE is required");
   CalibrateSetup s;
   s.out_path = a.value("out", "");
-  checkOutputFile("--out", s.out_path);  // nothing is driven before the output can be written
+  config::checkOutputFile("--out", s.out_path);  // nothing is driven before the output can be written
   s.nominal = hostConfig(a);
   s.backend = backendOptions(a, s.nominal);
   readLegs(a, s);
@@ -303,7 +303,7 @@ int cmdCalibrate(int argc, char** argv) {
   r.cal.validation_duration_s = r.after.duration_s;
   r.cal.umbmark_after_m = host::umbmarkEmaxSyst(r.after.squares);
 
-  OutputFile out(s.out_path);
+  config::OutputFile out(s.out_path);
   out.write(host::formatCalibration(r.cal));
   out.commit();
 

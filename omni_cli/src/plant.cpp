@@ -10,7 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "omni_cli/output_file.hpp"
+#include "omni_config/output_file.hpp"
 #include "omni_config/args.hpp"
 #include "omni_host/backend.hpp"
 #include "omni_sim/plant.hpp"
@@ -110,7 +110,7 @@ int cmdPlant(int argc, char** argv) {
   }
   std::string base = fileText(host::plantYaml(o));
   if (!base.empty() && base.back() != '\n') base += '\n';
-  OutputFile out(out_path);
+  config::OutputFile out(out_path);
   out.write(header(o, out_path) + base + "\n" +
             config::formatDrawnSection(sim::drawSystematicTerms(cfg, o.seed)));
   out.commit();

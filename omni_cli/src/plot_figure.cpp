@@ -73,7 +73,7 @@ std::string svgPlot(const RunResult& run, const std::vector<RunRow>& rows,
 
 std::string writeSvgPlot(const std::string& path, const RunResult& run,
                          const std::vector<RunRow>& rows, const std::vector<Pose2>& route) {
-  OutputFile out(path);
+  config::OutputFile out(path);
   out.write(svgPlot(run, rows, route));
   out.commit();
   return path;

@@ -12,7 +12,7 @@
 
 #include "commands.hpp"
 #include "omni_calibration/calibration.hpp"
-#include "omni_cli/output_file.hpp"
+#include "omni_config/output_file.hpp"
 #include "omni_cli/parallel_runs.hpp"
 #include "omni_cli/report.hpp"
 #include "omni_cli/route.hpp"
@@ -174,13 +174,13 @@ std::vector<FileResults> runAll(const std::vector<Route>& routes, const RunOptio
 /// --out DIR takes the files: each plot and the first trial's CSV of each
 /// route are checked now (nothing but a regular file in their place).
 void checkArtefactPaths(const RunPlan& plan, const std::vector<Route>& routes) {
-  checkOutputDirectory(plan.out_dir);
+  config::checkOutputDirectory(plan.out_dir);
   for (const Route& r : routes) {
     const std::string stem = artefactStem(r.name);
     const std::string csv =
         plan.trials > 1 ? stem + "-seed" + std::to_string(plan.first_seed) : stem;
     for (const std::string& name : {csv + ".csv", stem + ".svg"}) {
-      checkOutputFile("--out", (std::filesystem::path(plan.out_dir) / name).string());
+      config::checkOutputFile("--out", (std::filesystem::path(plan.out_dir) / name).string());
     }
   }
 }
@@ -219,7 +219,7 @@ int cmdRun(int argc, char** argv) {
   if (opt.backend.kind != host::BackendKind::Sim) plan.jobs = 1;
   plan.out_dir = a.value("out", "");
   const std::vector<Route> routes = loadRoutes(a, opt);
-  // An unwritable --out fails now, not after the runs (exit 1, WriteError).
+  // An unwritable --out fails now, not after the runs (exit 1, config::WriteError).
   if (!plan.out_dir.empty()) checkArtefactPaths(plan, routes);
 
   plan.bar = !a.flag("quiet") && isatty(STDERR_FILENO) && plan.trials > 1;

@@ -138,8 +138,8 @@ int cmdSweep(int argc, char** argv) {
   if (a.has("shard") && a.has("csv"))
     throw UsageError("--csv: not with --shard (omni merge --csv writes the report of all shards)");
   const SweepPlan plan = loadSweep(a.positional()[0]);
-  // Unwritable outputs fail now, not after the runs (exit 1, WriteError).
-  std::optional<OutputFile> out, csv;
+  // Unwritable outputs fail now, not after the runs (exit 1, config::WriteError).
+  std::optional<config::OutputFile> out, csv;
   if (a.has("out")) out.emplace(a.value("out", ""));
   if (a.has("csv")) csv.emplace(a.value("csv", ""));
 

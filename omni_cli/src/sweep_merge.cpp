@@ -92,7 +92,7 @@ int cmdMerge(int argc, char** argv) {
     return 0;
   if (a.positional().empty())
     throw UsageError("merge: no shard file given (see omni merge --help)");
-  std::optional<OutputFile> csv;
+  std::optional<config::OutputFile> csv;
   const SweepResults all = mergeShards(a.positional());
   if (a.has("csv")) csv.emplace(a.value("csv", ""));
   writeSweepReport(std::cout, all, a.flag("json"), csv ? &*csv : nullptr);

@@ -247,7 +247,7 @@ void printSweepCsv(std::ostream& o, const SweepResults& r) {
   }
 }
 
-void writeSweepReport(std::ostream& out, const SweepResults& r, bool json, OutputFile* csv) {
+void writeSweepReport(std::ostream& out, const SweepResults& r, bool json, config::OutputFile* csv) {
   if (json) {
     printSweepJson(out, r);
   } else {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "omni_cli/output_file.hpp"
+#include "omni_config/output_file.hpp"
 #include "omni_cli/runner.hpp"
 #include "sweep_file.hpp"
 
@@ -61,7 +61,7 @@ void printSweepCsv(std::ostream& o, const SweepResults& r);
 
 /// `omni sweep`'s and `omni merge`'s report: the table (or JSON with `json`)
 /// on `out`, and the CSV into `csv` when given (committed here).
-void writeSweepReport(std::ostream& out, const SweepResults& r, bool json, OutputFile* csv);
+void writeSweepReport(std::ostream& out, const SweepResults& r, bool json, config::OutputFile* csv);
 
 /// "run 4 (square r0 default realistic, seed 2)", for messages.
 std::string sweepRunLabel(const SweepResults& r, std::size_t index);

@@ -7,6 +7,7 @@
 
 #include "omni_config/args.hpp"
 #include "omni_config/help_text.hpp"
+#include "omni_config/output_file.hpp"
 #include "omni_config/terminal_text.hpp"
 #include "omni_config/version.hpp"
 #include "omni_core/angles.hpp"
@@ -102,6 +103,9 @@ void readRobotAndLine(const Args& a, EmulatorOptions& o) {
   if (a.has("watchdog-ms")) o.watchdog_ms = whole(a, "watchdog-ms", 1, 60000);
   o.link = a.value("link", o.link);
   o.truth_out = a.value("truth-out", o.truth_out);
+  // Refused before the plant starts: a device, FIFO, symlink or directory
+  // at the path is never written through (the CLI's --out rule).
+  if (!o.truth_out.empty()) config::checkOutputFile("--truth-out", o.truth_out);
   if (a.has("duration")) {
     o.duration_s = number(a, "duration");
     if (o.duration_s < 0) throw UsageError("--duration: must be >= 0");

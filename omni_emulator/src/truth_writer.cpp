@@ -8,6 +8,8 @@
 namespace omni {
 namespace sim {
 
+// A stream (a trace read while the emulator runs), so not an OutputFile;
+// options.cpp has already refused anything but a regular file at the path.
 TruthWriter::TruthWriter(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
   if (!file_)
     throw std::runtime_error("mcu-emulator: cannot write --truth-out " + path + ": " +

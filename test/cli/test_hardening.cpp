@@ -147,17 +147,17 @@ TEST(Writes, StandardOutputOnAFullDiskExitsOne) {
 }
 
 TEST(Writes, FullDeviceIsReportedByOutputFileCommit) {
-  // The probe of --out and every artefact go through OutputFile: its write
+  // The probe of --out and every artefact go through config::OutputFile: its write
   // error (here from fsync/close on /dev/full's directory) names the path.
   const std::string dir = freshDir("outputfile");
-  OutputFile f(dir + "/a.txt");
+  config::OutputFile f(dir + "/a.txt");
   f.write("hello\n");
   f.commit();
   EXPECT_EQ(readAll(dir + "/a.txt"), "hello\n");
   try {
-    OutputFile g("/nonexistent-dir/b.txt");
+    config::OutputFile g("/nonexistent-dir/b.txt");
     FAIL() << "created a file in a missing directory";
-  } catch (const WriteError& e) {
+  } catch (const config::WriteError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot write /nonexistent-dir/b.txt: "),
               std::string::npos)
         << e.what();

@@ -37,11 +37,14 @@ std::string makePlant(const omni_test::TempDir& dir, const std::string& name,
   return path;
 }
 
-/// The report without its one wall-clock figure.
+/// The report without its wall-clock figure and the plant file's name (the
+/// two lines a run with the plant file may differ in).
 std::string withoutWallTime(std::string json) {
-  const auto at = json.find("  \"wall_time_s\":");
-  EXPECT_NE(at, std::string::npos) << json;
-  if (at != std::string::npos) json.erase(at, json.find('\n', at) + 1 - at);
+  for (const char* key : {"  \"wall_time_s\":", "  \"plant_file\":"}) {
+    const auto at = json.find(key);
+    EXPECT_NE(at, std::string::npos) << json;
+    if (at != std::string::npos) json.erase(at, json.find('\n', at) + 1 - at);
+  }
   return json;
 }
 

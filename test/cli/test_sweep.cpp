@@ -220,7 +220,7 @@ TEST(Sweep, BadSweepFilesGiveTheOneErrorFormat) {
                                        kData + "/short_forward.yaml"));
     const auto r = omni("sweep " + q(file) + " --quiet");
     EXPECT_EQ(r.exit_code, 2) << c.text << r.output;
-    EXPECT_TRUE(std::regex_search(r.output, std::regex("omni: " + file + ":" + c.message)))
+    EXPECT_TRUE(std::regex_search(r.output, std::regex("omni sweep: " + file + ":" + c.message)))
         << c.text << "\n"
         << r.output;
   }

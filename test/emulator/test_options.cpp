@@ -2,7 +2,10 @@
 // one argument parser): values, ranges, the short forms and what is refused.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -141,4 +144,17 @@ TEST(EmulatorOptions, HelpIsOne) {
   EXPECT_NE(testing::internal::GetCapturedStdout().find("usage: omni mcu-emulator"),
             std::string::npos);
   EXPECT_EQ(parse({"-h"}, o), 1);
+}
+
+// --truth-out follows the CLI's --out rule, before the plant starts: only a
+// regular file (or nothing) at the path is written; a device, a directory
+// or a missing directory is refused, and /dev/null is left a device.
+TEST(EmulatorOptions, TruthOutOnlyReplacesARegularFile) {
+  for (const char* path : {"/dev/null", "/tmp", "/nonexistent-dir/truth.txt"}) {
+    EmulatorOptions o;
+    EXPECT_THROW(parse({"--truth-out", path}, o), std::runtime_error) << path;
+  }
+  struct stat st {};
+  ASSERT_EQ(stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
 }

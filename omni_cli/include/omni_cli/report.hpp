@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "omni_cli/output_file.hpp"
+#include "omni_config/output_file.hpp"
 #include "omni_cli/runner.hpp"
 
 namespace omni {
@@ -47,7 +47,7 @@ void printJson(std::ostream& out, const std::vector<FileResults>& files);
 std::string artefactStem(const std::string& route_name);
 
 /// DIR/<stem>.csv of one trial, written row by row while it runs (nothing is
-/// kept in memory) and renamed into place by close(). Throws WriteError.
+/// kept in memory) and renamed into place by close(). Throws config::WriteError.
 class CsvArtefact {
  public:
   CsvArtefact(const std::string& path, const RunResult& header);
@@ -56,7 +56,7 @@ class CsvArtefact {
   std::string close();
 
  private:
-  OutputFile file_;
+  config::OutputFile file_;
   std::string buf_;
 };
 
@@ -69,7 +69,7 @@ class CsvArtefact {
 /// script); text from the route is escaped for XML.
 std::string svgPlot(const RunResult& run, const std::vector<RunRow>& rows,
                     const std::vector<Pose2>& route);
-/// DIR/<stem>.svg: svgPlot written through OutputFile. Throws WriteError.
+/// DIR/<stem>.svg: svgPlot written through config::OutputFile. Throws config::WriteError.
 std::string writeSvgPlot(const std::string& path, const RunResult& run,
                          const std::vector<RunRow>& rows, const std::vector<Pose2>& route);
 

@@ -1,4 +1,4 @@
-#include "omni_cli/output_file.hpp"
+#include "omni_config/output_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -10,7 +10,7 @@
 #include <filesystem>
 
 namespace omni {
-namespace cli {
+namespace config {
 
 namespace {
 
@@ -130,5 +130,5 @@ void checkOutputDirectory(const std::string& dir) {
   fs::remove(fs::path(dir) / ".omni-write-check", ec);
 }
 
-}  // namespace cli
+}  // namespace config
 }  // namespace omni

@@ -1,5 +1,5 @@
 /// @file output_file.hpp
-/// @brief Files the `omni` command writes: written to a temporary file beside
+/// @brief Files the `omni` command and the emulator write: written to a temporary file beside
 ///        the target and renamed over it only when every write, flush and close
 ///        succeeded, so a full or read-only disk never leaves a cut file under
 ///        the final name. Every failure is a WriteError naming the path and the
@@ -13,7 +13,7 @@
 #include <string>
 
 namespace omni {
-namespace cli {
+namespace config {
 
 class WriteError : public std::runtime_error {
  public:
@@ -53,5 +53,5 @@ void checkOutputFile(const std::string& option, const std::string& path);
 /// any run starts. Throws WriteError naming `dir` and the reason.
 void checkOutputDirectory(const std::string& dir);
 
-}  // namespace cli
+}  // namespace config
 }  // namespace omni
