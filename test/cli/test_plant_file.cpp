@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <string>
+#include <vector>
 
 #include "omni_host/backend.hpp"
 #include "omni_test/json.hpp"
@@ -147,6 +149,25 @@ TEST(PlantFile, EveryFrontEndTakesThePlantFile) {
   EXPECT_EQ(t.followers[2].effective_diameter_m, drawn.followers[2].effective_diameter_m);
 }
 
+namespace {
+
+/// `text` with every number replaced by '#', the numbers in `numbers`.
+std::string numbersOut(const std::string& text, std::vector<double>& numbers) {
+  static const std::regex kNumber(R"([-+]?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?)");
+  std::string rest;
+  std::size_t at = 0;
+  for (auto m = std::sregex_iterator(text.begin(), text.end(), kNumber);
+       m != std::sregex_iterator(); ++m) {
+    const auto begin = static_cast<std::size_t>(m->position());
+    rest += text.substr(at, begin - at) + "#";
+    numbers.push_back(std::stod(m->str()));
+    at = static_cast<std::size_t>(m->position() + m->length());
+  }
+  return rest + text.substr(at);
+}
+
+}  // namespace
+
 // config/robots/example_plant.yaml is what its header's command makes of
 // today's robot.yaml (remade when robot.yaml or the draws change).
 TEST(PlantFile, ShippedExampleIsWhatItsCommandMakes) {
@@ -163,8 +184,18 @@ TEST(PlantFile, ShippedExampleIsWhatItsCommandMakes) {
   const auto at = text.find(made);
   ASSERT_NE(at, std::string::npos);
   text.replace(at, made.size(), "config/robots/example_plant.yaml");
-  EXPECT_EQ(text, readAll(shipped)) << "remake it: omni plant --seed 7 --config config/robot.yaml "
-                                       "--out config/robots/example_plant.yaml";
+  // The text exactly; the numbers to float precision: the drawn terms are
+  // single-precision values, and their last bits follow the compiler's
+  // floating-point contraction (the sanitized build draws a bias 2e-10 off).
+  std::vector<double> made_numbers, shipped_numbers;
+  EXPECT_EQ(numbersOut(text, made_numbers), numbersOut(readAll(shipped), shipped_numbers))
+      << "remake it: omni plant --seed 7 --config config/robot.yaml "
+         "--out config/robots/example_plant.yaml";
+  ASSERT_EQ(made_numbers.size(), shipped_numbers.size());
+  for (std::size_t i = 0; i < made_numbers.size(); ++i) {
+    EXPECT_NEAR(made_numbers[i], shipped_numbers[i], 1e-6 * std::fabs(shipped_numbers[i]))
+        << "number " << i << " of the file";
+  }
 }
 
 TEST(PlantFile, BadInputIsRefusedByName) {
