@@ -3,10 +3,11 @@
 // backend. The seed then draws only the run's noise.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -153,17 +154,21 @@ namespace {
 
 /// `text` with every number replaced by '#', the numbers in `numbers`.
 std::string numbersOut(const std::string& text, std::vector<double>& numbers) {
-  static const std::regex kNumber(R"([-+]?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?)");
+  auto digit = [&](std::size_t i) {
+    return i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) != 0;
+  };
   std::string rest;
-  std::size_t at = 0;
-  for (auto m = std::sregex_iterator(text.begin(), text.end(), kNumber);
-       m != std::sregex_iterator(); ++m) {
-    const auto begin = static_cast<std::size_t>(m->position());
-    rest += text.substr(at, begin - at) + "#";
-    numbers.push_back(std::stod(m->str()));
-    at = static_cast<std::size_t>(m->position() + m->length());
+  for (std::size_t i = 0; i < text.size();) {
+    if (digit(i) || ((text[i] == '-' || text[i] == '+') && digit(i + 1))) {
+      char* end = nullptr;
+      numbers.push_back(std::strtod(text.c_str() + i, &end));
+      i = static_cast<std::size_t>(end - text.c_str());
+      rest += '#';
+    } else {
+      rest += text[i++];
+    }
   }
-  return rest + text.substr(at);
+  return rest;
 }
 
 }  // namespace
