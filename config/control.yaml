@@ -25,6 +25,8 @@ estimator:                    # omni_core PoseEstimator (docs/kinematics.md, sec
   heading_time_constant_s: 60.0  # complementary-filter time constant against the compass [s]
   gyro_bias_tau_s: 1.0        # averaging time constant of the standstill gyro-bias estimate [s]
   gyro_bias_settle_s: 0.1     # standstill time before gyro samples are averaged [s]
+  gyro_bias_moving_tau_s: .inf  # while moving, track the bias against the followers' yaw rate over this time [s]; .inf: at standstill only (docs/kinematics.md)
+  gyro_bias_moving_max_rate_rad_s: 0.02  # ... only while turning slower than this [rad/s]
   calibration_time_s: 2.0     # standstill before a run: learns the gyro bias [s]
 
 position_controller:          # PID per world axis + feed-forward (omni_core PositionController)

@@ -56,7 +56,8 @@ void readControl(Section& root, HostConfig& c) {
 
   Section est = root.section("estimator");
   est.allowOnly({"gyro_weight", "use_magnetometer", "heading_time_constant_s", "gyro_bias_tau_s",
-                 "gyro_bias_settle_s", "calibration_time_s"});
+                 "gyro_bias_settle_s", "gyro_bias_moving_tau_s", "gyro_bias_moving_max_rate_rad_s",
+                 "calibration_time_s"});
   c.estimator.followers = c.followers;
   c.estimator.follower_counter_bits = c.follower_counter_bits;
   c.estimator.gyro_weight = est.number("gyro_weight", closed(0.0, 1.0));
@@ -64,6 +65,11 @@ void readControl(Section& root, HostConfig& c) {
   c.estimator.heading_time_constant_s = est.number("heading_time_constant_s", aboveUpTo(0.0, 1e6));
   c.estimator.gyro_bias.tau_s = est.number("gyro_bias_tau_s", aboveUpTo(0.0, 600.0));
   c.estimator.gyro_bias.settle_time_s = est.number("gyro_bias_settle_s", kTimeS);
+  // Optional: files written before the moving bias tracker keep working.
+  c.estimator.gyro_bias.moving_tau_s =
+      est.optionalNumber("gyro_bias_moving_tau_s", aboveUpTo(1.0, kInf)).value_or(kInf);
+  c.estimator.gyro_bias.moving_max_rate_rad_s =
+      est.optionalNumber("gyro_bias_moving_max_rate_rad_s", aboveUpTo(0.0, 1.0)).value_or(0.02);
   c.calibration_time_s = est.number("calibration_time_s", kTimeS);
   est.finish();
   est.validated([&] { return PoseEstimator(c.estimator), 0; });

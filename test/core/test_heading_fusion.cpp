@@ -275,4 +275,86 @@ TEST(GyroBias, ForgetsNothingWhileMovingAndResettles) {
   EXPECT_FALSE(est.bias().valid);
 }
 
+// The moving tracker against a reference rate: a walking bias is followed
+// with the first-order lag of moving_tau_s, only while turning slowly.
+TEST(GyroBias, TracksAWalkingBiasWhileMovingAgainstTheReference) {
+  omni::GyroBiasConfig cfg{1.0, 0.0};
+  cfg.moving_tau_s = 10.0;
+  cfg.moving_max_rate_rad_s = 0.02;
+  omni::GyroBiasEstimator est(cfg);
+  const double dt = 0.01;
+  for (int k = 0; k < 200; ++k) est.update(0.001, true, dt);  // standstill: 0.001 rad/s
+  ASSERT_TRUE(est.bias().valid);
+  ASSERT_NEAR(est.bias().bias_rad_s, 0.001, 1e-12);
+  // The bias steps to 0.002 while the robot drives straight (true rate 0):
+  // after 3 tau the estimate is within e^-3 of the step (hand-derived EMA:
+  // (1 - dt/(tau+dt))^n with n = 3000 -> 0.0498 of the step left).
+  for (int k = 0; k < 3000; ++k) {
+    est.update(0.002, false, dt);
+    est.trackMoving(0.002, 0.0, dt);
+  }
+  const double left = std::pow(1.0 - dt / (10.0 + dt), 3000.0);
+  EXPECT_NEAR(est.bias().bias_rad_s, 0.002 - 0.001 * left, 1e-12);
+  EXPECT_EQ(est.movingUpdates(), 3000u);
+  // Turning faster than the gate: nothing is learned, whatever the reference
+  // says (a 1 % scale error at 0.5 rad/s would be 0.005 rad/s of false bias).
+  const double held = est.bias().bias_rad_s;
+  for (int k = 0; k < 500; ++k) est.trackMoving(0.5 + held, 0.495, dt);
+  EXPECT_DOUBLE_EQ(est.bias().bias_rad_s, held);
+  EXPECT_EQ(est.movingUpdates(), 3000u);
+  // Non-finite inputs are ignored.
+  est.trackMoving(std::numeric_limits<double>::quiet_NaN(), 0.0, dt);
+  est.trackMoving(held, std::numeric_limits<double>::infinity(), dt);
+  EXPECT_DOUBLE_EQ(est.bias().bias_rad_s, held);
+}
+
+TEST(GyroBias, MovingTrackerIsOffByDefaultAndBeforeTheStandstillEstimate) {
+  omni::GyroBiasEstimator off(omni::GyroBiasConfig{1.0, 0.0});  // moving_tau_s = inf
+  for (int k = 0; k < 200; ++k) off.update(0.001, true, 0.01);
+  for (int k = 0; k < 1000; ++k) off.trackMoving(0.005, 0.0, 0.01);
+  EXPECT_DOUBLE_EQ(off.bias().bias_rad_s, 0.001);
+  EXPECT_EQ(off.movingUpdates(), 0u);
+  omni::GyroBiasConfig cfg{1.0, 0.0};
+  cfg.moving_tau_s = 5.0;
+  omni::GyroBiasEstimator early(cfg);  // no standstill yet: the gate has no bias to trust
+  for (int k = 0; k < 1000; ++k) early.trackMoving(0.005, 0.0, 0.01);
+  EXPECT_EQ(early.movingUpdates(), 0u);
+  cfg.moving_tau_s = 0.0;
+  EXPECT_THROW(omni::GyroBiasEstimator{cfg}, std::invalid_argument);
+  cfg.moving_tau_s = 5.0;
+  cfg.moving_max_rate_rad_s = -1.0;
+  EXPECT_THROW(omni::GyroBiasEstimator{cfg}, std::invalid_argument);
+}
+
+// Seeded stress: bias random walk 5e-5 rad/s/sqrt(s) (the simulator's
+// MPU-9250), white gyro noise, a noisy unbiased reference; over 10 minutes
+// of straight driving the tracked bias stays within 4 sigma of the truth,
+// where sigma^2 = q^2 tau / 2 (lag of the walk) + r^2 / (2 tau) (reference
+// and gyro noise through the EMA); without tracking the error is the walk
+// itself (q sqrt(600) = 1.2e-3 rad/s, 1 sigma; the bound is 1.4e-3).
+TEST(GyroBias, MovingTrackerBoundsAWalkingBiasSeeded) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    const double dt = 0.01, q = 5e-5, r = 2e-3;  // r: rate noise density [rad/s/sqrt(Hz)]
+    omni::GyroBiasConfig cfg{1.0, 0.0};
+    cfg.moving_tau_s = 20.0;
+    omni::GyroBiasEstimator est(cfg);
+    double bias = 0.003;
+    for (int k = 0; k < 200; ++k) est.update(bias, true, dt);
+    double worst = 0.0;
+    for (int k = 0; k < 60000; ++k) {
+      bias += q * std::sqrt(dt) * unit(rng);
+      const double gyro = bias + 1.7e-4 / std::sqrt(dt) * unit(rng);
+      const double reference = r / std::sqrt(dt) * unit(rng);
+      est.update(gyro, false, dt);
+      est.trackMoving(gyro, reference, dt);
+      if (k > 6000) worst = std::max(worst, std::abs(est.bias().bias_rad_s - bias));
+    }
+    const double sigma = std::sqrt(q * q * 20.0 / 2.0 + (r * r + 1.7e-4 * 1.7e-4) / 40.0);
+    EXPECT_LT(worst, 4.0 * sigma);
+  }
+}
+
 }  // namespace

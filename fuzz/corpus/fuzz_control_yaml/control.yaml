@@ -3,12 +3,15 @@
 # unknown or missing keys are start-up errors naming the key, file and line.
 # The robot's geometry (wheels, followers, encoders) comes from robot.yaml.
 
-limits:                       # applied to every body twist before IK (TwistLimiter)
+limits:                       # applied to every body twist before IK (TwistLimiter); routes are planned within 0.8 of them
+  # Velocity limits: all three (vx, vy, wz) scaled together by one factor, so a
+  # limited twist keeps its direction (docs/kinematics.md, "Limits keep the
+  # direction"); the acceleration limits the same for the change per step.
   max_wheel_speed_rad_s: 20.9 # wheel set point limit [rad/s] (200 rpm, the paper's top set point); all wheels scaled together
   max_vx_m_s: 0.8             # |vx| [m/s]
   max_vy_m_s: 0.8             # |vy| [m/s]
   max_wz_rad_s: 3.0           # |wz| [rad/s]
-  max_ax_m_s2: 1.5            # |dvx/dt| [m/s^2]
+  max_ax_m_s2: 1.5            # |dvx/dt| [m/s^2]; all three scaled together, as above (and the watchdog stop)
   max_ay_m_s2: 1.5            # |dvy/dt| [m/s^2]
   max_alpha_rad_s2: 6.0       # |dwz/dt| [rad/s^2]
 
@@ -22,6 +25,8 @@ estimator:                    # omni_core PoseEstimator (docs/kinematics.md, sec
   heading_time_constant_s: 60.0  # complementary-filter time constant against the compass [s]
   gyro_bias_tau_s: 1.0        # averaging time constant of the standstill gyro-bias estimate [s]
   gyro_bias_settle_s: 0.1     # standstill time before gyro samples are averaged [s]
+  gyro_bias_moving_tau_s: .inf  # while moving, track the bias against the followers' yaw rate over this time [s]; .inf: at standstill only (docs/kinematics.md)
+  gyro_bias_moving_max_rate_rad_s: 0.02  # ... only while turning slower than this [rad/s]
   calibration_time_s: 2.0     # standstill before a run: learns the gyro bias [s]
 
 position_controller:          # PID per world axis + feed-forward (omni_core PositionController)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 
 #include "omni_core/angles.hpp"
@@ -128,6 +129,13 @@ struct GyroBiasConfig {
   /// [0, inf). Lets motor braking, vibration and the body's last rotation
   /// die out after the wheels stop.
   double settle_time_s = 1.0;
+  /// Time constant of the bias tracking while the robot moves [s], (0, inf];
+  /// inf (the default) learns the bias at standstill only. See
+  /// GyroBiasEstimator::trackMoving.
+  double moving_tau_s = std::numeric_limits<double>::infinity();
+  /// Largest yaw rate at which the moving bias is tracked [rad/s], (0, inf):
+  /// a reference rate with a scale error e carries e * rate into the bias.
+  double moving_max_rate_rad_s = 0.02;
 };
 
 /// Bias estimate and whether it can be trusted.
@@ -157,6 +165,9 @@ class GyroBiasEstimator {
   explicit GyroBiasEstimator(const GyroBiasConfig& config) : cfg_(config) {
     requirePositive("tau_s", cfg_.tau_s);                     // (0, inf): also rejects inf and NaN
     requireNonNegative("settle_time_s", cfg_.settle_time_s);  // [0, inf)
+    requireInRange("moving_tau_s", cfg_.moving_tau_s, 0.0, Bound::kOpen,
+                   std::numeric_limits<double>::infinity(), Bound::kClosed);
+    requirePositive("moving_max_rate_rad_s", cfg_.moving_max_rate_rad_s);
   }
 
   /// Feeds one gyro sample.
@@ -183,7 +194,35 @@ class GyroBiasEstimator {
     return bias();
   }
 
+  /// Tracks the bias while the robot moves, against a reference yaw rate
+  /// that does not drift with time (the followers': their error grows with
+  /// distance, not time). Why: the bias walks (MPU-9250: about 5e-5
+  /// rad/s/sqrt(s), docs/simulator.md), and a standstill estimate of a few
+  /// seconds leaves 1e-4 rad/s, so a slow route that stays in motion for a
+  /// minute drifts by a degree on the gyro alone. The reference is averaged
+  /// over moving_tau_s (its count quantisation and slip average out), and
+  /// only while the gyro says the robot turns slower than
+  /// moving_max_rate_rad_s (the gate is on the gyro, so the followers' own
+  /// noise does not select the samples). Off while moving_tau_s is inf, or
+  /// until the standstill estimate is valid.
+  /// @param gyro_z_rad_s          raw z rate [rad/s]
+  /// @param reference_raw_rad_s   the reference yaw rate in the gyro's units
+  ///                              (times the gyro's scale factor) [rad/s]
+  /// @param dt_s                  sample length [s]
+  void trackMoving(double gyro_z_rad_s, double reference_raw_rad_s, double dt_s) {
+    if (std::isinf(cfg_.moving_tau_s) || averaged_time_s_ < cfg_.tau_s) return;
+    if (!std::isfinite(gyro_z_rad_s) || !std::isfinite(reference_raw_rad_s) ||
+        !std::isfinite(dt_s) || !(dt_s > 0.0))
+      return;
+    if (!(std::abs(gyro_z_rad_s - bias_rad_s_) <= cfg_.moving_max_rate_rad_s)) return;
+    const double weight = dt_s / (cfg_.moving_tau_s + dt_s);
+    bias_rad_s_ += weight * ((gyro_z_rad_s - reference_raw_rad_s) - bias_rad_s_);
+    ++moving_updates_;
+  }
+
   GyroBias bias() const { return GyroBias{bias_rad_s_, averaged_time_s_ >= cfg_.tau_s}; }
+  /// Samples taken by trackMoving since construction.
+  std::size_t movingUpdates() const { return moving_updates_; }
 
   /// Rate with the bias removed if the estimate is valid, else unchanged.
   double corrected(double gyro_z_rad_s) const {
@@ -207,6 +246,7 @@ class GyroBiasEstimator {
   double stationary_time_s_ = 0.0;
   double averaged_time_s_ = 0.0;
   std::size_t rejected_samples_ = 0;
+  std::size_t moving_updates_ = 0;
 };
 
 }  // namespace omni

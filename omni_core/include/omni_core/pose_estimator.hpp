@@ -106,6 +106,9 @@ class PoseEstimator {
       if (cfg_.gyro_weight > 0.0 && !stationary) {
         const double gyro_dyaw = gyro_bias_.corrected(gyro_z_rad_s) * inv_gyro_z_scale_ * dt_s;
         dyaw = (1.0 - cfg_.gyro_weight) * xi.dyaw_rad + cfg_.gyro_weight * gyro_dyaw;
+        // Moving: the followers' yaw rate, in the gyro's units, keeps the
+        // bias from walking (GyroBiasEstimator::trackMoving).
+        gyro_bias_.trackMoving(gyro_z_rad_s, cfg_.gyro_z_scale * xi.dyaw_rad / dt_s, dt_s);
       }
     }
 
@@ -160,6 +163,8 @@ class PoseEstimator {
 
   const Pose2& pose() const { return pose_; }
   GyroBias gyroBias() const { return gyro_bias_.bias(); }
+  /// Gyro samples that re-learned the bias while moving (trackMoving).
+  std::size_t movingBiasUpdates() const { return gyro_bias_.movingUpdates(); }
   const FollowerOdometry& odometry() const { return odometry_; }
 
  private:
