@@ -5,8 +5,14 @@
 # guest instruction) and prints its report.
 #   firmware/bench/run_tick_bench.sh            (from the repository root or anywhere)
 # Builds in firmware/build (float) and firmware/build-double (double).
+# The budget: the float build (the release image) must take at most
+# TICK_BUDGET_INSTRUCTIONS (2,000: ~12 us of the 1 ms tick at 168 MHz, leaving
+# the main loop its poll()) in its worst tick of every class, or the script
+# exits 1. The double build is the cost comparison only (no budget).
 set -euo pipefail
 fw="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+budget=2000
+status=0
 for scalar in float double; do
   dir="$fw/build"
   [[ "$scalar" == double ]] && dir="$fw/build-double"
@@ -25,6 +31,24 @@ for scalar in float double; do
   done
   kill "$qemu_pid" 2>/dev/null || true
   wait "$qemu_pid" 2>/dev/null || true
-  tr -d '\r' <"$out" | sed -n '/^tick_bench/,/^done/p'
+  report="$(tr -d '\r' <"$out" | sed -n '/^tick_bench/,/^done/p')"
   rm -f "$out"
+  echo "$report"
+  [[ "$scalar" == float ]] || continue
+  # "tick_<class> n N min A mean B max C": the worst (max) of each class.
+  worst() { awk -v k="$1" '$1 == k { print $NF }' <<<"$report"; }
+  plain="$(worst tick_plain)" tel="$(worst tick_telemetry)" st="$(worst tick_telemetry_status)"
+  if [[ -z "$plain" || -z "$tel" || -z "$st" ]]; then
+    echo "run_tick_bench.sh: no report from the float bench (QEMU did not finish?)" >&2
+    status=1
+    continue
+  fi
+  echo "worst tick (float, instructions): plain $plain, telemetry due $tel, status due $st (budget $budget)"
+  for v in "$plain" "$tel" "$st"; do
+    if ((v > budget)); then
+      echo "run_tick_bench.sh: a tick took $v instructions, over the budget of $budget" >&2
+      status=1
+    fi
+  done
 done
+exit "$status"

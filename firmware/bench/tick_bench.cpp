@@ -11,7 +11,8 @@
 // has no device; 22 bytes at 10.5 MHz are ~17 us of polling every 10th tick
 // on the board).
 //
-// Output (USART1): one line per tick class, then "done".
+// Output (USART1): one line per tick class (and the poll() after it, where
+// the frames are encoded), then "done".
 #include <cstdint>
 
 #include "board_hal.hpp"
@@ -151,7 +152,10 @@ int main() {
     const std::uint32_t b = counter();
     overhead.add(b - a);
   }
+  // As firmware/stm32/main.cpp runs them: tick(), then poll() (which sends
+  // the frames the tick marked due, then reads the UART). Both are measured.
   Stats plain, with_telemetry, with_status;
+  Stats poll_plain, poll_telemetry, poll_status;
   std::uint16_t seq = 1;
   for (std::uint32_t tick = 1; tick <= 5000; ++tick) {
     if (tick % 100 == 1) {
@@ -166,14 +170,20 @@ int main() {
     const std::uint32_t a = counter();
     fw.tick();
     const std::uint32_t b = counter();
+    fw.poll();
+    const std::uint32_t c = counter();
     __asm volatile("cpsie i" ::: "memory");
     const std::uint32_t cost = b - a - overhead.min;
+    const std::uint32_t poll_cost = c - b - overhead.min;
     if (fw.ticks() % config.status_period_ticks == 0) {
       with_status.add(cost);
+      poll_status.add(poll_cost);
     } else if (fw.ticks() % config.telemetry_period_ticks == 0) {
       with_telemetry.add(cost);
+      poll_telemetry.add(poll_cost);
     } else {
       plain.add(cost);
+      poll_plain.add(poll_cost);
     }
     usart1PollTx();
   }
@@ -202,11 +212,19 @@ int main() {
   report("tick_plain", plain);
   report("tick_telemetry", with_telemetry);
   report("tick_telemetry_status", with_status);
+  report("poll_after_tick_plain", poll_plain);
+  report("poll_after_tick_telemetry", poll_telemetry);
+  report("poll_after_tick_telemetry_status", poll_status);
   report("crc16_telemetry_body", crc);
   report("encode_telemetry_frame", encode);
   report("counter_overhead", overhead);
   usart1WriteBlocking(fw.flags() & omni::protocol::kFlagWatchdogStop ? "watchdog_stop 1\r\n"
                                                                      : "watchdog_stop 0\r\n");
+  // Nothing drops ticks here (they run back to back, SysTick off): the
+  // readout of the counter firmware/stm32/main.cpp feeds (noteMissedTicks).
+  usart1WriteBlocking("tick_overruns ");
+  writeUint(fw.counters().tick_overruns);
+  usart1WriteBlocking("\r\n");
   usart1WriteBlocking("done\r\n");
   for (;;) __asm volatile("wfi");
 }

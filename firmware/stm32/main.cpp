@@ -1,7 +1,8 @@
 // The master microcontroller's firmware: the portable core (omni_fw::Firmware,
 // firmware/core) on the STM32F405 board HAL. SysTick counts 1 ms ticks; the
 // main loop runs Firmware::tick() once per tick (catching up on a late one),
-// Firmware::poll() for the received bytes, and drains the UART by polling
+// Firmware::poll() after it (the tick's frames, then the received bytes:
+// tick() itself encodes no frame), and drains the UART by polling
 // TXE (QEMU's netduinoplus2 never raises the TXE interrupt).
 #include <cstdint>
 
@@ -51,6 +52,7 @@ int main() {
     const std::uint32_t behind = systickMillis() - ticks_done;
     if (behind > kMaxCatchUpTicks) {
       raiseFault(kFaultTickOverrun);
+      firmware.noteMissedTicks(behind - kMaxCatchUpTicks);
       ticks_done += behind - kMaxCatchUpTicks;
     }
     if (systickMillis() != ticks_done) {

@@ -84,7 +84,10 @@ void Sitl::stepPhysics() {
   if (++steps_in_tick_ < steps_per_tick_) return;
   steps_in_tick_ = 0;
   latchSensors();
+  // The board's main loop sends the tick's frames right after it; so does
+  // this board (poll()'s UART reading stays with the caller).
   fw_.tick();
+  fw_.sendPending();
 }
 
 void Sitl::tick() {

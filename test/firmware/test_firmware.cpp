@@ -34,6 +34,7 @@ void runTicks(Firmware& fw, FakeHal& hal, int n) {
   for (int i = 0; i < n; ++i) {
     fw.poll();
     fw.tick();
+    fw.sendPending();  // the tick's frames, before anything else changes the state
     hal.now_us += 1000;
   }
 }
@@ -298,6 +299,72 @@ TEST(FirmwareSchedule, FullTxBufferDropsWholeFramesAndCountsThem) {
   const auto frames = hal.framesSent();
   EXPECT_EQ(hal.host_parser.counters().dropped(), 0u);
   EXPECT_FALSE(ofType(frames, proto::MsgType::kTelemetry).empty());
+}
+
+// tick() encodes no frame: the 10th tick only marks TELEMETRY due (no byte
+// written, nothing queued); the main loop's poll() then sends it with the
+// tick's stamp (10 ms), before the reply to a heartbeat that arrived since.
+TEST(FirmwareSchedule, TickOnlyMarksFramesDuePollSendsThemFirst) {
+  FakeHal hal;
+  Firmware fw(hal, testConfig());
+  openSession(fw, hal);
+  for (int i = 0; i < 10; ++i) fw.tick();
+  EXPECT_TRUE(hal.tx.empty());
+  EXPECT_EQ(fw.txQueued(), 0u);
+  EXPECT_EQ(fw.telemetryCount(), 1u);  // the snapshot is taken in the tick all the same
+  hal.hostSends(proto::HeartbeatMsg{77}, 1);
+  fw.poll();
+  const auto frames = hal.framesSent();
+  ASSERT_EQ(frames.size(), 2u);
+  proto::TelemetryMsg t;
+  ASSERT_TRUE(proto::unpack(frames[0], t));
+  EXPECT_EQ(t.mcu_time_us, 10000u);
+  proto::HeartbeatEchoMsg e;
+  ASSERT_TRUE(proto::unpack(frames[1], e));
+  EXPECT_EQ(e.host_time_us, 77u);
+  EXPECT_EQ(e.mcu_time_us, 10000u);
+}
+
+// A board that runs tick() alone loses no frame: a tick finding the previous
+// tick's frames unsent sends them first, stamped with their own tick. 500
+// ticks with no poll(): 50 TELEMETRY (10, 20, ... 500 ms) and the STATUS of
+// tick 500, the last two only once something sends them.
+TEST(FirmwareSchedule, TicksWithoutPollLoseNoFrame) {
+  FakeHal hal;
+  Firmware fw(hal, testConfig());
+  openSession(fw, hal);
+  for (int i = 0; i < 500; ++i) fw.tick();
+  auto frames = hal.framesSent();
+  EXPECT_EQ(ofType(frames, proto::MsgType::kTelemetry).size(), 49u);
+  EXPECT_TRUE(ofType(frames, proto::MsgType::kStatus).empty());
+  fw.sendPending();
+  const auto more = hal.framesSent();
+  frames.insert(frames.end(), more.begin(), more.end());
+  const auto tel = ofType(frames, proto::MsgType::kTelemetry);
+  ASSERT_EQ(tel.size(), 50u);
+  for (std::size_t i = 0; i < tel.size(); ++i) {
+    proto::TelemetryMsg t;
+    ASSERT_TRUE(proto::unpack(tel[i], t));
+    EXPECT_EQ(t.mcu_time_us, 10000u * (i + 1));
+  }
+  const auto st = ofType(frames, proto::MsgType::kStatus);
+  ASSERT_EQ(st.size(), 1u);
+  proto::StatusMsg s;
+  ASSERT_TRUE(proto::unpack(st[0], s));
+  EXPECT_EQ(s.mcu_time_us, 500000u);
+  EXPECT_EQ(frames.back().type, static_cast<std::uint8_t>(proto::MsgType::kStatus));
+}
+
+// The board's main loop reports the ticks it dropped; they add up.
+TEST(FirmwareCounters, MissedTicksAddUp) {
+  FakeHal hal;
+  Firmware fw(hal, testConfig());
+  EXPECT_EQ(fw.counters().tick_overruns, 0u);
+  fw.noteMissedTicks(3);
+  fw.noteMissedTicks(1);
+  EXPECT_EQ(fw.counters().tick_overruns, 4u);
+  fw.reboot(7);
+  EXPECT_EQ(fw.counters().tick_overruns, 0u);
 }
 
 // --- counters -------------------------------------------------------------------------

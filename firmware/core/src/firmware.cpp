@@ -73,6 +73,7 @@ void Firmware::bootState() {
   tx_seq_ = 0;
   telemetry_ = proto::TelemetryMsg{};
   telemetry_count_ = 0;
+  telemetry_due_ = status_due_ = false;
   counters_ = Counters{};
   tick_stats_ = TickStats{};
   parser_ = proto::FrameParser{};
@@ -112,6 +113,9 @@ void Firmware::stopAndResetLoops() {
 }
 
 void Firmware::tick() {
+  // The frames of the previous tick, if no poll() ran since: sent before
+  // ticks_ moves on, as their stamps say.
+  if (telemetry_due_ || status_due_) sendPending();
   const std::uint32_t start_us = hal_.microseconds();
   ++ticks_;
   readSensors();
@@ -129,9 +133,8 @@ void Firmware::tick() {
   }
   if (--status_countdown_ == 0) {
     status_countdown_ = statusPeriod();
-    sendStatus();
+    status_due_ = true;  // sendStatus() in sendPending(), before ticks_ changes
   }
-  flushTx();
   blinkLed();
   hal_.kickWatchdog();
   tick_stats_.last_us = hal_.microseconds() - start_us;
@@ -220,7 +223,20 @@ void Firmware::packTelemetry() {
   t.setpoint_seq = setpoint_seq_;
   imu_new_ = false;
   ++telemetry_count_;
-  if (session_) send(t);
+  telemetry_due_ = session_;
+}
+
+void Firmware::sendPending() {
+  // The order tick() sent them in: TELEMETRY, then STATUS.
+  if (telemetry_due_) {
+    telemetry_due_ = false;
+    send(telemetry_);
+  }
+  if (status_due_) {
+    status_due_ = false;
+    sendStatus();
+  }
+  flushTx();
 }
 
 void Firmware::sendStatus() {
@@ -299,6 +315,9 @@ proto::AckResult Firmware::setGains(Real kp, Real ti_s, Real td_s) {
 // --- UART session --------------------------------------------------------------
 
 void Firmware::poll() {
+  // First the frames of the last tick: replies to the bytes read below follow
+  // them on the wire, as they did when tick() sent its frames itself.
+  sendPending();
   std::uint8_t buf[64];
   for (;;) {
     const std::size_t n = hal_.uartRead(buf, sizeof buf);

@@ -12,7 +12,8 @@
 /// Use:
 ///   omni_fw::Firmware fw(hal, config);   // boots: motors off, counters at 0
 ///   every tick_period_us:  fw.tick();    // timer interrupt or paced main loop
-///   in the main loop:      fw.poll();    // UART bytes -> frames -> replies
+///   in the main loop:      fw.poll();    // the tick's frames, then UART bytes -> frames -> replies
+///   (a board without a UART session: fw.sendPending() after each fw.tick())
 #pragma once
 
 #include <array>
@@ -37,6 +38,7 @@ struct Counters {
   std::uint32_t setpoints_applied = 0;  ///< SET_SPEEDS (or direct commands) taken
   std::uint32_t setpoints_clamped = 0;  ///< of those, how many had a wheel clamped
   std::uint32_t gain_changes = 0;       ///< SET_GAINS accepted
+  std::uint32_t tick_overruns = 0;      ///< ticks the board's main loop dropped (noteMissedTicks)
 };
 
 /// Execution figures of tick() (Hal::microseconds()).
@@ -54,12 +56,25 @@ class Firmware {
   Firmware& operator=(const Firmware&) = delete;
 
   /// One control period: reads the encoders and the IMU, runs the watchdog
-  /// and the four loops, drives the motors, packs TELEMETRY/STATUS when due,
-  /// flushes the TX buffer, kicks the hardware watchdog, blinks the LED.
+  /// and the four loops, drives the motors, fills the TELEMETRY snapshot and
+  /// marks TELEMETRY/STATUS due, kicks the hardware watchdog, blinks the LED.
+  /// It encodes no frame (COBS, CRC and the TX copy cost ~5,000 instructions
+  /// on the Cortex-M4): the next poll() or sendPending() does, with the
+  /// tick's time stamps. Only if neither ran since the last tick does tick()
+  /// send the frames still due first, so none is lost.
   void tick();
-  /// Takes the UART bytes the Hal has, handles every complete frame, flushes
-  /// the TX buffer. Cheap when there is nothing to do.
+  /// Sends what the last tick() marked due (TELEMETRY in a session, then
+  /// STATUS, as tick() used to), then takes the UART bytes the Hal has,
+  /// handles every complete frame, flushes the TX buffer. Cheap when there is
+  /// nothing to do. The board's main loop runs it after every tick().
   void poll();
+  /// Encodes and queues the frames the last tick() marked due and flushes
+  /// the TX buffer, without reading the UART: for a board that runs tick()
+  /// alone (the simulator's SITL calls it right after each tick()).
+  void sendPending();
+  /// The board's main loop dropped `n` ticks (it ran too late to catch up);
+  /// counted in counters().tick_overruns.
+  void noteMissedTicks(std::uint32_t n) { counters_.tick_overruns += n; }
   /// An MCU reset without power loss: RAM state cleared, `boot_id` new,
   /// session closed, counters and clock restart at 0 (as at power-up).
   void reboot(std::uint32_t boot_id);
@@ -183,6 +198,8 @@ class Firmware {
   std::uint16_t tx_seq_ = 0;
   omni::protocol::TelemetryMsg telemetry_{};
   std::uint32_t telemetry_count_ = 0;
+  bool telemetry_due_ = false;  // telemetry_ still to be sent (tick() -> sendPending())
+  bool status_due_ = false;     // a STATUS still to be sent, stamped at ticks_
   Counters counters_{};
   TickStats tick_stats_{};
 
