@@ -62,16 +62,23 @@ firmware-bench: deps
 	@firmware/bench/run_tick_bench.sh
 
 # Writes the image to a board through an ST-LINK (st-flash from stlink-tools;
-# FLASH_TOOL=openocd uses OpenOCD's stlink + stm32f4x scripts instead).
-# Untested on hardware here (no board on this machine).
+# FLASH_TOOL=openocd uses OpenOCD's stlink + stm32f4x scripts instead), or
+# FLASH_TOOL=stm32flash PORT=/dev/ttyUSB0 through the STM32's serial
+# bootloader on USART1 (BOOT0 high; docs/firmware.md "Flashing").
+# FLASH_TOOL, PORT and FLASH_BAUD reach firmware/flash.sh in its environment
+# only, unexpanded ($(value): neither make nor a shell parses them); it checks
+# them. Untested on hardware here.
 FLASH_TOOL ?= st-flash
+PORT ?=
+FLASH_BAUD ?= 115200
+# Not exported as given: make would expand a command-line value to export it.
+unexport FLASH_TOOL PORT FLASH_BAUD
+flash: export OMNI_FLASH_TOOL = $(value FLASH_TOOL)
+flash: export OMNI_FLASH_PORT = $(value PORT)
+flash: export OMNI_FLASH_BAUD = $(value FLASH_BAUD)
+flash: export OMNI_FW_BUILD = $(FW_BUILD)
 flash: firmware
-	@if [ "$(FLASH_TOOL)" = openocd ]; then \
-	  openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
-	    -c "program $(FW_BUILD)/omni_firmware.elf verify reset exit"; \
-	else \
-	  st-flash --reset write $(FW_BUILD)/omni_firmware.bin 0x08000000; \
-	fi
+	@firmware/flash.sh
 
 clean:
 	rm -rf build install log build-sanitize install-sanitize log-sanitize build-switches build-fuzz $(FW_BUILD) firmware/build-double
