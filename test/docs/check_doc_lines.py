@@ -17,7 +17,7 @@ lines just before it, one or more markers:
 An unmarked shell block fails the check, so a new page cannot skip silently.
 Lines run one at a time (a `\\` continuation or a here-document is one line)
 with `bash -o pipefail -c`, in a temporary directory holding a copy of
-config/ and scripts/ and a link to the install tree, with the install tree's
+config/ and scripts/ and links to the install tree and firmware/, with the install tree's
 `omni` first on PATH; each must exit 0 within its limit. Background jobs are
 killed (their process group, SIGTERM then SIGKILL) at the end of the block.
 
@@ -239,6 +239,8 @@ def make_sandbox(repo, bin_dir):
         shutil.copytree(os.path.join(repo, d), os.path.join(tmp, d))
     install_root = os.path.normpath(os.path.join(bin_dir, "..", "..", ".."))
     os.symlink(install_root, os.path.join(tmp, "install"))
+    # firmware/run_qemu.sh and the image `make firmware` built (firmware/build).
+    os.symlink(os.path.join(repo, "firmware"), os.path.join(tmp, "firmware"))
     return tmp
 
 
