@@ -71,8 +71,10 @@ firmware-bench: deps
 FLASH_TOOL ?= st-flash
 PORT ?=
 FLASH_BAUD ?= 115200
-# Not exported as given: make would expand a command-line value to export it.
+# Neither exported as given nor handed to sub-makes (the firmware build's):
+# make would expand a command-line value to pass it on.
 unexport FLASH_TOOL PORT FLASH_BAUD
+MAKEOVERRIDES := $(filter-out FLASH_TOOL=% PORT=% FLASH_BAUD=%,$(value MAKEOVERRIDES))
 flash: export OMNI_FLASH_TOOL = $(value FLASH_TOOL)
 flash: export OMNI_FLASH_PORT = $(value PORT)
 flash: export OMNI_FLASH_BAUD = $(value FLASH_BAUD)

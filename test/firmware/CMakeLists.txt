@@ -11,3 +11,7 @@ endforeach()
 add_subdirectory(drivers)
 add_subdirectory(qemu)
 add_subdirectory(probe)
+
+# `make flash`'s FLASH_TOOL / PORT / FLASH_BAUD checks (nothing is flashed).
+add_test(NAME firmware_flash_settings
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/flash_settings.sh ${PROJECT_SOURCE_DIR})
