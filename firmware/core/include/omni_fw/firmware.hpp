@@ -58,8 +58,9 @@ class Firmware {
   /// One control period: reads the encoders and the IMU, runs the watchdog
   /// and the four loops, drives the motors, fills the TELEMETRY snapshot and
   /// marks TELEMETRY/STATUS due, kicks the hardware watchdog, blinks the LED.
-  /// It encodes no frame (COBS, CRC and the TX copy cost ~5,000 instructions
-  /// on the Cortex-M4): the next poll() or sendPending() does, with the
+  /// It encodes no frame (CRC, COBS and the TX copy of a TELEMETRY cost
+  /// ~3,600 instructions on the Cortex-M4, ~5,200 with a STATUS; see
+  /// docs/firmware.md): the next poll() or sendPending() does, with the
   /// tick's time stamps. Only if neither ran since the last tick does tick()
   /// send the frames still due first, so none is lost.
   void tick();
