@@ -3,7 +3,9 @@
 ///        core (firmware/core) on the simulated board (firmware/sim). One
 ///        tick = the firmware's control period: the plant runs its physics
 ///        steps with the H-bridge outputs in force, the board's registers take
-///        the new encoder counts and IMU reading, then Firmware::tick() runs.
+///        the new encoder counts and IMU reading, then Firmware::tick() runs
+///        and Firmware::sendPending() sends the frames it marked due (as the
+///        board's poll() does right after the tick).
 ///        SimRobot drives the firmware through its command interface, the
 ///        emulator through its UART: both backends run the same code.
 #pragma once
