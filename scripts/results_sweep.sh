@@ -26,7 +26,10 @@ control_entry() {
     speed_tenth) echo "{name: speed_tenth, set: {limits.max_vx_m_s: 0.08, limits.max_vy_m_s: 0.08, limits.max_wz_rad_s: 0.3}}" ;;
     accel_tenth) echo "{name: accel_tenth, set: {limits.max_ax_m_s2: 0.15, limits.max_ay_m_s2: 0.15, limits.max_alpha_rad_s2: 0.6}}" ;;
     both_tenth) echo "{name: both_tenth, set: {limits.max_vx_m_s: 0.08, limits.max_vy_m_s: 0.08, limits.max_wz_rad_s: 0.3, limits.max_ax_m_s2: 0.15, limits.max_ay_m_s2: 0.15, limits.max_alpha_rad_s2: 0.6}}" ;;
-    *) echo "results_sweep: unknown control '$1' (default speed_fifth speed_tenth accel_tenth both_tenth)" >&2; exit 2 ;;
+    speed_tenth_track10) echo "{name: speed_tenth_track10, set: {limits.max_vx_m_s: 0.08, limits.max_vy_m_s: 0.08, limits.max_wz_rad_s: 0.3, estimator.gyro_bias_moving_tau_s: 10}}" ;;
+    accel_tenth_track10) echo "{name: accel_tenth_track10, set: {limits.max_ax_m_s2: 0.15, limits.max_ay_m_s2: 0.15, limits.max_alpha_rad_s2: 0.6, estimator.gyro_bias_moving_tau_s: 10}}" ;;
+    default_track10) echo "{name: default_track10, set: {estimator.gyro_bias_moving_tau_s: 10}}" ;;
+    *) echo "results_sweep: unknown control '$1' (default speed_fifth speed_tenth accel_tenth both_tenth, and speed_tenth_track10 accel_tenth_track10 default_track10 with the moving bias tracker)" >&2; exit 2 ;;
   esac
 }
 
