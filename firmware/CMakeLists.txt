@@ -69,3 +69,12 @@ else()
   # Until the firmware core exists, the release image is the smoke app.
   omni_fw_image(omni_firmware stm32/smoke_main.cpp)
 endif()
+
+# The processor-in-the-loop image (docs/firmware.md "Processor in the loop"):
+# the same core, start-up, clocks, SysTick and USART1 host link, with the
+# sensors and actuators on a plant link (USART2) for `omni mcu-emulator
+# --firmware`. QEMU only.
+add_library(omni_fw_pil_hal STATIC stm32/pil_board_hal.cpp stm32/usart2.cpp)
+target_link_libraries(omni_fw_pil_hal PUBLIC omni_fw_board omni_fw_core_arm)
+omni_fw_image(omni_firmware_pil stm32/pil_main.cpp)
+target_link_libraries(omni_firmware_pil PRIVATE omni_fw_pil_hal omni_fw_board_hal)

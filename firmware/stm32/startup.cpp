@@ -27,6 +27,7 @@ void DebugMon_Handler() __attribute__((weak, alias("Default_Handler")));
 void PendSV_Handler() __attribute__((weak, alias("Default_Handler")));
 void SysTick_Handler() __attribute__((weak, alias("Default_Handler")));
 void USART1_IRQHandler() __attribute__((weak, alias("Default_Handler")));
+void USART2_IRQHandler() __attribute__((weak, alias("Default_Handler")));  // PIL plant link
 void EXTI0_IRQHandler() __attribute__((weak, alias("Default_Handler")));
 void EXTI1_IRQHandler() __attribute__((weak, alias("Default_Handler")));
 void EXTI2_IRQHandler() __attribute__((weak, alias("Default_Handler")));
@@ -60,6 +61,7 @@ constexpr VectorTable makeTable() {
   t.core[14] = SysTick_Handler;
   for (unsigned i = 0; i < kDeviceIrqs; ++i) t.irq[i] = Default_Handler;
   t.irq[kUsart1Irq] = USART1_IRQHandler;
+  t.irq[38] = USART2_IRQHandler;  // RM0090 Table 61
   t.irq[omni_fw::stm32::kIrqExti0] = EXTI0_IRQHandler;
   t.irq[omni_fw::stm32::kIrqExti1] = EXTI1_IRQHandler;
   t.irq[omni_fw::stm32::kIrqExti2] = EXTI2_IRQHandler;

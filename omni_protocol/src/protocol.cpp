@@ -77,6 +77,12 @@ std::size_t payloadSize(std::uint8_t type) {
       return 8;
     case MsgType::kAck:
       return 4;
+    case MsgType::kPlantSensors:
+      return 12;
+    case MsgType::kPlantImu:
+      return 19;
+    case MsgType::kPlantDuties:
+      return 20;
   }
   return 0;
 }
@@ -271,6 +277,25 @@ void pack(const AckMsg& m, std::uint8_t* p) {
   w.u8(m.result);
 }
 
+void pack(const PlantSensorsMsg& m, std::uint8_t* p) {
+  Writer w{p};
+  w.u8(m.tick_low);
+  for (auto v : m.motor_delta) w.i16(v);
+  for (auto v : m.follower_delta) w.u8(static_cast<std::uint8_t>(v));
+}
+void pack(const PlantImuMsg& m, std::uint8_t* p) {
+  Writer w{p};
+  w.u8(m.tick_low);
+  for (auto v : m.accel_raw) w.i16(v);
+  for (auto v : m.gyro_raw) w.i16(v);
+  for (auto v : m.mag_raw) w.i16(v);
+}
+void pack(const PlantDutiesMsg& m, std::uint8_t* p) {
+  Writer w{p};
+  w.u32(m.tick);
+  for (auto v : m.duty) w.f32(v);
+}
+
 // --- unpack -----------------------------------------------------------------
 bool unpack(const Frame& f, HelloMsg& m) {
   if (!is(f, MsgType::kHello)) return false;
@@ -357,6 +382,31 @@ bool unpack(const Frame& f, AckMsg& m) {
   m.acked_type = r.u8();
   m.acked_seq = r.u16();
   m.result = r.u8();
+  return true;
+}
+
+bool unpack(const Frame& f, PlantSensorsMsg& m) {
+  if (!is(f, MsgType::kPlantSensors)) return false;
+  Reader r{f.payload.data()};
+  m.tick_low = r.u8();
+  for (auto& v : m.motor_delta) v = r.i16();
+  for (auto& v : m.follower_delta) v = static_cast<std::int8_t>(r.u8());
+  return true;
+}
+bool unpack(const Frame& f, PlantImuMsg& m) {
+  if (!is(f, MsgType::kPlantImu)) return false;
+  Reader r{f.payload.data()};
+  m.tick_low = r.u8();
+  for (auto& v : m.accel_raw) v = r.i16();
+  for (auto& v : m.gyro_raw) v = r.i16();
+  for (auto& v : m.mag_raw) v = r.i16();
+  return true;
+}
+bool unpack(const Frame& f, PlantDutiesMsg& m) {
+  if (!is(f, MsgType::kPlantDuties)) return false;
+  Reader r{f.payload.data()};
+  m.tick = r.u32();
+  for (auto& v : m.duty) v = r.f32();
   return true;
 }
 

@@ -42,6 +42,11 @@ enum class MsgType : std::uint8_t {
   kStatus = 0x43,         ///< MCU: fault flags and link counters (2 Hz)
   kHeartbeatEcho = 0x44,  ///< MCU: reply to kHeartbeat
   kAck = 0x45,            ///< MCU: result of kSetGains (and rejected kHello)
+  // The plant link of the processor-in-the-loop image (USART2 in QEMU,
+  // docs/firmware.md "Processor in the loop"); never on the host link.
+  kPlantSensors = 0x20,  ///< plant: encoder and follower counts gained in one tick
+  kPlantImu = 0x21,      ///< plant: a new IMU reading (register units)
+  kPlantDuties = 0x60,   ///< PIL MCU: the four signed duties after one tick, stamped with it
 };
 
 /// Payload size of each type (fixed; a frame of another size is rejected).
@@ -139,6 +144,34 @@ struct AckMsg {  // 4 bytes
   std::uint8_t result = 0;  ///< AckResult
 };
 
+/// kPlantSensors (12 bytes): the counts the board's counters gained during
+/// the last tick's physics (what the plant did with the previous duties),
+/// for MCU tick `tick_low` (low 8 bits: a check that the two sides are in
+/// step). Deltas, not counts: every byte from the plant into QEMU costs a
+/// round of QEMU's main loop (docs/firmware.md, measured), so the frame is
+/// as short as the physics allows (a wheel turns < 32767 counts per ms).
+struct PlantSensorsMsg {
+  std::uint8_t tick_low = 0;
+  std::array<std::int16_t, 4> motor_delta{};    ///< motor encoder counts gained this tick
+  std::array<std::int8_t, 3> follower_delta{};  ///< follower counts gained this tick
+};
+
+/// kPlantImu (19 bytes): a new IMU reading for MCU tick `tick_low`, sent just
+/// before that tick's kPlantSensors (at the IMU's rate, not every tick).
+struct PlantImuMsg {
+  std::uint8_t tick_low = 0;
+  std::array<std::int16_t, 3> accel_raw{};  ///< LSB kAccelLsbMs2, body axes
+  std::array<std::int16_t, 3> gyro_raw{};   ///< LSB kGyroLsbRadS
+  std::array<std::int16_t, 3> mag_raw{};    ///< LSB kMagLsbTesla
+};
+
+/// kPlantDuties (20 bytes): the H-bridge outputs the firmware set in tick
+/// `tick` (0: at boot, before any tick), duty in [-1, 1], negative = reverse.
+struct PlantDutiesMsg {
+  std::uint32_t tick = 0;
+  std::array<float, 4> duty{};
+};
+
 // ---------------------------------------------------------------------------
 // Primitives
 // ---------------------------------------------------------------------------
@@ -189,6 +222,9 @@ void pack(const TelemetryMsg& m, std::uint8_t* p);
 void pack(const StatusMsg& m, std::uint8_t* p);
 void pack(const HeartbeatEchoMsg& m, std::uint8_t* p);
 void pack(const AckMsg& m, std::uint8_t* p);
+void pack(const PlantSensorsMsg& m, std::uint8_t* p);
+void pack(const PlantImuMsg& m, std::uint8_t* p);
+void pack(const PlantDutiesMsg& m, std::uint8_t* p);
 bool unpack(const Frame& f, HelloMsg& m);
 bool unpack(const Frame& f, SetSpeedsMsg& m);
 bool unpack(const Frame& f, SetGainsMsg& m);
@@ -198,6 +234,9 @@ bool unpack(const Frame& f, TelemetryMsg& m);
 bool unpack(const Frame& f, StatusMsg& m);
 bool unpack(const Frame& f, HeartbeatEchoMsg& m);
 bool unpack(const Frame& f, AckMsg& m);
+bool unpack(const Frame& f, PlantSensorsMsg& m);
+bool unpack(const Frame& f, PlantImuMsg& m);
+bool unpack(const Frame& f, PlantDutiesMsg& m);
 
 /// The MsgType of each message struct.
 constexpr MsgType typeOf(const HelloMsg&) { return MsgType::kHello; }
@@ -209,6 +248,9 @@ constexpr MsgType typeOf(const TelemetryMsg&) { return MsgType::kTelemetry; }
 constexpr MsgType typeOf(const StatusMsg&) { return MsgType::kStatus; }
 constexpr MsgType typeOf(const HeartbeatEchoMsg&) { return MsgType::kHeartbeatEcho; }
 constexpr MsgType typeOf(const AckMsg&) { return MsgType::kAck; }
+constexpr MsgType typeOf(const PlantSensorsMsg&) { return MsgType::kPlantSensors; }
+constexpr MsgType typeOf(const PlantImuMsg&) { return MsgType::kPlantImu; }
+constexpr MsgType typeOf(const PlantDutiesMsg&) { return MsgType::kPlantDuties; }
 
 /// Encodes a message struct as a frame.
 template <class Msg>
