@@ -11,7 +11,9 @@ add_library(omni_emulator
   src/truth_writer.cpp
   src/emulator.cpp
   src/signals.cpp
-  src/mcu_emulator.cpp)
+  src/mcu_emulator.cpp
+  src/qemu_process.cpp
+  src/pil_emulator.cpp)
 target_include_directories(omni_emulator PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

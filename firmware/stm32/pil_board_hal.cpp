@@ -32,7 +32,9 @@ bool PilBoardHal::sensorsReadyFor(std::uint32_t tick) {
       const proto::Frame& f = parser_.frame();
       proto::PlantImuMsg imu;
       proto::PlantSensorsMsg m;
-      if (proto::unpack(f, imu) && imu.tick_low == low) {
+      if (proto::unpack(f, config_)) {
+        have_config_ = true;
+      } else if (proto::unpack(f, imu) && imu.tick_low == low) {
         imu_.accel = imu.accel_raw;
         imu_.gyro = imu.gyro_raw;
         imu_.mag = imu.mag_raw;

@@ -32,6 +32,9 @@ class PilBoardHal final : public Hal {
   /// `tick` have been added to the counters (a frame for another tick is
   /// counted and dropped).
   bool sensorsReadyFor(std::uint32_t tick);
+  /// The wheel-loop settings the plant sent at boot (PLANT_CONFIG), if any.
+  bool haveConfig() const { return have_config_; }
+  const omni::protocol::PlantConfigMsg& plantConfig() const { return config_; }
   /// PLANT_SENSORS frames dropped because they were not for the next tick.
   std::uint32_t outOfStep() const { return out_of_step_; }
 
@@ -59,6 +62,8 @@ class PilBoardHal final : public Hal {
   std::uint32_t latched_tick_ = 0;  // the tick whose sensors are in the counters
   ImuRaw imu_{};
   bool imu_new_ = false;
+  omni::protocol::PlantConfigMsg config_{};
+  bool have_config_ = false;
   std::array<float, kNumMotors> duty_{};
   omni::protocol::FrameParser parser_{};
   std::uint16_t tx_seq_ = 0;

@@ -6,7 +6,9 @@
 // duties go back stamped with n. While it waits, the main loop serves the
 // host link and sleeps in WFI (USART1/USART2/SysTick interrupts wake it).
 // Until the plant answers, the boot PLANT_DUTIES (tick 0) is repeated every
-// 100 ms of SysTick time.
+// 100 ms of SysTick time. The plant's answer carries robot.yaml's wheel-loop
+// settings (PLANT_CONFIG); an invalid set leaves the core's motors off
+// (Firmware's own validate(), PLANT_FAULT), as any bad configuration.
 #include <cstdint>
 
 #include "boot_id.hpp"
@@ -57,6 +59,13 @@ int main() {
     sleepUntilInterrupt(hal, 1);
   }
   omni_fw::Config config;
+  if (hal.haveConfig()) {  // robot.yaml's loops, as the SITL emulator runs them
+    config.kp_v_per_rad_s = hal.plantConfig().kp_v_per_rad_s;
+    config.ti_s = hal.plantConfig().ti_s;
+    config.td_s = hal.plantConfig().td_s;
+    config.derivative_filter_tau_s = hal.plantConfig().derivative_filter_tau_s;
+    config.max_wheel_speed_rad_s = hal.plantConfig().max_wheel_speed_rad_s;
+  }
   config.boot_id = makeBootId(clocks.emulator);
   config.tick_period_us = 1000000u / kTickHz;
   static omni_fw::Firmware firmware(hal, config);

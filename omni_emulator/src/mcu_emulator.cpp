@@ -5,6 +5,7 @@
 #include <string>
 
 #include "omni_config/terminal_text.hpp"
+#include "omni_emulator/pil_emulator.hpp"
 #include "omni_emulator/signals.hpp"
 
 namespace omni {
@@ -17,10 +18,13 @@ int runMcuEmulatorCli(int argc, char** argv) {
   if (r != 0) return r;
   installStopSignals();
   try {
-    const int code = runMcuEmulator(o, stopRequested(), [](const std::string& path) {
+    const auto on_ready = [](const std::string& path) {
       std::printf("%s\n", path.c_str());
       std::fflush(stdout);
-    });
+    };
+    // --firmware: the real image in QEMU (processor in the loop).
+    const int code = o.firmware.empty() ? runMcuEmulator(o, stopRequested(), on_ready)
+                                        : runPilEmulator(o, stopRequested(), on_ready);
     // Stopped by a signal: the shell's convention, 128 + signal number
     // (130 SIGINT, 143 SIGTERM).
     if (stopSignal() != 0) return 128 + stopSignal();

@@ -56,13 +56,19 @@ constexpr const char* kUsage =
     "  --truth-out FILE    ground-truth trace (evaluation only): 10 Hz 'T' lines, final 'F' line\n"
     "  --duration S        exit after S plant seconds [s] (default: until SIGINT/SIGTERM)\n"
     "  --verbose           events on stderr\n"
+    "  --firmware ELF      processor in the loop: boot ELF (firmware/build/omni_firmware_pil.elf)\n"
+    "                      in qemu-system-arm; its USART1 is the pty, its plant link (USART2)\n"
+    "                      the Bullet plant, in lock-step per 1 ms tick; not with the line and\n"
+    "                      fault options, --period-ms or --watchdog-ms (the image's own);\n"
+    "                      --speed caps the pace (docs/firmware.md, Processor in the loop)\n"
     "  -h, --help          this text\n";
 
 const std::set<std::string> kFlags = {"help", "silence-rx", "verbose"};
 const std::set<std::string> kOptions = {
     "robot",     "plant",       "noise",     "seed",    "start",     "baud",       "speed",
     "period-ms", "watchdog-ms", "drop",      "corrupt", "fault-dir", "silence-at", "silence-ms",
-    "reset-at",  "unplug-at",   "unplug-ms", "link",    "truth-out", "duration"};
+    "reset-at",  "unplug-at",   "unplug-ms", "link",    "truth-out", "duration",
+    "firmware"};
 
 /// --start X,Y[,YAW_DEG]: two or three finite numbers.
 void parseStart(const std::string& text, EmulatorOptions& o) {
@@ -111,6 +117,7 @@ void readRobotAndLine(const Args& a, EmulatorOptions& o) {
     if (o.duration_s < 0) throw UsageError("--duration: must be >= 0");
   }
   if (a.flag("verbose")) o.verbose = true;
+  o.firmware = a.value("firmware", o.firmware);
 }
 
 /// The faults to inject.

@@ -81,6 +81,8 @@ std::size_t payloadSize(std::uint8_t type) {
       return 12;
     case MsgType::kPlantImu:
       return 19;
+    case MsgType::kPlantConfig:
+      return 20;
     case MsgType::kPlantDuties:
       return 20;
   }
@@ -290,6 +292,14 @@ void pack(const PlantImuMsg& m, std::uint8_t* p) {
   for (auto v : m.gyro_raw) w.i16(v);
   for (auto v : m.mag_raw) w.i16(v);
 }
+void pack(const PlantConfigMsg& m, std::uint8_t* p) {
+  Writer w{p};
+  w.f32(m.kp_v_per_rad_s);
+  w.f32(m.ti_s);
+  w.f32(m.td_s);
+  w.f32(m.derivative_filter_tau_s);
+  w.f32(m.max_wheel_speed_rad_s);
+}
 void pack(const PlantDutiesMsg& m, std::uint8_t* p) {
   Writer w{p};
   w.u32(m.tick);
@@ -400,6 +410,16 @@ bool unpack(const Frame& f, PlantImuMsg& m) {
   for (auto& v : m.accel_raw) v = r.i16();
   for (auto& v : m.gyro_raw) v = r.i16();
   for (auto& v : m.mag_raw) v = r.i16();
+  return true;
+}
+bool unpack(const Frame& f, PlantConfigMsg& m) {
+  if (!is(f, MsgType::kPlantConfig)) return false;
+  Reader r{f.payload.data()};
+  m.kp_v_per_rad_s = r.f32();
+  m.ti_s = r.f32();
+  m.td_s = r.f32();
+  m.derivative_filter_tau_s = r.f32();
+  m.max_wheel_speed_rad_s = r.f32();
   return true;
 }
 bool unpack(const Frame& f, PlantDutiesMsg& m) {

@@ -42,6 +42,9 @@ struct EmulatorOptions {
   std::string truth_out;           ///< ground-truth trace file (evaluation only)
   double duration_s = 0.0;         ///< exit after this plant time; 0 = until SIGINT/SIGTERM
   bool verbose = false;            ///< events on stderr
+  /// Processor in the loop: boot this firmware image (omni_firmware_pil.elf)
+  /// in QEMU instead of running the firmware core on the host; "" = SITL.
+  std::string firmware;
 };
 
 /// Parses flags (argv[0] is the command name). Returns 0 and fills `out`, 1

@@ -46,6 +46,7 @@ enum class MsgType : std::uint8_t {
   // docs/firmware.md "Processor in the loop"); never on the host link.
   kPlantSensors = 0x20,  ///< plant: encoder and follower counts gained in one tick
   kPlantImu = 0x21,      ///< plant: a new IMU reading (register units)
+  kPlantConfig = 0x22,   ///< plant: the wheel loops' settings, once at boot
   kPlantDuties = 0x60,   ///< PIL MCU: the four signed duties after one tick, stamped with it
 };
 
@@ -165,6 +166,15 @@ struct PlantImuMsg {
   std::array<std::int16_t, 3> mag_raw{};    ///< LSB kMagLsbTesla
 };
 
+/// kPlantConfig (20 bytes): robot.yaml's wheel-loop settings, sent with the
+/// answer to the boot PLANT_DUTIES, so that the image in the loop runs the
+/// loops the SITL emulator runs (the release image has them compiled in).
+struct PlantConfigMsg {
+  float kp_v_per_rad_s = 0.f, ti_s = 0.f, td_s = 0.f;
+  float derivative_filter_tau_s = 0.f;
+  float max_wheel_speed_rad_s = 0.f;
+};
+
 /// kPlantDuties (20 bytes): the H-bridge outputs the firmware set in tick
 /// `tick` (0: at boot, before any tick), duty in [-1, 1], negative = reverse.
 struct PlantDutiesMsg {
@@ -224,6 +234,7 @@ void pack(const HeartbeatEchoMsg& m, std::uint8_t* p);
 void pack(const AckMsg& m, std::uint8_t* p);
 void pack(const PlantSensorsMsg& m, std::uint8_t* p);
 void pack(const PlantImuMsg& m, std::uint8_t* p);
+void pack(const PlantConfigMsg& m, std::uint8_t* p);
 void pack(const PlantDutiesMsg& m, std::uint8_t* p);
 bool unpack(const Frame& f, HelloMsg& m);
 bool unpack(const Frame& f, SetSpeedsMsg& m);
@@ -236,6 +247,7 @@ bool unpack(const Frame& f, HeartbeatEchoMsg& m);
 bool unpack(const Frame& f, AckMsg& m);
 bool unpack(const Frame& f, PlantSensorsMsg& m);
 bool unpack(const Frame& f, PlantImuMsg& m);
+bool unpack(const Frame& f, PlantConfigMsg& m);
 bool unpack(const Frame& f, PlantDutiesMsg& m);
 
 /// The MsgType of each message struct.
@@ -250,6 +262,7 @@ constexpr MsgType typeOf(const HeartbeatEchoMsg&) { return MsgType::kHeartbeatEc
 constexpr MsgType typeOf(const AckMsg&) { return MsgType::kAck; }
 constexpr MsgType typeOf(const PlantSensorsMsg&) { return MsgType::kPlantSensors; }
 constexpr MsgType typeOf(const PlantImuMsg&) { return MsgType::kPlantImu; }
+constexpr MsgType typeOf(const PlantConfigMsg&) { return MsgType::kPlantConfig; }
 constexpr MsgType typeOf(const PlantDutiesMsg&) { return MsgType::kPlantDuties; }
 
 /// Encodes a message struct as a frame.
