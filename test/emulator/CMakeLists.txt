@@ -11,3 +11,13 @@ foreach(source ${OMNI_EMULATOR_TEST_SOURCES})
   target_compile_definitions(emulator_${name} PRIVATE OMNI_MCU_EMULATOR_PATH="$<TARGET_FILE:omni_mcu_emulator>")
   add_dependencies(emulator_${name} omni_mcu_emulator)
 endforeach()
+
+# Processor in the loop (test_pil.cpp): `omni mcu-emulator --firmware` on the
+# image `make firmware` builds (`make test` runs it first).
+if(TARGET emulator_test_pil)
+  target_compile_definitions(emulator_test_pil PRIVATE
+    OMNI_FIRMWARE_PIL_ELF="${PROJECT_SOURCE_DIR}/firmware/build/omni_firmware_pil.elf"
+    OMNI_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    OMNI_CLI_EXE="$<TARGET_FILE:omni>")
+  add_dependencies(emulator_test_pil omni)
+endif()
