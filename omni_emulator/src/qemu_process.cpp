@@ -44,6 +44,7 @@ QemuProcess::QemuProcess(const std::string& elf, std::uint32_t entropy) {
   if (pid_ == 0) {
     dup2(out[1], STDOUT_FILENO);
     std::vector<char*> a;
+    a.reserve(args.size() + 1);
     for (const auto& s : args) a.push_back(const_cast<char*>(s.c_str()));
     a.push_back(nullptr);
     execvp(a[0], a.data());

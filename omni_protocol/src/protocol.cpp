@@ -82,7 +82,6 @@ std::size_t payloadSize(std::uint8_t type) {
     case MsgType::kPlantImu:
       return 19;
     case MsgType::kPlantConfig:
-      return 20;
     case MsgType::kPlantDuties:
       return 20;
   }

@@ -87,7 +87,10 @@ double motionStart(const std::vector<TruthLine>& tr) {
 /// `a` after its start of motion, `b` shifted in time by `offset_s`.
 double maxGapM(const std::vector<TruthLine>& a, const std::vector<TruthLine>& b, double offset_s) {
   double gap = 0.0;
-  for (double t = motionStart(a); t < a.back().t && t + offset_s < b.back().t; t += 1.0) {
+  const double t0 = motionStart(a);
+  for (int k = 0;; ++k) {
+    const double t = t0 + k;
+    if (t >= a.back().t || t + offset_s >= b.back().t) break;
     double xa, ya, xb, yb;
     at(a, t, xa, ya);
     at(b, t + offset_s, xb, yb);
