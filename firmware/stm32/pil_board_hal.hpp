@@ -53,6 +53,8 @@ class PilBoardHal final : public Hal {
   std::size_t uartWrite(const std::uint8_t* data, std::size_t size) override;
   void kickWatchdog() override {}  // QEMU has no IWDG (and the image runs only there)
   void setStatusLed(bool on) override;
+  // With Hal::boardFaults() (added on another branch): return g_board_faults
+  // (stm32/wait.hpp), as the board HAL does.
 
  private:
   // The counter registers: 0 at reset, as the board's timers; the plant
