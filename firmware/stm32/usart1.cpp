@@ -1,22 +1,22 @@
 #include "usart1.hpp"
 
 #include "regs.hpp"
+#include "usart_ring.hpp"
 #include "wait.hpp"
 
 namespace omni_fw {
 namespace stm32 {
 
 namespace {
-// Power-of-two rings indexed by free-running counters: the ISR only writes
-// rx_head, the main loop only rx_tail (single producer, single consumer).
+// Power-of-two rings: the RX ring is the shared one (usart_ring.hpp); the TX
+// ring is the main loop's only.
 constexpr std::uint32_t kRxSize = 256;  // 22 ms of line at 115200: > 2 ticks of margin
 constexpr std::uint32_t kTxSize = 512;  // 8 telemetry frames
 static_assert((kRxSize & (kRxSize - 1)) == 0 && (kTxSize & (kTxSize - 1)) == 0,
               "rings are powers of two");
 
-std::uint8_t g_rx[kRxSize];
-volatile std::uint32_t g_rx_head = 0;  // written by the ISR
-volatile std::uint32_t g_rx_tail = 0;  // written by the main loop, read by the ISR
+UsartRxRing<kRxSize> g_rx;
+volatile UsartRxCounters g_rx_counters{};
 std::uint8_t g_tx[kTxSize];
 std::uint32_t g_tx_head = 0, g_tx_tail = 0;  // main loop only
 volatile UsartCounters g_counters{};
@@ -46,12 +46,7 @@ void usart1Init(std::uint32_t pclk2_hz, std::uint32_t baud) {
 }
 
 std::size_t usart1Read(std::uint8_t* out, std::size_t capacity) {
-  const std::uint32_t head = g_rx_head;
-  std::size_t n = 0;
-  std::uint32_t tail = g_rx_tail;
-  while (tail != head && n < capacity) out[n++] = g_rx[tail++ & (kRxSize - 1)];
-  g_rx_tail = tail;
-  return n;
+  return g_rx.read(out, capacity);
 }
 
 std::size_t usart1Write(const std::uint8_t* data, std::size_t size) {
@@ -82,9 +77,9 @@ void usart1WriteBlocking(const char* text) {
 
 UsartCounters usart1Counters() {
   UsartCounters c;
-  c.rx_overruns = g_counters.rx_overruns;
-  c.rx_noise_framing = g_counters.rx_noise_framing;
-  c.rx_ring_full = g_counters.rx_ring_full;
+  c.rx_overruns = g_rx_counters.overruns;
+  c.rx_noise_framing = g_rx_counters.noise_framing;
+  c.rx_ring_full = g_rx_counters.ring_full;
   c.tx_ring_full = g_counters.tx_ring_full;
   return c;
 }
@@ -94,21 +89,5 @@ UsartCounters usart1Counters() {
 
 extern "C" void USART1_IRQHandler() {
   using namespace omni_fw::stm32;
-  UsartRegs& u = usart1();
-  // Reading SR then DR clears RXNE and the error flags (RM0090 section 30.6.1).
-  const std::uint32_t sr = u.SR;
-  if ((sr & (usart_bits::kSrRxne | usart_bits::kSrOre)) == 0) return;
-  const auto byte = static_cast<std::uint8_t>(u.DR);
-  if ((sr & usart_bits::kSrOre) != 0) g_counters.rx_overruns = g_counters.rx_overruns + 1;
-  if ((sr & (usart_bits::kSrFe | usart_bits::kSrNf | usart_bits::kSrPe)) != 0) {
-    g_counters.rx_noise_framing = g_counters.rx_noise_framing + 1;
-  }
-  if ((sr & usart_bits::kSrRxne) == 0) return;
-  const std::uint32_t head = g_rx_head;
-  if (head - g_rx_tail >= kRxSize) {
-    g_counters.rx_ring_full = g_counters.rx_ring_full + 1;
-    return;
-  }
-  g_rx[head & (kRxSize - 1)] = byte;
-  g_rx_head = head + 1;
+  g_rx.onInterrupt(usart1(), g_rx_counters);
 }

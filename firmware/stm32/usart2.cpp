@@ -1,25 +1,23 @@
 #include "usart2.hpp"
 
 #include "regs.hpp"
+#include "usart_ring.hpp"
 #include "wait.hpp"
 
 namespace omni_fw {
 namespace stm32 {
 
 namespace {
-// 2 KiB: ~40 sensor frames, far more than one tick's worth (one frame per tick).
+// 2 KiB: ~100 sensor frames, far more than one tick's worth (one frame per tick).
 constexpr std::uint32_t kRxSize = 2048;
-static_assert((kRxSize & (kRxSize - 1)) == 0, "the ring is a power of two");
 constexpr unsigned kIrqUsart2 = 38;        // RM0090 Table 61
 constexpr std::uint32_t kApb1Usart2 = 1u << 17;  // RCC_APB1ENR USART2EN
 constexpr std::uint32_t kTxePolls = 20000;
 
 inline UsartRegs& usart2() { return at<UsartRegs>(0x40004400); }
 
-std::uint8_t g_rx[kRxSize];
-volatile std::uint32_t g_rx_head = 0;  // written by the ISR
-volatile std::uint32_t g_rx_tail = 0;  // written by the main loop
-volatile std::uint32_t g_rx_lost = 0;
+UsartRxRing<kRxSize> g_rx;
+volatile UsartRxCounters g_rx_counters{};
 }  // namespace
 
 void usart2Init(std::uint32_t pclk1_hz, std::uint32_t baud) {
@@ -40,12 +38,7 @@ void usart2Init(std::uint32_t pclk1_hz, std::uint32_t baud) {
 }
 
 std::size_t usart2Read(std::uint8_t* out, std::size_t capacity) {
-  const std::uint32_t head = g_rx_head;
-  std::size_t n = 0;
-  std::uint32_t tail = g_rx_tail;
-  while (tail != head && n < capacity) out[n++] = g_rx[tail++ & (kRxSize - 1)];
-  g_rx_tail = tail;
-  return n;
+  return g_rx.read(out, capacity);
 }
 
 std::size_t usart2Write(const std::uint8_t* data, std::size_t size) {
@@ -58,24 +51,12 @@ std::size_t usart2Write(const std::uint8_t* data, std::size_t size) {
   return size;
 }
 
-std::uint32_t usart2RxLost() { return g_rx_lost; }
+std::uint32_t usart2RxLost() { return g_rx_counters.overruns + g_rx_counters.ring_full; }
 
 }  // namespace stm32
 }  // namespace omni_fw
 
 extern "C" void USART2_IRQHandler() {
   using namespace omni_fw::stm32;
-  UsartRegs& u = usart2();
-  const std::uint32_t sr = u.SR;  // SR then DR clears RXNE and the error flags
-  if ((sr & (usart_bits::kSrRxne | usart_bits::kSrOre)) == 0) return;
-  const auto byte = static_cast<std::uint8_t>(u.DR);
-  if ((sr & usart_bits::kSrOre) != 0) g_rx_lost = g_rx_lost + 1;
-  if ((sr & usart_bits::kSrRxne) == 0) return;
-  const std::uint32_t head = g_rx_head;
-  if (head - g_rx_tail >= kRxSize) {
-    g_rx_lost = g_rx_lost + 1;
-    return;
-  }
-  g_rx[head & (kRxSize - 1)] = byte;
-  g_rx_head = head + 1;
+  g_rx.onInterrupt(usart2(), g_rx_counters);
 }

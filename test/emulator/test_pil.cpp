@@ -144,7 +144,8 @@ TEST(Pil, SquareReachesEveryWaypointAndAgreesWithSitl) {
 }
 
 // The image's motor watchdog (500 ms) stops the plant: wheels turning 0.4 s
-// after the last set point, stopped (and WATCHDOG_STOP) 0.6 s after it.
+// after the last set point, stopped (and WATCHDOG_STOP) 0.6 s after it, and
+// in the plant's truth the robot spinning at 0.3 s and standing from 0.8 s.
 TEST(Pil, WatchdogStopsThePlantHalfASecondAfterTheLastSetPoint) {
   SKIP_WITHOUT_QEMU();
   TempDir dir;
@@ -167,10 +168,24 @@ TEST(Pil, WatchdogStopsThePlantHalfASecondAfterTheLastSetPoint) {
   while (s.stamp_s < last_setpoint_s + 0.6) ASSERT_TRUE(robot.waitForSample(s, 10.0));
   EXPECT_NEAR(s.wheel_speed_rad_s[0], 0.0, 0.2);
   EXPECT_TRUE(robot.stats().mcu_flags & omni::protocol::kFlagWatchdogStop);
+  // The plant's truth, on the same clock (plant time = MCU ticks + the boot
+  // tick): spinning 0.3 s after the last set point, standing from 0.8 s.
+  while (s.stamp_s < last_setpoint_s + 0.95) ASSERT_TRUE(robot.waitForSample(s, 10.0));
   const auto truth = readTruth(dir.file("truth.txt"));
-  ASSERT_FALSE(truth.empty());
-  EXPECT_LT(std::abs(truth.back().wz), 0.05);
-  EXPECT_LT(std::hypot(truth.back().vx, truth.back().vy), 0.01);
+  int spinning = 0, standing = 0;
+  for (const TruthLine& l : truth) {
+    if (std::abs(l.t - (last_setpoint_s + 0.3)) < 0.051) {
+      EXPECT_GT(std::abs(l.wz), 0.5) << "t " << l.t;
+      ++spinning;
+    }
+    if (l.t >= last_setpoint_s + 0.8) {
+      EXPECT_LT(std::abs(l.wz), 0.05) << "t " << l.t;
+      EXPECT_LT(std::hypot(l.vx, l.vy), 0.01) << "t " << l.t;
+      ++standing;
+    }
+  }
+  EXPECT_GE(spinning, 1);
+  EXPECT_GE(standing, 1);
 }
 
 TEST(Pil, OptionsThatCannotApplyAreRefusedWithTheReason) {
