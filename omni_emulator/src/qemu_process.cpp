@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,6 +43,7 @@ QemuProcess::QemuProcess(const std::string& elf, std::uint32_t entropy) {
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("--firmware: fork failed");
   if (pid_ == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // no QEMU left behind if the emulator is killed
     dup2(out[1], STDOUT_FILENO);
     std::vector<char*> a;
     a.reserve(args.size() + 1);
