@@ -43,7 +43,8 @@ bool PilBoardHal::sensorsReadyFor(std::uint32_t tick) {
         for (std::size_t w = 0; w < motor_.size(); ++w)
           motor_[w] += static_cast<std::uint32_t>(static_cast<std::int32_t>(m.motor_delta[w]));
         for (std::size_t k = 0; k < follower_.size(); ++k)
-          follower_[k] += static_cast<std::uint32_t>(static_cast<std::int32_t>(m.follower_delta[k]));
+          follower_[k] +=
+              static_cast<std::uint32_t>(static_cast<std::int32_t>(m.follower_delta[k]));
         latched_tick_ = tick;
       } else {
         ++out_of_step_;  // for another tick (a repeat of the boot exchange), or not a plant frame

@@ -39,9 +39,7 @@ class PilBoardHal final : public Hal {
   std::uint32_t outOfStep() const { return out_of_step_; }
 
   std::uint32_t microseconds() override;
-  std::uint32_t motorCounter(int wheel) override {
-    return motor_[static_cast<std::size_t>(wheel)];
-  }
+  std::uint32_t motorCounter(int wheel) override { return motor_[static_cast<std::size_t>(wheel)]; }
   std::uint32_t followerCounter(int follower) override {
     return follower_[static_cast<std::size_t>(follower)];
   }

@@ -10,7 +10,7 @@ namespace stm32 {
 namespace {
 // 2 KiB: ~100 sensor frames, far more than one tick's worth (one frame per tick).
 constexpr std::uint32_t kRxSize = 2048;
-constexpr unsigned kIrqUsart2 = 38;        // RM0090 Table 61
+constexpr unsigned kIrqUsart2 = 38;              // RM0090 Table 61
 constexpr std::uint32_t kApb1Usart2 = 1u << 17;  // RCC_APB1ENR USART2EN
 constexpr std::uint32_t kTxePolls = 20000;
 
@@ -37,9 +37,7 @@ void usart2Init(std::uint32_t pclk1_hz, std::uint32_t baud) {
   nvicEnable(kIrqUsart2, 1);
 }
 
-std::size_t usart2Read(std::uint8_t* out, std::size_t capacity) {
-  return g_rx.read(out, capacity);
-}
+std::size_t usart2Read(std::uint8_t* out, std::size_t capacity) { return g_rx.read(out, capacity); }
 
 std::size_t usart2Write(const std::uint8_t* data, std::size_t size) {
   UsartRegs& u = usart2();

@@ -16,9 +16,9 @@ namespace stm32 {
 
 /// What one USART's receiver lost or flagged (cumulative).
 struct UsartRxCounters {
-  std::uint32_t overruns = 0;        ///< ORE: a byte arrived before the previous one was read
-  std::uint32_t noise_framing = 0;   ///< NE/FE/PE on a received byte (byte kept; the CRC decides)
-  std::uint32_t ring_full = 0;       ///< bytes dropped because the ring was full
+  std::uint32_t overruns = 0;       ///< ORE: a byte arrived before the previous one was read
+  std::uint32_t noise_framing = 0;  ///< NE/FE/PE on a received byte (byte kept; the CRC decides)
+  std::uint32_t ring_full = 0;      ///< bytes dropped because the ring was full
 };
 
 template <std::uint32_t Size>

@@ -52,8 +52,10 @@ void checkImageMatches(const SimConfig& c) {
   check("follower_counts_per_rev", want.follower_counts_per_rev, image.follower_counts_per_rev);
   check("motor_counter_bits", want.motor_counter_bits, image.motor_counter_bits);
   check("follower_counter_bits", want.follower_counter_bits, image.follower_counter_bits);
-  check("supply_voltage_v", static_cast<double>(want.supply_voltage_v), static_cast<double>(image.supply_voltage_v));
-  check("voltage_limit_v", static_cast<double>(want.voltage_limit_v), static_cast<double>(image.voltage_limit_v));
+  check("supply_voltage_v", static_cast<double>(want.supply_voltage_v),
+        static_cast<double>(image.supply_voltage_v));
+  check("voltage_limit_v", static_cast<double>(want.voltage_limit_v),
+        static_cast<double>(image.voltage_limit_v));
 }
 
 std::uint32_t mix32(std::uint64_t x) {
@@ -189,7 +191,8 @@ void PilEmulator::stepPlant(const std::array<float, 4>& duty) {
     omni_fw::MotorCommand c;
     c.duty = std::abs(duty[static_cast<std::size_t>(i)]);
     c.reverse = duty[static_cast<std::size_t>(i)] < 0.f;
-    v[static_cast<std::size_t>(i)] = (c.reverse ? -1.0 : 1.0) * static_cast<double>(c.duty) * supply_v;
+    v[static_cast<std::size_t>(i)] =
+        (c.reverse ? -1.0 : 1.0) * static_cast<double>(c.duty) * supply_v;
   }
   for (int s = 0; s < steps_per_tick_; ++s) plant_.step(v);
   ++tick_;
@@ -209,12 +212,14 @@ void PilEmulator::sendSensors() {
     s.tick_low = low;
     for (int i = 0; i < 4; ++i) {
       const std::int64_t c = plant_.motorCount(i);
-      s.motor_delta[static_cast<std::size_t>(i)] = narrowDelta<std::int16_t>(c - motor_sent_[i], 32767);
+      s.motor_delta[static_cast<std::size_t>(i)] =
+          narrowDelta<std::int16_t>(c - motor_sent_[i], 32767);
       motor_sent_[static_cast<std::size_t>(i)] = c;
     }
     for (int k = 0; k < 3; ++k) {
       const std::int64_t c = plant_.followerCount(k);
-      s.follower_delta[static_cast<std::size_t>(k)] = narrowDelta<std::int8_t>(c - follower_sent_[k], 127);
+      s.follower_delta[static_cast<std::size_t>(k)] =
+          narrowDelta<std::int8_t>(c - follower_sent_[k], 127);
       follower_sent_[static_cast<std::size_t>(k)] = c;
     }
     last_sensors_ = s;

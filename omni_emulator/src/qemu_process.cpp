@@ -15,10 +15,15 @@ namespace omni {
 namespace sim {
 
 std::vector<std::string> QemuProcess::argv(const std::string& elf, std::uint32_t entropy) {
-  return {"qemu-system-arm", "-M",     "netduinoplus2", "-nographic", "-monitor", "none",
-          "-serial",         "pty",    "-serial",       "pty",        "-icount",  "shift=0",
-          "-kernel",         elf,      "-device",
-          "loader,addr=0x2001FFF0,data=" + std::to_string(entropy) + ",data-len=4"};
+  return {
+      "qemu-system-arm", "-M",
+      "netduinoplus2",   "-nographic",
+      "-monitor",        "none",
+      "-serial",         "pty",
+      "-serial",         "pty",
+      "-icount",         "shift=0",
+      "-kernel",         elf,
+      "-device",         "loader,addr=0x2001FFF0,data=" + std::to_string(entropy) + ",data-len=4"};
 }
 
 void QemuProcess::takePty(const std::string& line) {
@@ -50,7 +55,9 @@ QemuProcess::QemuProcess(const std::string& elf, std::uint32_t entropy) {
     for (const auto& s : args) a.push_back(const_cast<char*>(s.c_str()));
     a.push_back(nullptr);
     execvp(a[0], a.data());
-    std::fprintf(stderr, "omni mcu-emulator: cannot run qemu-system-arm (apt-get install qemu-system-arm)\n");
+    std::fprintf(
+        stderr,
+        "omni mcu-emulator: cannot run qemu-system-arm (apt-get install qemu-system-arm)\n");
     _exit(127);
   }
   close(out[1]);
@@ -65,7 +72,8 @@ QemuProcess::QemuProcess(const std::string& elf, std::uint32_t entropy) {
                           .count();
     pollfd p{out_fd_, POLLIN, 0};
     char buf[256];
-    const ssize_t n = left > 0 && poll(&p, 1, static_cast<int>(left)) > 0 ? read(out_fd_, buf, sizeof buf) : 0;
+    const ssize_t n =
+        left > 0 && poll(&p, 1, static_cast<int>(left)) > 0 ? read(out_fd_, buf, sizeof buf) : 0;
     if (n <= 0) {
       stop();
       throw std::runtime_error("--firmware: qemu-system-arm reported no pty for USART1/USART2");

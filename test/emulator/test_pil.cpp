@@ -40,8 +40,9 @@ bool haveQemu() {
   return false;
 }
 
-#define SKIP_WITHOUT_QEMU()                                                                  \
-  if (!haveQemu()) GTEST_SKIP() << "qemu-system-arm is not installed (scripts/debian-packages.txt)"
+#define SKIP_WITHOUT_QEMU()                                            \
+  if (!haveQemu()) GTEST_SKIP() << "qemu-system-arm is not installed " \
+                                   "(scripts/debian-packages.txt)"
 
 /// `omni mcu-emulator` (SITL, or PIL with --firmware) with the package's robot.
 PtyProcess omniEmulator(std::vector<std::string> args) {
@@ -198,7 +199,7 @@ TEST(Pil, OptionsThatCannotApplyAreRefusedWithTheReason) {
   EXPECT_NE(out.find("--drop, --reset-at cannot apply: the host link is QEMU's USART1"),
             std::string::npos)
       << out;
-  EXPECT_EQ(shell(q(OMNI_CLI_EXE) + " mcu-emulator --firmware /nonexistent.elf --duration 0.1", out),
-            2);
+  EXPECT_EQ(
+      shell(q(OMNI_CLI_EXE) + " mcu-emulator --firmware /nonexistent.elf --duration 0.1", out), 2);
   EXPECT_NE(out.find("/nonexistent.elf: no such image"), std::string::npos) << out;
 }

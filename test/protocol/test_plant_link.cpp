@@ -47,8 +47,8 @@ TEST(PlantLink, SensorsLayoutLittleEndianSignedDeltas) {
   m.tick_low = 0x07;
   m.motor_delta = {1, -1, 0x1234, -32768};
   m.follower_delta = {-1, 127, -128};
-  const std::vector<std::uint8_t> want = {0x07, 0x01, 0x00, 0xFF, 0xFF, 0x34, 0x12,
-                                          0x00, 0x80, 0xFF, 0x7F, 0x80};
+  const std::vector<std::uint8_t> want = {0x07, 0x01, 0x00, 0xFF, 0xFF, 0x34,
+                                          0x12, 0x00, 0x80, 0xFF, 0x7F, 0x80};
   EXPECT_EQ(payloadOf(m), want);
   PlantSensorsMsg back;
   ASSERT_TRUE(unpack(frameOf(m), back));

@@ -74,8 +74,8 @@ class PilEmulator {
   protocol::PlantConfigMsg config_{};
   std::uint16_t tx_seq_ = 0;
 
-  std::uint64_t tick_ = 0;           // plant ticks run (1 ms each)
-  std::uint32_t expected_ = 0;       // the PLANT_DUTIES tick the plant waits for
+  std::uint64_t tick_ = 0;      // plant ticks run (1 ms each)
+  std::uint32_t expected_ = 0;  // the PLANT_DUTIES tick the plant waits for
   std::array<std::int64_t, 4> motor_sent_{};
   std::array<std::int64_t, 3> follower_sent_{};
   protocol::PlantSensorsMsg last_sensors_{};
