@@ -11,7 +11,7 @@ analyzers:
       link:
         type: diagnostic_aggregator/GenericAnalyzer
         path: Link
-        contains: ['backend link']
+        contains: ['backend link', 'microcontroller faults']
         timeout: 5.0
       control:
         type: diagnostic_aggregator/GenericAnalyzer

@@ -17,6 +17,7 @@ world_frame: world         # simulation only: frame of ground_truth/odom and the
 publish_tf: true           # publish odom -> base_frame on /tf (false when an EKF publishes it)
 
 # Safety and timing
+allow_no_imu: false        # true: with the MCU reporting no IMU, drive on the follower odometry alone (default: refuse)
 cmd_vel_timeout: 0.25      # [s] cmd_vel watchdog: no cmd_vel for this long stops the wheels; 0 disables; [0, 10]
 sample_timeout: 0.5        # [s] longest wait for one sensor sample before a warning; [0.01, 10]
 sample_wait_margin: 0.0002 # [s] simulation: the loop steps the simulator this long before a sample is due on the wall clock

@@ -57,6 +57,10 @@ bool unpackAny(const Frame& f) {
       AckMsg m;
       return unpack(f, m);
     }
+    case MsgType::kFaults: {
+      FaultsMsg m;
+      return unpack(f, m);
+    }
   }
   return false;
 }

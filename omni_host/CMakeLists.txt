@@ -13,11 +13,14 @@ add_library(omni_host STATIC
   src/backend.cpp
   src/paced_robot_io.cpp
   src/drive_supervisor.cpp
+  src/mcu_faults.cpp
   src/stall_detector.cpp
   src/stop_signals.cpp)
 target_include_directories(omni_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(omni_host PUBLIC omni_core omni_io omni_config)
+# omni_protocol/faults.hpp (the fault word's table; header-only use).
+target_link_libraries(omni_host PRIVATE omni_protocol)
 if(TARGET omni_sim)
   target_link_libraries(omni_host PRIVATE omni_sim)
   target_compile_definitions(omni_host PRIVATE OMNI_HOST_HAVE_SIM=1)

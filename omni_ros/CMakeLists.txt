@@ -42,6 +42,8 @@ add_library(omni_ros_driver STATIC
   src/driver_publisher.cpp
   src/driver_diagnostics.cpp)
 target_link_libraries(omni_ros_driver PUBLIC omni_ros_edge)
+# omni_protocol/faults.hpp: the fault names in the diagnostics.
+target_link_libraries(omni_ros_driver PRIVATE omni_protocol)
 
 add_executable(omni_driver src/omni_driver_node.cpp)
 target_link_libraries(omni_driver PRIVATE omni_ros_driver)

@@ -67,6 +67,7 @@ class BenchHal final : public Hal {
   }
   void kickWatchdog() override { board_.kickWatchdog(); }
   void setStatusLed(bool on) override { board_.setStatusLed(on); }
+  std::uint32_t boardFaults() override { return board_.boardFaults(); }
 
  private:
   stm32::BoardHal& board_;

@@ -3,6 +3,7 @@
 #include "followers_exti.hpp"
 #include "gpio.hpp"
 #include "iwdg.hpp"
+#include "omni_protocol/faults.hpp"
 #include "pins.hpp"
 #include "regs.hpp"
 #include "systick.hpp"
@@ -100,6 +101,23 @@ void BoardHal::kickWatchdog() {
 }
 
 void BoardHal::setStatusLed(bool on) { pinWrite(kLed, on); }
+
+// The protocol's fault word carries the board's bits where they are
+// (omni_protocol/faults.hpp): keep the two tables in step.
+constexpr bool sameBit(std::uint32_t board, std::uint32_t protocol) { return board == protocol; }
+static_assert(sameBit(kFaultHseTimeout, omni::protocol::kFaultHseTimeout) &&
+                  sameBit(kFaultPllTimeout, omni::protocol::kFaultPllTimeout) &&
+                  sameBit(kFaultLsiTimeout, omni::protocol::kFaultLsiTimeout) &&
+                  sameBit(kFaultIwdgTimeout, omni::protocol::kFaultIwdgSetup) &&
+                  sameBit(kFaultUsartTxTimeout, omni::protocol::kFaultUsartTimeout) &&
+                  sameBit(kFaultSpiTimeout, omni::protocol::kFaultSpiTimeout) &&
+                  sameBit(kFaultImu, omni::protocol::kFaultImuMissing) &&
+                  sameBit(kFaultIwdgReset, omni::protocol::kFaultIwdgReset) &&
+                  sameBit(kFaultTickOverrun, omni::protocol::kFaultTickOverrun) &&
+                  sameBit(kFaultRngTimeout, omni::protocol::kFaultRngTimeout),
+              "BoardFault bits must match omni_protocol/faults.hpp");
+
+std::uint32_t BoardHal::boardFaults() { return g_board_faults; }
 
 }  // namespace stm32
 }  // namespace omni_fw

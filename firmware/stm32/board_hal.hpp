@@ -42,6 +42,7 @@ class BoardHal final : public Hal {
   std::size_t uartWrite(const std::uint8_t* data, std::size_t size) override;
   void kickWatchdog() override;
   void setStatusLed(bool on) override;
+  std::uint32_t boardFaults() override;
 
   drivers::ImuStatus imuStatus() const { return imu_.status(); }
   bool emulator() const { return clocks_.emulator; }

@@ -66,6 +66,8 @@ constexpr const char* kCalibrateUsage =
     "                         Borenstein drives 5: the centroid averages the random part)\n"
     "  --json                 print the result as one JSON object\n"
     "\n"
+    "A microcontroller fault (omni probe lists them) refuses the calibration with its\n"
+    "name; a missing IMU too: the calibration needs it (--allow-no-imu is refused).\n"
     "Stopped by a signal, the robot stops and nothing is written.\n";
 
 /// What `omni calibrate` reads and checks before the robot moves.
@@ -115,6 +117,12 @@ CalibrateSetup readSetup(const Args& a) {
   if (!a.positional().empty()) {
     throw UsageError("unexpected argument '" + a.positional().front() +
                      "' (see omni calibrate --help)");
+  }
+  if (a.flag("allow-no-imu")) {
+    throw UsageError(
+        "--allow-no-imu: omni calibrate needs the IMU (it calibrates the gyro scale, the "
+        "accelerometer level and the magnetometer); drive without one with omni run "
+        "--allow-no-imu");
   }
   if (!a.has("out")) throw UsageError("--out FILE is required");
   CalibrateSetup s;
@@ -270,7 +278,7 @@ void printCalibrateText(std::ostream& o, const CalibrateSetup& s, const Calibrat
 }  // namespace
 
 int cmdCalibrate(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"help", "json", "ask"},
+  const Args a(argc, argv, 2, {"help", "json", "ask", "allow-no-imu"},
                withBackendOptions({"out", "measurements", "side", "validation-runs"}));
   if (printedHelp(a, kCalibrateUsage,
                   {config::kExitOk, config::kExitFailure, config::kExitUsage, config::kExitSigint,

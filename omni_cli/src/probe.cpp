@@ -25,6 +25,8 @@
 #include "omni_config/help_text.hpp"
 #include "omni_config/terminal_text.hpp"
 #include "omni_config/version.hpp"
+#include "omni_host/mcu_faults.hpp"
+#include "omni_protocol/faults.hpp"
 #include "omni_protocol/protocol.hpp"
 #include "omni_serial/link_session.hpp"
 #include "omni_serial/serial_port.hpp"
@@ -46,16 +48,26 @@ constexpr const char* kProbeUsage =
     "Checks the serial link to the master microcontroller (or to omni mcu-emulator,\n"
     "or to the firmware in QEMU: firmware/run_qemu.sh): handshake, protocol and\n"
     "firmware version, boot id, telemetry rate on the MCU's own clock, heartbeat\n"
-    "round trip (p50/p99), watchdog setting and every link counter. Sends no set\n"
-    "points: the robot does not move.\n"
+    "round trip (p50/p99), watchdog setting, every link counter and the\n"
+    "microcontroller's faults (FAULTS: IMU missing, crystal/PLL, watchdog reset, tick\n"
+    "overrun, runaway wheel, ...; docs/firmware.md). Sends no set points: the robot\n"
+    "does not move. Healthy (exit 0) needs telemetry and heartbeat echoes, at most 5 %\n"
+    "of the telemetry lost (gaps on the MCU's clock), no fault and no PLANT_FAULT flag;\n"
+    "else exit 7 with the reasons.\n"
     "\n"
     "options:\n"
     "  --port DEV          serial device (required)\n"
     "  --baud N            line rate [bit/s] (default 115200)\n"
     "  --seconds S         how long to listen after the handshake [s] (default 2, 0.5..600)\n"
-    "  --json              one JSON object: protocol_version, firmware_version, boot_id,\n"
-    "                      telemetry_hz, heartbeat_rtt_ms_p50, heartbeat_rtt_ms_p99,\n"
-    "                      watchdog_ms, frames_ok, crc_errors, frames_lost\n"
+    "  --json              one JSON object: healthy, problems, protocol_version,\n"
+    "                      firmware_version, boot_id, telemetry_hz, heartbeat_rtt_ms_p50,\n"
+    "                      heartbeat_rtt_ms_p99, watchdog_ms, frames_ok, crc_errors,\n"
+    "                      frames_lost, samples_received, samples_lost, telemetry_loss\n"
+    "                      (fraction), flags (names), faults (names; null if the firmware\n"
+    "                      does not report them), fault_word, tick_overruns, mcu_counters\n"
+    "                      (the MCU's STATUS: rx_frames_ok, rx_crc_errors,\n"
+    "                      rx_framing_errors, watchdog_trips, tx_overflows); also on a\n"
+    "                      failure (with error and exit_code)\n"
     "  --hello-version N   offer protocol version N in HELLO (default 1; for testing\n"
     "                      that an MCU refuses a version it does not speak)\n";
 
@@ -140,7 +152,58 @@ struct ProbeResult {
   bool have_status = false;
   ps::StatusMsg status{};
   std::uint16_t last_flags = 0;
+  std::uint64_t samples_lost = 0;  ///< telemetry periods missing on the MCU clock while listening
+  bool have_faults = false;        ///< a FAULTS arrived (a firmware that predates it sends none)
+  ps::FaultsMsg faults{};
 };
+
+/// Above this fraction of the expected telemetry lost the link is unhealthy.
+constexpr double kMaxTelemetryLoss = 0.05;
+
+double telemetryLoss(const ProbeResult& r) {
+  const double expected = static_cast<double>(r.telemetry_samples + r.samples_lost);
+  return expected > 0 ? static_cast<double>(r.samples_lost) / expected : 0.0;
+}
+
+/// STATUS and telemetry flags together (IMU_NEW is not a state).
+std::uint16_t probeFlags(const ProbeResult& r) {
+  return static_cast<std::uint16_t>(((r.have_status ? r.status.flags : 0u) | r.last_flags) &
+                                    ~ps::kFlagImuNew);
+}
+
+std::vector<std::string> flagNames(std::uint16_t flags) {
+  std::vector<std::string> out;
+  if (flags & ps::kFlagWatchdogStop) out.emplace_back("WATCHDOG_STOP");
+  if (flags & ps::kFlagSetpointClamped) out.emplace_back("SETPOINT_CLAMPED");
+  if (flags & ps::kFlagPlantFault) out.emplace_back("PLANT_FAULT");
+  if (flags & ps::kFlagNoSession) out.emplace_back("NO_SESSION");
+  return out;
+}
+
+/// Why the link is unhealthy (empty: healthy).
+std::vector<std::string> problems(const ProbeResult& r, double seconds) {
+  std::vector<std::string> out;
+  if (r.telemetry_samples < 2 || r.echoes == 0) {
+    std::ostringstream os;
+    os << r.telemetry_samples << " telemetry samples and " << r.echoes << " heartbeat echoes in "
+       << seconds << " s after the handshake";
+    out.push_back(os.str());
+  }
+  const double loss = telemetryLoss(r);
+  if (loss > kMaxTelemetryLoss) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%.1f %% of the telemetry lost (%llu of %llu samples; at most %.0f %%)",
+                  loss * 100.0, static_cast<unsigned long long>(r.samples_lost),
+                  static_cast<unsigned long long>(r.telemetry_samples + r.samples_lost),
+                  kMaxTelemetryLoss * 100.0);
+    out.emplace_back(b);
+  }
+  if (r.have_faults && r.faults.faults != 0)
+    out.push_back("the microcontroller reports: " + host::mcuFaultSentences(r.faults.faults));
+  else if (probeFlags(r) & ps::kFlagPlantFault)
+    out.emplace_back("the microcontroller reports PLANT_FAULT (its firmware names no fault)");
+  return out;
+}
 
 /// HELLO with back-off until INFO (same nonce) or a refusal; throws the
 /// probe's failure for no answer (5) or a version mismatch (6).
@@ -199,6 +262,9 @@ ProbeResult listen(ProbeLink& link, double seconds) {
   res.have_status = st.have_mcu_status;
   res.status = st.mcu_status;
   res.last_flags = st.mcu_flags;
+  res.samples_lost = st.samples_lost - before.samples_lost;
+  res.have_faults = st.have_mcu_faults;
+  res.faults = st.mcu_faults;
   res.telemetry_span_s = last_s - first_s;
   if (res.telemetry_samples >= 2 && res.telemetry_span_s > 0)
     res.telemetry_hz = static_cast<double>(res.telemetry_samples - 1) / res.telemetry_span_s;
@@ -263,9 +329,64 @@ void printText(std::ostream& os, const std::string& port, int baud, const ProbeR
                 (r.last_flags & ps::kFlagPlantFault) ? " PLANT_FAULT" : "",
                 (r.last_flags & ps::kFlagSetpointClamped) ? " SETPOINT_CLAMPED" : "");
   os << line;
+  if (!r.have_faults) {
+    os << "  faults             not reported (the firmware predates the FAULTS message)\n";
+  } else if (r.faults.faults == 0) {
+    os << "  faults             none (tick overruns " << r.faults.tick_overruns << ")\n";
+  } else {
+    os << "  faults             " << hex32(r.faults.faults) << " (tick overruns "
+       << r.faults.tick_overruns << ")\n";
+    for (int b = 0; b < 32; ++b) {
+      const std::uint32_t bit = 1u << b;
+      if (r.faults.faults & bit) os << "    " << host::mcuFaultSentences(bit) << "\n";
+    }
+  }
+  char loss[96];
+  std::snprintf(loss, sizeof loss, "  telemetry lost     %.2f %% (%llu samples on the MCU clock)\n",
+                telemetryLoss(r) * 100.0, static_cast<unsigned long long>(r.samples_lost));
+  os << loss;
 }
 
-void printJson(std::ostream& os, const ProbeResult& r) {
+std::string jsonNames(const std::vector<std::string>& names) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + jsonString(names[i]);
+  return s + "]";
+}
+
+/// The fault word's names (omni_protocol/faults.hpp), or null when unknown.
+std::string jsonFaults(const ProbeResult& r) {
+  if (!r.have_faults) return "null";
+  std::vector<std::string> names;
+  const std::string joined = host::mcuFaultNames(r.faults.faults);
+  std::size_t at = 0;
+  while (at < joined.size()) {
+    const std::size_t comma = joined.find(", ", at);
+    names.push_back(joined.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+    at = comma == std::string::npos ? joined.size() : comma + 2;
+  }
+  return jsonNames(names);
+}
+
+std::string jsonMcuCounters(const ProbeResult& r) {
+  if (!r.have_status) return "null";
+  const ps::StatusMsg& s = r.status;
+  std::ostringstream os;
+  os << "{\"rx_frames_ok\": " << s.rx_frames_ok << ", \"rx_crc_errors\": " << s.rx_crc_errors
+     << ", \"rx_framing_errors\": " << s.rx_framing_errors
+     << ", \"watchdog_trips\": " << s.watchdog_trips << ", \"tx_overflows\": " << s.tx_overflows
+     << "}";
+  return os.str();
+}
+
+/// The JSON of a probe that could not run to the end (no device, no answer,
+/// wrong version, hang-up): the same object's error fields.
+void printJsonFailure(std::ostream& os, int code, const std::string& what) {
+  os << "{\"version\": " << jsonString(config::versionString())
+     << ", \"healthy\": false, \"exit_code\": " << code << ", \"error\": " << jsonString(what)
+     << ", \"problems\": " << jsonNames({what}) << "}\n";
+}
+
+void printJson(std::ostream& os, const ProbeResult& r, const std::vector<std::string>& problems) {
   auto num = [](double v) {
     if (!std::isfinite(v)) return std::string("null");
     char b[32];
@@ -273,14 +394,23 @@ void printJson(std::ostream& os, const ProbeResult& r) {
     return std::string(b);
   };
   os << "{\"version\": " << jsonString(config::versionString())
-     << ", \"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
+     << ", \"healthy\": " << (problems.empty() ? "true" : "false")
+     << ", \"problems\": " << jsonNames(problems) << ", \"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
      << int(r.info.firmware_major) << "." << int(r.info.firmware_minor)
      << "\", \"boot_id\": " << r.info.boot_id << ", \"telemetry_hz\": " << num(r.telemetry_hz)
      << ", \"heartbeat_rtt_ms_p50\": " << num(r.rtt_p50_ms)
      << ", \"heartbeat_rtt_ms_p99\": " << num(r.rtt_p99_ms)
      << ", \"watchdog_ms\": " << r.info.watchdog_ms << ", \"frames_ok\": " << r.parser.frames_ok
      << ", \"crc_errors\": " << r.parser.crc_errors << ", \"frames_lost\": " << r.frames_lost
-     << "}\n";
+     << ", \"samples_received\": " << r.telemetry_samples
+     << ", \"samples_lost\": " << r.samples_lost
+     << ", \"telemetry_loss\": " << num(telemetryLoss(r))
+     << ", \"flags\": " << jsonNames(flagNames(probeFlags(r)))
+     << ", \"faults\": " << jsonFaults(r) << ", \"fault_word\": "
+     << (r.have_faults ? std::to_string(r.faults.faults) : std::string("null"))
+     << ", \"tick_overruns\": "
+     << (r.have_faults ? std::to_string(r.faults.tick_overruns) : std::string("null"))
+     << ", \"mcu_counters\": " << jsonMcuCounters(r) << "}\n";
 }
 
 }  // namespace
@@ -305,20 +435,20 @@ int cmdProbe(int argc, char** argv) {
       "--hello-version", a.value("hello-version", std::to_string(ps::kProtocolVersion)), 0, 255));
   try {
     const ProbeResult r = runProbe(port, baud, seconds, hello_version);
-    const bool healthy = r.telemetry_samples >= 2 && r.echoes > 0;
+    const std::vector<std::string> why = problems(r, seconds);
     if (a.flag("json")) {
-      printJson(std::cout, r);
+      printJson(std::cout, r, why);
     } else {
-      printText(std::cout, port, baud, r, healthy);
+      printText(std::cout, port, baud, r, why.empty());
     }
-    if (!healthy) {
-      std::cerr << "omni probe: link unhealthy: " << r.telemetry_samples
-                << " telemetry samples and " << r.echoes << " heartbeat echoes in " << seconds
-                << " s after the handshake\n";
+    if (!why.empty()) {
+      for (const std::string& w : why)
+        std::cerr << "omni probe: unhealthy: " << config::escapeForTerminal(w) << "\n";
       return kExitUnhealthy;
     }
     return 0;
   } catch (const ProbeFailure& e) {
+    if (a.flag("json")) printJsonFailure(std::cout, e.code(), e.what());
     std::cerr << "omni probe: " << config::escapeForTerminal(e.what()) << "\n";
     return e.code();
   }

@@ -60,6 +60,9 @@ constexpr const char* kRunUsage =
     "                         (default: the processor count); results and their order do\n"
     "                         not depend on it; the serial backend runs one at a time\n"
     "  --paper-estimator      drive with the paper's literal odometry and fusion (eq. 13-19)\n"
+    "  --allow-no-imu         when the microcontroller reports no IMU, drive on the follower\n"
+    "                         odometry alone (no gyro, no compass) instead of refusing; any\n"
+    "                         other microcontroller fault still refuses, naming the fault\n"
     "  --out DIR              write DIR/<name>.csv and a plot DIR/<name>.svg (checked before\n"
     "                         the runs; an unwritable DIR is exit 1; only regular files\n"
     "                         are replaced in it): the path with its deviation\n"
@@ -89,6 +92,7 @@ RunOptions readRunOptions(const Args& a) {
     throw UsageError(e.what());
   }
   opt.paper_estimator = a.flag("paper-estimator");
+  opt.allow_no_imu = a.flag("allow-no-imu");
   opt.backend = backendOptions(a, opt.host);
   opt.record = !a.value("out", "").empty();
   return opt;
@@ -203,7 +207,7 @@ int runExitCode(const std::vector<FileResults>& results) {
 }  // namespace
 
 int cmdRun(int argc, char** argv) {
-  const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet"},
+  const Args a(argc, argv, 2, {"help", "paper-estimator", "json", "quiet", "allow-no-imu"},
                withBackendOptions({"calibration", "trials", "out", "jobs"}));
   if (printedHelp(a, kRunUsage,
                   {config::kExitOk, config::kExitFailure, config::kExitUsage,

@@ -46,6 +46,7 @@ host::SupervisorConfig supervisorConfig(const RunOptions& opt) {
   sc.route_time_margin_s =
       kRunTimeMarginS;  // the budget checkRunTime capped when the file was read
   sc.drive_with_paper_estimator = opt.paper_estimator;
+  sc.allow_no_imu = opt.allow_no_imu;
   return sc;
 }
 

@@ -82,6 +82,8 @@ McuEmulator::McuEmulator(const EmulatorOptions& o)
   checkStart(o, sitl_.plant().arena(), footprintRadiusM(cfg_));
   sitl_.resetPose(Pose2{o.start_x_m, o.start_y_m, o.start_yaw_rad});
   sitl_.board().setUartSink(&line_);
+  sitl_.board().setImuFault(o.no_imu);
+  sitl_.board().injectBoardFaults(o.board_faults);
   if (!o.truth_out.empty()) truth_ = std::make_unique<TruthWriter>(o.truth_out);
 }
 

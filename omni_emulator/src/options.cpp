@@ -52,17 +52,21 @@ constexpr const char* kUsage =
     "  --reset-at S        emulate a microcontroller reset at plant time S [s]\n"
     "  --unplug-at S       close the pty at plant time S [s] (the device disappears) ...\n"
     "  --unplug-ms N       ... and create a new one after N ms [ms]\n"
+    "  --no-imu            the board's MPU-9250 does not answer (FAULTS imu_missing)\n"
+    "  --board-faults N    the board reports these fault bits, 0..1023 (omni_protocol/\n"
+    "                      faults.hpp bits 0..9: 1 hse_timeout, 2 pll_timeout, 128 iwdg_reset, ...)\n"
     "  --link PATH         keep a symlink PATH pointing at the current pty\n"
     "  --truth-out FILE    ground-truth trace (evaluation only): 10 Hz 'T' lines, final 'F' line\n"
     "  --duration S        exit after S plant seconds [s] (default: until SIGINT/SIGTERM)\n"
     "  --verbose           events on stderr\n"
     "  -h, --help          this text\n";
 
-const std::set<std::string> kFlags = {"help", "silence-rx", "verbose"};
+const std::set<std::string> kFlags = {"help", "silence-rx", "verbose", "no-imu"};
 const std::set<std::string> kOptions = {
     "robot",     "plant",       "noise",     "seed",    "start",     "baud",       "speed",
     "period-ms", "watchdog-ms", "drop",      "corrupt", "fault-dir", "silence-at", "silence-ms",
-    "reset-at",  "unplug-at",   "unplug-ms", "link",    "truth-out", "duration"};
+    "reset-at",  "unplug-at",   "unplug-ms", "link",    "truth-out", "duration",
+    "board-faults"};
 
 /// --start X,Y[,YAW_DEG]: two or three finite numbers.
 void parseStart(const std::string& text, EmulatorOptions& o) {
@@ -127,6 +131,9 @@ void readFaults(const Args& a, EmulatorOptions& o) {
   if (a.has("reset-at")) o.reset_at_s = number(a, "reset-at");
   if (a.has("unplug-at")) o.unplug_at_s = number(a, "unplug-at");
   if (a.has("unplug-ms")) o.unplug_ms = whole(a, "unplug-ms", 0, 3600000);
+  if (a.flag("no-imu")) o.no_imu = true;
+  if (a.has("board-faults"))
+    o.board_faults = static_cast<std::uint32_t>(whole(a, "board-faults", 0, 1023));
 }
 
 }  // namespace

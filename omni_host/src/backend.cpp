@@ -96,6 +96,7 @@ Backend openBackend(const BackendOptions& o) {
     const sim::SimConfig cfg = sim::loadPlantConfig(plantYaml(o), o.robot_yaml, o.noise);
     auto robot = std::make_unique<sim::SimRobot>(cfg, o.seed);
     robot->setPacing(false);  // PacedRobotIO paces it, outside its lock
+    if (o.sim_imu_absent) robot->setImuAbsent(true);
     sim::SimRobot& plant = *robot;
     auto io = std::make_unique<PacedRobotIO>(std::move(robot), o.realtime, o.wait_margin_s);
     b.sim = std::make_unique<SimRobotView>(plant, *io);

@@ -8,6 +8,7 @@
 
 #include "omni_core/angles.hpp"
 #include "omni_core/validation.hpp"
+#include "omni_host/mcu_faults.hpp"
 
 namespace omni {
 namespace host {
@@ -64,6 +65,8 @@ const char* toString(CommandStatus s) {
       return "non-finite value";
     case CommandStatus::kInvalidRoute:
       return "invalid route";
+    case CommandStatus::kMcuFault:
+      return "the microcontroller reports a fault";
   }
   return "?";
 }
@@ -109,6 +112,29 @@ DriveSupervisor::DriveSupervisor(const HostConfig& host, RobotIO& io,
   state_ = calibrated_ ? DriveState::kIdle : DriveState::kCalibrating;
   step_.state = state_;
   step_.base = &base_.state();
+  DriveEvents not_yet;  // announced with the first sample (DriveEvents::mcu_fault)
+  checkMcuFaults(not_yet);  // a command before the first sample is refused too
+  refusal_announced_ = false;
+}
+
+void DriveSupervisor::checkMcuFaults(DriveEvents& events) {
+  const LinkStatus link = io_.status();
+  mcu_faults_ = link.mcu_faults;
+  mcu_faults_known_ = link.mcu_faults_known;
+  const McuFaultVerdict v = assessMcuFaults(link.mcu_faults, cfg_.allow_no_imu);
+  without_imu_ = v.without_imu;
+  fault_refusal_ = v.refuse ? v.message : std::string();
+  if (!v.refuse) {
+    refusal_announced_ = false;
+    return;
+  }
+  if (state_ == DriveState::kRoute) endRoute(false, false, true);
+  if (state_ == DriveState::kVelocity) state_ = DriveState::kIdle;
+  target_ = Twist2{};
+  if (!refusal_announced_) {
+    refusal_announced_ = true;
+    events.mcu_fault = true;
+  }
 }
 
 double DriveSupervisor::now() const { return clock_ ? clock_() : last_stamp_s_; }
@@ -177,6 +203,7 @@ const DriveStep& DriveSupervisor::onSample(const SensorSample& sample) {
   last_stamp_s_ = sample.stamp_s;
   const double t = now();
   ++samples_;
+  checkMcuFaults(step_.events);
 
   const bool was_at_rest = standstill_;
   updateStandstill(t);
@@ -194,7 +221,7 @@ const DriveStep& DriveSupervisor::onSample(const SensorSample& sample) {
   if (state_ == DriveState::kCalibrating) {
     ++calibration_done_samples_;
     if (calibration_done_samples_ >= calibration_samples_) {
-      if (!use_gyro_ || base_.gyroBiasValid()) {
+      if (!use_gyro_ || without_imu_ || base_.gyroBiasValid()) {
         calibrated_ = true;
         state_ = DriveState::kIdle;
         step_.events.calibration_done = true;
@@ -246,6 +273,10 @@ void DriveSupervisor::control(double t, bool have_sample, DriveStep& out) {
   const double dt = controlDt(t);
   out.dt_s = dt;
   checkCommandTimeout(t, out.events);
+  if (!fault_refusal_.empty()) {
+    send(base_.stop());  // a blocking fault cuts the set points at once, no ramp
+    return;
+  }
   switch (state_) {
     case DriveState::kCalibrating:
     case DriveState::kEmergencyStop:
@@ -296,6 +327,7 @@ void DriveSupervisor::send(const std::array<double, kNumWheels>& wheels) {
 
 CommandResult DriveSupervisor::velocity(const Twist2& twist) {
   if (state_ == DriveState::kEmergencyStop) return {CommandStatus::kEmergencyStop, {}};
+  if (!fault_refusal_.empty()) return {CommandStatus::kMcuFault, fault_refusal_};
   if (state_ == DriveState::kCalibrating) return {CommandStatus::kCalibrating, {}};
   if (!isFinite(twist)) {
     ++rejected_commands_;
@@ -315,6 +347,7 @@ CommandResult DriveSupervisor::startRoute(
     const std::vector<Waypoint>& waypoints, const std::optional<Pose2>& from,
     const std::optional<WaypointFollowerConfig>& follower_config) {
   if (state_ == DriveState::kEmergencyStop) return {CommandStatus::kEmergencyStop, {}};
+  if (!fault_refusal_.empty()) return {CommandStatus::kMcuFault, fault_refusal_};
   if (state_ == DriveState::kCalibrating) return {CommandStatus::kCalibrating, {}};
   const Pose2 start = from.value_or(drivingEstimate());
   // Plan into a candidate first: a rejected route leaves a running one as it was.
@@ -439,6 +472,10 @@ bool runUntil(DriveSupervisor& sup, RobotIO& io, const HostConfig& host,
                                " s: " + io.status().message);
     }
     const DriveStep& st = sup.onSample(s);
+    if (st.events.mcu_fault) {
+      sup.stopNow();
+      throw std::runtime_error(loop.who + ": " + sup.mcuFaultRefusal());
+    }
     if (st.events.calibration_overdue) {
       sup.stopNow();
       throw std::runtime_error(loop.who + ": " + calibrationOverdueMessage(host));

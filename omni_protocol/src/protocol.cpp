@@ -77,6 +77,8 @@ std::size_t payloadSize(std::uint8_t type) {
       return 8;
     case MsgType::kAck:
       return 4;
+    case MsgType::kFaults:
+      return 16;
   }
   return 0;
 }
@@ -204,7 +206,7 @@ bool encodeFrame(std::uint8_t type, std::uint16_t seq, const std::uint8_t* paylo
 void pack(const HelloMsg& m, std::uint8_t* p) {
   Writer w{p};
   w.u8(m.version);
-  w.u8(m.reserved);
+  w.u8(m.capabilities);
   w.u32(m.host_nonce);
 }
 void pack(const SetSpeedsMsg& m, std::uint8_t* p) {
@@ -264,6 +266,15 @@ void pack(const HeartbeatEchoMsg& m, std::uint8_t* p) {
   w.u32(m.host_time_us);
   w.u32(m.mcu_time_us);
 }
+void pack(const FaultsMsg& m, std::uint8_t* p) {
+  Writer w{p};
+  w.u32(m.boot_id);
+  w.u32(m.faults);
+  w.u32(m.tick_overruns);
+  w.u8(m.config_error);
+  w.u8(m.runaway_wheels);
+  w.u16(m.reserved);
+}
 void pack(const AckMsg& m, std::uint8_t* p) {
   Writer w{p};
   w.u8(m.acked_type);
@@ -276,7 +287,7 @@ bool unpack(const Frame& f, HelloMsg& m) {
   if (!is(f, MsgType::kHello)) return false;
   Reader r{f.payload.data()};
   m.version = r.u8();
-  m.reserved = r.u8();
+  m.capabilities = r.u8();
   m.host_nonce = r.u32();
   return true;
 }
@@ -342,6 +353,17 @@ bool unpack(const Frame& f, StatusMsg& m) {
   m.rx_framing_errors = r.u16();
   m.watchdog_trips = r.u16();
   m.tx_overflows = r.u16();
+  return true;
+}
+bool unpack(const Frame& f, FaultsMsg& m) {
+  if (!is(f, MsgType::kFaults)) return false;
+  Reader r{f.payload.data()};
+  m.boot_id = r.u32();
+  m.faults = r.u32();
+  m.tick_overruns = r.u32();
+  m.config_error = r.u8();
+  m.runaway_wheels = r.u8();
+  m.reserved = r.u16();
   return true;
 }
 bool unpack(const Frame& f, HeartbeatEchoMsg& m) {

@@ -37,7 +37,10 @@ void OmniDriver::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
   const host::CommandResult r =
       sup_->velocity(twist);  // set points out now, not at the next sample
   if (!r.accepted()) {
-    if (r.status == host::CommandStatus::kCalibrating) {
+    if (r.status == host::CommandStatus::kMcuFault) {
+      if (log_throttle_.due("cmd_vel mcu fault", 2.0))
+        ROS_ERROR("omni_driver: cmd_vel ignored: %s", r.detail.c_str());
+    } else if (r.status == host::CommandStatus::kCalibrating) {
       if (log_throttle_.due("cmd_vel calibrating", 1.0))
         ROS_WARN("omni_driver: learning the gyro bias at standstill (%.1f s left); cmd_vel ignored",
                  sup_->calibrationRemainingS());

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <utility>
 
+#include "omni_host/mcu_faults.hpp"
+#include "omni_protocol/faults.hpp"
+
 namespace omni {
 namespace ros_driver {
 
@@ -20,6 +23,7 @@ DriverDiagnostics::DriverDiagnostics(const ros::NodeHandle& nh, const ros::NodeH
   updater_.add("command", this, &DriverDiagnostics::command);
   updater_.add("imu", this, &DriverDiagnostics::imu);
   updater_.add("motors", this, &DriverDiagnostics::motors);
+  updater_.add("microcontroller faults", this, &DriverDiagnostics::mcuFaults);
 }
 
 void DriverDiagnostics::onLoop(bool got, const host::BaseState& state, double loop_s) {
@@ -106,9 +110,18 @@ void DriverDiagnostics::command(DiagnosticStatusWrapper& stat) {
 }
 
 void DriverDiagnostics::imu(DiagnosticStatusWrapper& stat) {
-  const host::StandstillGyroMean gyro = snapshot_().gyro;
+  const DriveSnapshot d = snapshot_();
+  const host::StandstillGyroMean gyro = d.gyro;
   const host::BaseState& s = last_state_;
-  if (!s.imu_valid) {
+  const bool imu_missing = (d.link.mcu_faults & protocol::kFaultImuMissing) != 0;
+  if (imu_missing) {
+    const protocol::FaultInfo* f = protocol::faultInfo(protocol::kFaultImuMissing);
+    stat.summary(DiagnosticStatus::ERROR,
+                 std::string(f->message) + (d.without_imu
+                                                ? ": driving on the follower odometry alone "
+                                                  "(allow_no_imu)"
+                                                : ": refusing to drive"));
+  } else if (!s.imu_valid) {
     stat.summary(DiagnosticStatus::WARN, "no IMU reading yet");
   } else if (!gyro.known()) {
     stat.summary(DiagnosticStatus::OK,
@@ -149,6 +162,32 @@ void DriverDiagnostics::motors(DiagnosticStatusWrapper& stat) {
                  "a wheel set point is at the speed limit (commands are scaled down)");
   } else {
     stat.summaryf(DiagnosticStatus::OK, "peak set point %.0f %% of the limit", worst * 100.0);
+  }
+}
+
+void DriverDiagnostics::mcuFaults(DiagnosticStatusWrapper& stat) {
+  const DriveSnapshot d = snapshot_();
+  const std::uint32_t faults = d.link.mcu_faults;
+  if (!d.link.mcu_faults_known) {
+    stat.summary(DiagnosticStatus::WARN,
+                 "not reported (the firmware predates the FAULTS message, or no session yet)");
+  } else if (!d.mcu_fault_refusal.empty()) {
+    stat.summary(DiagnosticStatus::ERROR, d.mcu_fault_refusal);
+  } else if (faults != 0) {
+    stat.summary(DiagnosticStatus::WARN, host::mcuFaultNames(faults));
+  } else {
+    stat.summary(DiagnosticStatus::OK, "no faults");
+  }
+  stat.addf("fault word", "0x%08x", faults);
+  // Each fault by name (omni_protocol/faults.hpp), with its sentence.
+  for (int b = 0; b < 32; ++b) {
+    const std::uint32_t bit = 1u << b;
+    if ((faults & bit) == 0) continue;
+    const protocol::FaultInfo* f = protocol::faultInfo(bit);
+    if (f != nullptr)
+      stat.add(f->name, f->message);
+    else
+      stat.add("fault_bit_" + std::to_string(b), "unknown to this host");
   }
 }
 

@@ -150,6 +150,7 @@ DriverParams readDriverParams(const ros::NodeHandle& pnh) {
   readString(pnh, "imu_frame", p.imu_frame);
   readString(pnh, "world_frame", p.world_frame);
   readBool(pnh, "publish_tf", p.publish_tf);
+  readBool(pnh, "allow_no_imu", p.allow_no_imu);
   readBool(pnh, "accept_goals", p.accept_goals);
   readDouble(pnh, "max_goal_distance", p.max_goal_distance_m);
   readDouble(pnh, "cmd_vel_timeout", p.cmd_vel_timeout_s);
@@ -187,6 +188,7 @@ std::vector<std::string> knownParameterNames() {
           "imu_frame",
           "world_frame",
           "publish_tf",
+          "allow_no_imu",
           "cmd_vel_timeout",
           "sample_timeout",
           "sample_wait_margin",

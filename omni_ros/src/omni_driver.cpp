@@ -130,6 +130,7 @@ void OmniDriver::startSupervisor() {
   const Clock::time_point epoch = Clock::now();
   host::SupervisorConfig sup_cfg;
   sup_cfg.cmd_timeout_s = shared_.runtime.cmd_vel_timeout_s;
+  sup_cfg.allow_no_imu = params_.allow_no_imu;
   sup_ = std::make_unique<host::DriveSupervisor>(config_, *backend_.io, sup_cfg,
                                                  [epoch] { return seconds(Clock::now() - epoch); });
   applyRuntimeLocked(shared_.runtime);  // no other thread yet
@@ -198,6 +199,8 @@ DriveSnapshot OmniDriver::snapshot() {
   d.route_active = sup_->routeActive();
   d.route_waypoints = d.route_active ? sup_->routeWaypoints().size() : 0;
   d.setpoints_rad_s = sup_->lastSetpoints();
+  d.mcu_fault_refusal = sup_->mcuFaultRefusal();
+  d.without_imu = sup_->drivingWithoutImu();
   d.gyro = sup_->base().standstillGyroMean();
   return d;
 }
@@ -276,7 +279,13 @@ void OmniDriver::publishSample(const SensorSample& sample, const LoopStep& step)
 
 void OmniDriver::logEventsLocked(const host::DriveStep& step) {
   const host::DriveEvents& e = step.events;
-  if (e.calibration_done) ROS_INFO("omni_driver: gyro bias learnt; commands accepted");
+  if (e.mcu_fault)
+    ROS_ERROR("omni_driver: %s; the wheels are held at zero", sup_->mcuFaultRefusal().c_str());
+  if (e.calibration_done && sup_->drivingWithoutImu())
+    ROS_WARN("omni_driver: no IMU (allow_no_imu): commands accepted, odometry from the followers "
+             "alone");
+  else if (e.calibration_done)
+    ROS_INFO("omni_driver: gyro bias learnt; commands accepted");
   if (e.calibration_overdue) {
     ROS_ERROR("omni_driver: %s; the robot stays held still",
               host::calibrationOverdueMessage(config_).c_str());

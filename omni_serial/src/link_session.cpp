@@ -125,6 +125,7 @@ void LinkSession::sendHello(double now_s) {
   hello_nonce_ = micros(now_s) ^ 0x5A5A0000u ^ static_cast<std::uint32_t>(st_.handshakes);
   h.host_nonce = hello_nonce_;
   h.version = opt_.hello_version;
+  if (opt_.request_faults) h.capabilities = protocol::kCapFaults;
   send(h);
 }
 
@@ -211,6 +212,11 @@ void LinkSession::onFrame(const protocol::Frame& f, double now_s) {
       if (protocol::unpack(f, a)) onAck(a, now_s);
       break;
     }
+    case protocol::MsgType::kFaults: {
+      protocol::FaultsMsg fm;
+      if (protocol::unpack(f, fm)) onFaults(fm);
+      break;
+    }
     default:
       break;  // host-bound types only; anything else is ignored
   }
@@ -229,6 +235,14 @@ void LinkSession::onAck(const protocol::AckMsg& a, double now_s) {
     ack_ = a;
     ack_have_ = true;
   }
+}
+
+void LinkSession::onFaults(const protocol::FaultsMsg& fm) {
+  // A word of another boot (a reset the host has not seen yet) is not this
+  // boot's: the next kInfo/kStatus re-bases, and the new boot sends its own.
+  if (have_info_ && fm.boot_id != st_.boot_id) return;
+  st_.mcu_faults = fm;
+  st_.have_mcu_faults = true;
 }
 
 void LinkSession::onHeartbeatEcho(const protocol::HeartbeatEchoMsg& e, double now_s) {
@@ -296,6 +310,8 @@ void LinkSession::onInfo(const protocol::InfoMsg& im, double now_s) {
 
 void LinkSession::noteReset(std::uint32_t new_boot) {
   ++st_.mcu_resets;
+  st_.have_mcu_faults = false;  // the new boot reports its own word
+
   rebase_pending_ = true;
   st_.boot_id = new_boot;
   char buf[96];
@@ -404,6 +420,8 @@ LinkStatus LinkSession::status() const {
   s.message = st_.message;
   s.samples_received = st_.samples_received;
   s.samples_lost = st_.samples_lost;
+  s.mcu_faults = mcuFaults();
+  s.mcu_faults_known = st_.have_mcu_faults;
   const protocol::ParserCounters& pc = parser_.counters();
   s.addCounter("frames_ok", pc.frames_ok);
   s.addCounter("crc_errors", pc.crc_errors);

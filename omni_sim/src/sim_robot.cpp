@@ -129,10 +129,16 @@ LinkStatus SimRobot::status() const {
   s.message = impl_->message;
   s.samples_received = impl_->samples;
   s.samples_lost = 0;
+  s.mcu_faults = impl_->sitl.firmware().faultWord();
+  s.mcu_faults_known = true;
   s.addCounter("mcu_watchdog_trips", watchdogTrips());
   s.addCounter("mcu_setpoints_clamped", setpointsClamped());
   return s;
 }
+
+void SimRobot::setImuAbsent(bool absent) { impl_->sitl.board().setImuFault(absent); }
+
+void SimRobot::injectBoardFaults(std::uint32_t bits) { impl_->sitl.board().injectBoardFaults(bits); }
 
 void SimRobot::setPacing(bool realtime) {
   impl_->realtime = realtime;

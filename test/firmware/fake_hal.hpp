@@ -59,6 +59,8 @@ class FakeHal final : public omni_fw::Hal {
     return n;
   }
   void kickWatchdog() override { ++kicks; }
+  std::uint32_t board_faults = 0;  ///< what boardFaults() reports (injected by a test)
+  std::uint32_t boardFaults() override { return board_faults; }
   void setStatusLed(bool on) override {
     if (on != led) ++led_changes;
     led = on;

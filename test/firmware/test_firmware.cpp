@@ -10,6 +10,7 @@
 #include "fake_hal.hpp"
 #include "omni_core/basic_pid.hpp"
 #include "omni_core/pid.hpp"
+#include "omni_protocol/faults.hpp"
 
 using namespace omni_fw_test;
 using omni_fw::Config;
@@ -514,6 +515,96 @@ TEST(FirmwareFaults, StatusLedBlinksBySessionAndIsSolidOnAFault) {
   runTicks(fw, hal, 1000);
   EXPECT_TRUE(hal.led);
   EXPECT_EQ(hal.led_changes, 0);
+}
+
+// --- the FAULTS word (omni_protocol/faults.hpp) -------------------------------------------
+
+namespace {
+
+/// HELLO with or without kCapFaults; the frames of the handshake are returned.
+std::vector<proto::Frame> hello(Firmware& fw, FakeHal& hal, std::uint8_t capabilities) {
+  proto::HelloMsg h;
+  h.host_nonce = 0x77;
+  h.capabilities = capabilities;
+  hal.framesSent();  // the boot STATUS
+  hal.hostSends(h, 0);
+  fw.poll();
+  return hal.framesSent();
+}
+
+proto::FaultsMsg lastFaults(const std::vector<proto::Frame>& frames) {
+  const auto f = ofType(frames, proto::MsgType::kFaults);
+  proto::FaultsMsg m;
+  EXPECT_FALSE(f.empty());
+  if (!f.empty()) {
+    EXPECT_TRUE(proto::unpack(f.back(), m));
+  }
+  return m;
+}
+
+}  // namespace
+
+// Board faults as the board reports them, the IMU's silence from the core:
+// FAULTS right after INFO and after every STATUS (2 Hz).
+TEST(FirmwareFaultWord, BoardBitsAndTheMissingImuReachTheHost) {
+  FakeHal hal;
+  hal.board_faults = proto::kFaultHseTimeout | proto::kFaultIwdgReset;  // 0x81
+  Firmware fw(hal, testConfig());
+  const auto handshake = hello(fw, hal, proto::kCapFaults);
+  ASSERT_EQ(handshake.size(), 2u);  // INFO, then FAULTS at once
+  EXPECT_EQ(handshake[0].type, static_cast<std::uint8_t>(proto::MsgType::kInfo));
+  proto::FaultsMsg f = lastFaults(handshake);
+  EXPECT_EQ(f.boot_id, 0xB007u);
+  EXPECT_EQ(f.faults, 0x81u);
+  EXPECT_EQ(f.config_error, 0);
+  hal.imu_status = omni_fw::ImuStatus::kFault;
+  runTicks(fw, hal, 1000);
+  const auto frames = hal.framesSent();
+  EXPECT_EQ(ofType(frames, proto::MsgType::kFaults).size(), 2u);  // with the two STATUS
+  f = lastFaults(frames);
+  EXPECT_EQ(f.faults, 0x81u | proto::kFaultImuMissing);  // 0xC1
+  EXPECT_EQ(fw.faultWord(), 0xC1u);
+  // The board's bits beyond its ten are not taken for the core's own.
+  hal.board_faults = 0xFFFFFFFFu;
+  EXPECT_EQ(fw.faultWord() & ~proto::kBoardFaultMask, 0u);
+}
+
+TEST(FirmwareFaultWord, TickOverrunsAndAConfigErrorAreReported) {
+  FakeHal hal;
+  Config c = testConfig();
+  c.follower_counter_bits = 20;  // invalid
+  Firmware fw(hal, c);
+  EXPECT_EQ(fw.faultWord(), static_cast<std::uint32_t>(proto::kFaultConfigError));
+  const proto::FaultsMsg f = lastFaults(hello(fw, hal, proto::kCapFaults));
+  EXPECT_EQ(f.config_error, static_cast<std::uint8_t>(omni_fw::ConfigError::kFollowerCounterBits));
+  FakeHal hal2;
+  Firmware ok(hal2, testConfig());
+  EXPECT_EQ(ok.faultWord(), 0u);
+  EXPECT_EQ(ok.runawayWheels(), 0u);
+  // Counters::tick_overruns is what the board's main loop reports missed
+  // ticks into; any count sets the bit.
+  EXPECT_EQ(ok.counters().tick_overruns, 0u);
+}
+
+// A host that predates FAULTS (HELLO capabilities 0) gets exactly the old
+// stream: no FAULTS, so its parser drops nothing and counts no lost frame.
+TEST(FirmwareFaultWord, AnOldHostGetsNoFaultsFrames) {
+  FakeHal hal;
+  hal.board_faults = proto::kFaultPllTimeout;
+  hal.imu_status = omni_fw::ImuStatus::kFault;
+  Firmware fw(hal, testConfig());
+  auto frames = hello(fw, hal, 0);
+  EXPECT_EQ(frames.size(), 1u);  // INFO only
+  runTicks(fw, hal, 1000);
+  const auto more = hal.framesSent();
+  frames.insert(frames.end(), more.begin(), more.end());
+  EXPECT_TRUE(ofType(frames, proto::MsgType::kFaults).empty());
+  EXPECT_EQ(hal.host_parser.counters().dropped(), 0u);
+  for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_EQ(frames[i].seq, frames[i - 1].seq + 1);
+  // It still sees PLANT_FAULT for the IMU, as before.
+  proto::StatusMsg s;
+  ASSERT_TRUE(proto::unpack(ofType(frames, proto::MsgType::kStatus).back(), s));
+  EXPECT_NE(s.flags & proto::kFlagPlantFault, 0);
 }
 
 TEST(FirmwareConfig, EveryRangeIsChecked) {

@@ -78,13 +78,15 @@ class FakeRobot : public omni::RobotIO {
     }
     out.stamp_s = t_s;
     out.sequence = seq_++;
-    out.imu_valid = true;
+    out.imu_valid = !(link.mcu_faults & 0x40u);  // imu_missing: no new IMU reading
     out.imu.gyro_rad_s = {0.0, 0.0, v.wz_rad_s + gyro_bias_rad_s};
     out.imu.accel_m_s2 = {0.0, 0.0, 9.81};
     out.imu.mag_tesla = {2e-5, 0.0, -4e-5};
     return true;
   }
-  omni::LinkStatus status() const override { return omni::LinkStatus{}; }
+  omni::LinkStatus status() const override { return link; }
+  /// What status() reports (e.g. an injected mcu_faults word).
+  omni::LinkStatus link{};
 
   /// Knocks the robot by (dx, dy) in the world frame (followers see it).
   void knock(double dx_m, double dy_m) {

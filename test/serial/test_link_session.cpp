@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "omni_protocol/faults.hpp"
 #include "omni_protocol/protocol.hpp"
 #include "omni_serial/link_session.hpp"
 
@@ -22,6 +23,7 @@ class ScriptedMcu {
   std::uint16_t seq = 0;
   std::uint32_t last_nonce = 0;
   std::uint8_t last_version = 0;
+  std::uint8_t last_capabilities = 0xFF;
   int hellos = 0, heartbeats = 0;
   std::vector<SetSpeedsMsg> speeds;
   std::vector<HeartbeatMsg> beats;
@@ -50,6 +52,7 @@ class ScriptedMcu {
             ++hellos;
             last_nonce = h.host_nonce;
             last_version = h.version;
+            last_capabilities = h.capabilities;
           }
           break;
         }
@@ -396,4 +399,53 @@ TEST(LinkSession, BadOptionsAreRefusedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("stale_timeout_s"), std::string::npos);
   }
+}
+
+// FAULTS (docs/serial_protocol.md): HELLO asks for it; the word of this boot
+// is exposed (mcuFaults(), LinkStatus::mcu_faults, stats()); a word of another
+// boot is not taken; a reset forgets the old boot's word.
+TEST(LinkSession, TheMcuFaultWordIsAskedForAndExposedPerBoot) {
+  Link l;
+  EXPECT_EQ(l.mcu.last_capabilities, kCapFaults);
+  EXPECT_FALSE(l.host.faultsKnown());
+  EXPECT_FALSE(l.host.status().mcu_faults_known);
+  FaultsMsg fm;
+  fm.boot_id = 0xB007;
+  fm.faults = kFaultImuMissing | kFaultHseTimeout;  // 0x41
+  fm.tick_overruns = 3;
+  l.mcu.say(l.host, fm, 0.002);
+  ASSERT_TRUE(l.host.faultsKnown());
+  EXPECT_EQ(l.host.mcuFaults(), 0x41u);
+  const omni::LinkStatus st = l.host.status();
+  EXPECT_TRUE(st.mcu_faults_known);
+  EXPECT_EQ(st.mcu_faults, 0x41u);
+  EXPECT_EQ(l.host.stats().mcu_faults.tick_overruns, 3u);
+  EXPECT_FALSE(st.fault);  // an MCU fault is not a link fault: the link is fine
+  FaultsMsg other = fm;
+  other.boot_id = 0xB008;
+  other.faults = kFaultConfigError;
+  l.mcu.say(l.host, other, 0.003);
+  EXPECT_EQ(l.host.mcuFaults(), 0x41u);
+  // The MCU reboots: the old word is forgotten until the new boot sends its own.
+  l.mcu.info.boot_id = 0xB008;
+  l.host.poll(0.3);
+  l.host.poll(0.301);
+  l.mcu.take(l.host);
+  l.mcu.answerHello(l.host, 0.31);
+  EXPECT_FALSE(l.host.faultsKnown());
+  EXPECT_EQ(l.host.mcuFaults(), 0u);
+  l.mcu.say(l.host, other, 0.311);
+  EXPECT_EQ(l.host.mcuFaults(), static_cast<std::uint32_t>(kFaultConfigError));
+}
+
+TEST(LinkSession, AHostThatDoesNotAskSendsTheOldHello) {
+  LinkSessionOptions o;
+  o.request_faults = false;
+  LinkSession host{o};
+  ScriptedMcu mcu;
+  host.onConnected(0.0);
+  host.poll(0.0);
+  mcu.take(host);
+  ASSERT_EQ(mcu.hellos, 1);
+  EXPECT_EQ(mcu.last_capabilities, 0);
 }

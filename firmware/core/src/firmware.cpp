@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "omni_protocol/faults.hpp"
+
 namespace omni_fw {
 
 namespace proto = omni::protocol;
@@ -83,6 +85,8 @@ void Firmware::bootState() {
   led_phase_ = true;
   imu_new_ = false;
   imu_fault_ = false;
+  runaway_wheels_ = 0;
+  host_wants_faults_ = false;
   // The counters read 0 at boot, whatever the timers hold (a reset without
   // power loss keeps them counting).
   for (int i = 0; i < kNumMotors; ++i) motor_base_[i] = hal_.motorCounter(i);
@@ -203,7 +207,19 @@ std::uint16_t Firmware::flags() const {
   if (watchdog_stop_) f |= proto::kFlagWatchdogStop;
   if (clamped_) f |= proto::kFlagSetpointClamped;
   if (imu_fault_ || config_error_ != ConfigError::kNone) f |= proto::kFlagPlantFault;
+  if (runaway_wheels_ != 0) f |= proto::kFlagPlantFault;
   return f;
+}
+
+std::uint32_t Firmware::faultWord() const {
+  std::uint32_t w = hal_.boardFaults() & proto::kBoardFaultMask;
+  if (imu_fault_) w |= proto::kFaultImuMissing;
+  if (counters_.tick_overruns != 0) w |= proto::kFaultTickOverrun;
+  if (config_error_ != ConfigError::kNone) w |= proto::kFaultConfigError;
+  for (int i = 0; i < kNumMotors; ++i) {
+    if ((runaway_wheels_ >> i) & 1u) w |= proto::runawayFaultBit(i);
+  }
+  return w;
 }
 
 void Firmware::packTelemetry() {
@@ -236,6 +252,20 @@ void Firmware::sendStatus() {
   s.watchdog_trips = counters_.watchdog_trips;
   s.tx_overflows = counters_.tx_overflows;
   send(s);
+  sendFaults();
+}
+
+void Firmware::sendFaults() {
+  // Only to a host that asked (docs/serial_protocol.md, FAULTS): an older
+  // host would drop the unknown type and count it as a lost frame.
+  if (!session_ || !host_wants_faults_) return;
+  proto::FaultsMsg m;
+  m.boot_id = config_.boot_id;
+  m.faults = faultWord();
+  m.tick_overruns = counters_.tick_overruns;
+  m.config_error = static_cast<std::uint8_t>(config_error_);
+  m.runaway_wheels = runaway_wheels_;
+  send(m);
 }
 
 void Firmware::blinkLed() {
@@ -356,6 +386,7 @@ void Firmware::onHello(const proto::Frame& f) {
     return;
   }
   session_ = true;
+  host_wants_faults_ = (h.capabilities & proto::kCapFaults) != 0;
   proto::InfoMsg im;
   im.firmware_major = kFirmwareVersionMajor;
   im.firmware_minor = kFirmwareVersionMinor;
@@ -368,6 +399,7 @@ void Firmware::onHello(const proto::Frame& f) {
   im.boot_id = config_.boot_id;
   im.host_nonce = h.host_nonce;
   send(im);
+  sendFaults();  // at once: a host must know a fault before it drives
 }
 
 template <class Msg>

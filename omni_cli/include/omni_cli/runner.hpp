@@ -25,6 +25,9 @@ struct RunOptions {
   host::HostConfig host{};
   host::BackendOptions backend{};
   bool paper_estimator = false;  ///< drive with the paper's eq. (13)-(19) instead of ours
+  /// --allow-no-imu: drive on the follower odometry when the microcontroller
+  /// reports no IMU (omni_host/mcu_faults.hpp), instead of refusing.
+  bool allow_no_imu = false;
   bool record = false;           ///< keep the time series (for --out)
   /// With record: each row goes here instead of RunResult::rows (streamed to
   /// disk by --out; rows of many trials are never all held in memory).

@@ -38,6 +38,8 @@ struct EmulatorOptions {
   double reset_at_s = -1.0;        ///< plant time of an emulated MCU reset
   double unplug_at_s = -1.0;       ///< plant time at which the pty is closed (device disappears)
   int unplug_ms = 0;               ///< and re-created after this long
+  bool no_imu = false;             ///< the board's IMU does not answer (FAULTS imu_missing)
+  std::uint32_t board_faults = 0;  ///< board fault bits reported (omni_protocol/faults.hpp 0..9)
   std::string link;                ///< symlink kept pointing at the current pty (for reconnects)
   std::string truth_out;           ///< ground-truth trace file (evaluation only)
   double duration_s = 0.0;         ///< exit after this plant time; 0 = until SIGINT/SIGTERM

@@ -50,6 +50,9 @@ struct BackendOptions {
   /// sim, realtime: waitForSample() returns this long before each grid
   /// point [s], so that the caller's publishing lands on the grid.
   double wait_margin_s = 0.0;
+  /// sim: the simulated MPU-9250 does not answer (the firmware then reports
+  /// imu_missing: docs/firmware.md "Faults"); for tests of that path.
+  bool sim_imu_absent = false;
   std::string port;   ///< serial: device path
   int baud = 115200;  ///< serial: line rate [baud]
 };

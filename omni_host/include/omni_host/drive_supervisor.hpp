@@ -118,6 +118,11 @@ struct SupervisorConfig {
   /// Stall detection (wheels turning, body still: stall_detector.hpp); it
   /// only reports (stall(), DriveEvents::stall_started).
   StallConfig stall{};
+  /// The microcontroller reports no IMU (omni_host/mcu_faults.hpp): false
+  /// (default) refuses to drive; true drives on the follower odometry alone
+  /// and ends the calibration without a gyro bias. Other blocking faults
+  /// refuse either way.
+  bool allow_no_imu = false;
 };
 
 /// Throws std::invalid_argument naming the field, its value and the range.
@@ -131,6 +136,7 @@ struct DriveEvents {
   bool route_finished = false;       ///< the route ended (see routeOutcome())
   bool route_timed_out = false;      ///< ... by exceeding its time budget
   bool stall_started = false;        ///< wheels turning, body still for > stall.hold_s (stall())
+  bool mcu_fault = false;  ///< the microcontroller reported a blocking fault (mcuFaultRefusal())
 };
 
 /// How the last route ended. The verdict is taken where the robot ENDED
@@ -167,7 +173,14 @@ struct DriveStep {
 };
 
 /// Why a command was refused.
-enum class CommandStatus { kAccepted, kEmergencyStop, kCalibrating, kNonFinite, kInvalidRoute };
+enum class CommandStatus {
+  kAccepted,
+  kEmergencyStop,
+  kCalibrating,
+  kNonFinite,
+  kInvalidRoute,
+  kMcuFault,  ///< the microcontroller reports a blocking fault; detail names it
+};
 
 struct CommandResult {
   CommandStatus status = CommandStatus::kAccepted;
@@ -280,6 +293,15 @@ class DriveSupervisor {
   /// Time budget of the current route [s].
   double routeBudgetS() const { return route_budget_s_; }
 
+  // Microcontroller faults (LinkStatus::mcu_faults, omni_host/mcu_faults.hpp)
+  /// The word as last read from the robot, and whether it reported one.
+  std::uint32_t mcuFaults() const { return mcu_faults_; }
+  bool mcuFaultsKnown() const { return mcu_faults_known_; }
+  /// Non-empty while a blocking fault holds the wheels at zero: the reason.
+  const std::string& mcuFaultRefusal() const { return fault_refusal_; }
+  /// Driving without an IMU (allow_no_imu and the IMU is missing).
+  bool drivingWithoutImu() const { return without_imu_; }
+
   // Counters
   std::uint64_t samples() const { return samples_; }
   std::uint64_t sampleTimeouts() const { return sample_timeouts_; }
@@ -298,6 +320,8 @@ class DriveSupervisor {
   /// Feeds the stall detector with this sample's state.
   void updateStall(double t, const BaseState& bs);
   bool heldStill() const;
+  /// Reads the robot's fault word; a new refusal cancels any motion.
+  void checkMcuFaults(DriveEvents& events);
 
   SupervisorConfig cfg_;
   RobotIO& io_;
@@ -342,6 +366,12 @@ class DriveSupervisor {
   std::uint64_t watchdog_trips_ = 0;
   std::uint64_t rejected_commands_ = 0;
 
+  std::uint32_t mcu_faults_ = 0;
+  bool mcu_faults_known_ = false;
+  bool without_imu_ = false;
+  std::string fault_refusal_;
+  bool refusal_announced_ = false;  // DriveEvents::mcu_fault raised for the current refusal
+
   std::function<void(const DriveStep&)> step_observer_;
   std::function<void(const std::array<double, kNumWheels>&)> setpoint_observer_;
 };
@@ -366,7 +396,8 @@ struct StepLoop {
 /// decides). Throws std::runtime_error, with the wheels stopped (stopNow),
 /// when no sample arrives within sample_timeout_s ("WHO: no sample SOURCEwithin
 /// T s: <link status>") and when DriveEvents::calibration_overdue fires
-/// ("WHO: " + calibrationOverdueMessage(host)).
+/// ("WHO: " + calibrationOverdueMessage(host)), and when the microcontroller
+/// reports a blocking fault ("WHO: refusing to drive: <the fault>").
 bool runUntil(DriveSupervisor& sup, RobotIO& io, const HostConfig& host,
               const std::function<bool()>& done, const StepLoop& loop);
 

@@ -66,6 +66,12 @@ struct LinkStatus {
   std::string message;  ///< human-readable state, empty when all is well
   std::uint64_t samples_received = 0;
   std::uint64_t samples_lost = 0;
+  /// The microcontroller's fault word (omni_protocol/faults.hpp names the
+  /// bits; omni_host/mcu_faults.hpp decides what refuses to drive), and
+  /// whether the robot reported one at all (a firmware older than the FAULTS
+  /// message does not: then the word is unknown, not "no fault").
+  std::uint32_t mcu_faults = 0;
+  bool mcu_faults_known = false;
   /// Backend-specific counters, the first num_counters entries are valid.
   std::array<LinkCounter, kMaxCounters> counters{};
   int num_counters = 0;

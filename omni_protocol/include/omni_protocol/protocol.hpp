@@ -42,6 +42,7 @@ enum class MsgType : std::uint8_t {
   kStatus = 0x43,         ///< MCU: fault flags and link counters (2 Hz)
   kHeartbeatEcho = 0x44,  ///< MCU: reply to kHeartbeat
   kAck = 0x45,            ///< MCU: result of kSetGains (and rejected kHello)
+  kFaults = 0x46,         ///< MCU: fault word, after each kStatus (only if kHello asked)
 };
 
 /// Payload size of each type (fixed; a frame of another size is rejected).
@@ -67,6 +68,13 @@ enum Flags : std::uint16_t {
   kFlagNoSession = 1u << 4,        ///< status: no host session (no kHello since boot)
 };
 
+/// HelloMsg::capabilities bits: what the host understands beyond the first
+/// protocol v1. An MCU sends a message only to a host that asked for it, so
+/// an older host (capabilities 0) sees exactly the stream it was written for.
+enum HelloCapability : std::uint8_t {
+  kCapFaults = 1u << 0,  ///< send kFaults after every kStatus and after kInfo
+};
+
 /// Results in kAck.
 enum class AckResult : std::uint8_t { kOk = 0, kBadValue = 1, kBusy = 2, kBadVersion = 3 };
 
@@ -75,7 +83,9 @@ enum class AckResult : std::uint8_t { kOk = 0, kBadValue = 1, kBusy = 2, kBadVer
 // ---------------------------------------------------------------------------
 struct HelloMsg {  // 6 bytes
   std::uint8_t version = kProtocolVersion;
-  std::uint8_t reserved = 0;
+  /// HelloCapability bits (was "reserved, 0": a firmware that predates them
+  /// ignores the byte, so a newer host still gets its session).
+  std::uint8_t capabilities = 0;
   std::uint32_t host_nonce = 0;  ///< echoed in kInfo to pair request and reply
 };
 
@@ -126,6 +136,18 @@ struct StatusMsg {  // 20 bytes
   std::uint16_t rx_framing_errors = 0;  ///< COBS/size/unknown-type errors, cumulative, wraps
   std::uint16_t watchdog_trips = 0;     ///< cumulative, wraps
   std::uint16_t tx_overflows = 0;       ///< frames the MCU could not queue, cumulative, wraps
+};
+
+/// The MCU's fault word (omni_protocol/faults.hpp names every bit). Sent
+/// right after kInfo and after every kStatus to a host whose kHello set
+/// kCapFaults.
+struct FaultsMsg {                   // 16 bytes
+  std::uint32_t boot_id = 0;         ///< as kStatus: the word belongs to this boot
+  std::uint32_t faults = 0;          ///< FaultBit bits, latched since boot
+  std::uint32_t tick_overruns = 0;   ///< 1 kHz ticks the MCU missed since boot, cumulative
+  std::uint8_t config_error = 0;     ///< the firmware's ConfigError code (0 = none)
+  std::uint8_t runaway_wheels = 0;   ///< bit i: wheel i's runaway fault (also in `faults`)
+  std::uint16_t reserved = 0;
 };
 
 struct HeartbeatEchoMsg {          // 8 bytes
@@ -189,6 +211,7 @@ void pack(const TelemetryMsg& m, std::uint8_t* p);
 void pack(const StatusMsg& m, std::uint8_t* p);
 void pack(const HeartbeatEchoMsg& m, std::uint8_t* p);
 void pack(const AckMsg& m, std::uint8_t* p);
+void pack(const FaultsMsg& m, std::uint8_t* p);
 bool unpack(const Frame& f, HelloMsg& m);
 bool unpack(const Frame& f, SetSpeedsMsg& m);
 bool unpack(const Frame& f, SetGainsMsg& m);
@@ -198,6 +221,7 @@ bool unpack(const Frame& f, TelemetryMsg& m);
 bool unpack(const Frame& f, StatusMsg& m);
 bool unpack(const Frame& f, HeartbeatEchoMsg& m);
 bool unpack(const Frame& f, AckMsg& m);
+bool unpack(const Frame& f, FaultsMsg& m);
 
 /// The MsgType of each message struct.
 constexpr MsgType typeOf(const HelloMsg&) { return MsgType::kHello; }
@@ -209,6 +233,7 @@ constexpr MsgType typeOf(const TelemetryMsg&) { return MsgType::kTelemetry; }
 constexpr MsgType typeOf(const StatusMsg&) { return MsgType::kStatus; }
 constexpr MsgType typeOf(const HeartbeatEchoMsg&) { return MsgType::kHeartbeatEcho; }
 constexpr MsgType typeOf(const AckMsg&) { return MsgType::kAck; }
+constexpr MsgType typeOf(const FaultsMsg&) { return MsgType::kFaults; }
 
 /// Encodes a message struct as a frame.
 template <class Msg>

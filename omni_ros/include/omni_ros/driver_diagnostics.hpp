@@ -45,6 +45,8 @@ struct DriveSnapshot {
   std::size_t route_waypoints = 0;
   std::array<double, kNumWheels> setpoints_rad_s{};
   host::StandstillGyroMean gyro{};
+  std::string mcu_fault_refusal;  ///< non-empty: a blocking MCU fault holds the wheels
+  bool without_imu = false;       ///< driving on the followers (~allow_no_imu, IMU missing)
 };
 
 class DriverDiagnostics {
@@ -63,7 +65,7 @@ class DriverDiagnostics {
   /// One pass of the sample loop: `got` a sample whose state is `state`, and
   /// `loop_s` from the sample to the end of its publishing [s].
   void onLoop(bool got, const host::BaseState& state, double loop_s);
-  /// Publishes the five when diagnostic_updater's period is due.
+  /// Publishes the six when diagnostic_updater's period is due.
   void update() { updater_.update(); }
 
  private:
@@ -80,6 +82,7 @@ class DriverDiagnostics {
   void command(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void imu(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void motors(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void mcuFaults(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   Setup setup_;
   std::function<DriveSnapshot()> snapshot_;

@@ -42,6 +42,9 @@ struct DriverParams {
   std::string imu_frame = "imu_link";         ///< ~imu_frame
   std::string world_frame = "world";  ///< ~world_frame (simulation only: ground truth, arena)
   bool publish_tf = true;             ///< ~publish_tf: odom -> base_link on /tf
+  /// ~allow_no_imu: when the microcontroller reports no IMU, drive on the
+  /// follower odometry alone instead of refusing (omni_host/mcu_faults.hpp).
+  bool allow_no_imu = false;
 
   // Goals and poses
   bool accept_goals =

@@ -68,6 +68,10 @@ struct SerialStats {
   std::uint64_t heartbeats_sent = 0;
   bool have_mcu_status = false;
   protocol::StatusMsg mcu_status{};  ///< last kStatus (the MCU's own counters)
+  /// Last kFaults of this boot (omni_protocol/faults.hpp); have_mcu_faults
+  /// false: none received (a firmware older than kFaults, or not yet).
+  bool have_mcu_faults = false;
+  protocol::FaultsMsg mcu_faults{};
 };
 
 /// What `omni probe` reports about the robot on the other side.
@@ -98,6 +102,9 @@ struct LinkSessionOptions {
   /// false: never send wheel set points, not even the zeros of the fault
   /// handling (`omni probe` must not command the robot).
   bool send_setpoints = true;
+  /// Ask the MCU for kFaults in kHello (HelloCapability kCapFaults). false
+  /// behaves as a host that predates it (tests of an old host's view).
+  bool request_faults = true;
 };
 
 /// Why the handshake was refused, if it was.
@@ -164,6 +171,10 @@ class LinkSession {
   LinkProbe probe() const;
   std::uint16_t lastSetpointSeq() const { return last_setpoint_seq_; }
   std::uint16_t appliedSetpointSeq() const { return applied_setpoint_seq_; }
+  /// The MCU's fault word (omni_protocol/faults.hpp), 0 until a kFaults
+  /// arrived; faultsKnown() says whether one did (this boot).
+  std::uint32_t mcuFaults() const { return st_.have_mcu_faults ? st_.mcu_faults.faults : 0u; }
+  bool faultsKnown() const { return st_.have_mcu_faults; }
 
  private:
   template <class Msg>
@@ -177,6 +188,7 @@ class LinkSession {
   void onTelemetry(const protocol::TelemetryMsg& tm, double now_s);
   void onHeartbeatEcho(const protocol::HeartbeatEchoMsg& e, double now_s);
   void onAck(const protocol::AckMsg& a, double now_s);
+  void onFaults(const protocol::FaultsMsg& fm);
   void noteReset(std::uint32_t new_boot);
 
   LinkSessionOptions opt_;

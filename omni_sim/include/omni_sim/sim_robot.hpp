@@ -47,6 +47,12 @@ class SimRobot : public RobotIO {
   bool waitForSample(SensorSample& out, double timeout_s) override;
   LinkStatus status() const override;
 
+  /// Fault injection (tests, docs/firmware.md "Faults"): the simulated
+  /// MPU-9250 stops answering (the firmware then reports IMU missing and
+  /// its telemetry carries no new IMU reading), or the board reports these
+  /// fault bits (omni_protocol/faults.hpp bits 0..9). Both off by default.
+  void setImuAbsent(bool absent);
+  void injectBoardFaults(std::uint32_t bits);
   /// true: waitForSample paced to the wall clock (ROS driver); false (default):
   /// as fast as the CPU allows (CLI, tests).
   void setPacing(bool realtime);

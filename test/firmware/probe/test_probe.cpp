@@ -52,6 +52,17 @@ TEST(OmniProbe, AHealthyLinkReportsEveryFieldAndExitsZero) {
   EXPECT_NEAR(jsonNumber(json, "telemetry_hz"), 100.0, 2.0)
       << json;  // on the MCU's (emulated) clock
   EXPECT_EQ(jsonNumber(json, "crc_errors"), 0);
+  // Health and the MCU's own view: no fault, no flag, nothing lost.
+  EXPECT_NE(json.find("\"healthy\": true, \"problems\": []"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"faults\": []"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"flags\": []"), std::string::npos) << json;
+  EXPECT_EQ(jsonNumber(json, "fault_word"), 0) << json;
+  EXPECT_EQ(jsonNumber(json, "samples_lost"), 0) << json;
+  EXPECT_EQ(jsonNumber(json, "telemetry_loss"), 0) << json;
+  for (const char* key :
+       {"rx_frames_ok", "rx_crc_errors", "rx_framing_errors", "watchdog_trips", "tx_overflows"})
+    EXPECT_FALSE(std::isnan(jsonNumber(json, key))) << key << " missing in " << json;
+  EXPECT_EQ(jsonNumber(json, "rx_crc_errors"), 0) << json;
   // The text report names the MCU's counters too.
   const std::string text = run("--seconds 1 --port " + emu.pty(), rc);
   EXPECT_EQ(rc, 0) << text;
@@ -99,4 +110,43 @@ TEST(OmniProbe, BadOptionsAreUsageErrors) {
   EXPECT_EQ(rc, 2);
   run("--port /dev/null --seconds 0", rc);
   EXPECT_EQ(rc, 2);
+}
+
+// A fault the microcontroller reports makes the link unhealthy (exit 7),
+// named in the JSON and on stderr; so does a board fault that only warns.
+TEST(OmniProbe, AMissingImuIsExitSevenNamingIt) {
+  const omni_test::PtyProcess emu = emulator({"--no-imu"});
+  int rc = -1;
+  const std::string json = run("--json --seconds 1 --port " + emu.pty(), rc);
+  EXPECT_EQ(rc, 7) << json;
+  EXPECT_NE(json.find("\"healthy\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"faults\": [\"imu_missing\"]"), std::string::npos) << json;
+  EXPECT_EQ(jsonNumber(json, "fault_word"), 64) << json;
+  EXPECT_NE(json.find("\"PLANT_FAULT\""), std::string::npos) << json;
+  EXPECT_NE(json.find("no IMU (MPU-9250 did not answer)"), std::string::npos) << json;
+  const omni_test::PtyProcess emu2 = emulator({"--board-faults", "129"});  // hse_timeout, iwdg_reset
+  const std::string out = run("--json --seconds 1 --port " + emu2.pty(), rc);
+  EXPECT_EQ(rc, 7) << out;
+  EXPECT_NE(out.find("\"faults\": [\"hse_timeout\", \"iwdg_reset\"]"), std::string::npos) << out;
+}
+
+// 1 % of the MCU's bytes dropped loses about 1 - 0.99^64 = 47 % of the
+// 64-byte telemetry frames: far above the 5 % a healthy link may lose.
+TEST(OmniProbe, LosingMoreThanFivePercentOfTelemetryIsExitSeven) {
+  const omni_test::PtyProcess emu = emulator({"--drop", "0.01", "--fault-dir", "tx"});
+  int rc = -1;
+  const std::string json = run("--json --seconds 2 --port " + emu.pty(), rc);
+  EXPECT_EQ(rc, 7) << json;
+  EXPECT_GT(jsonNumber(json, "telemetry_loss"), 0.2) << json;
+  EXPECT_LT(jsonNumber(json, "telemetry_loss"), 0.8) << json;
+  EXPECT_NE(json.find("of the telemetry lost"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"faults\": []"), std::string::npos) << json;
+}
+
+TEST(OmniProbe, AFailurePrintsJsonToo) {
+  int rc = -1;
+  const std::string out = run("--json --port /dev/omni-probe-test-no-such-port", rc);
+  EXPECT_EQ(rc, 4) << out;
+  EXPECT_NE(out.find("\"healthy\": false, \"exit_code\": 4, \"error\": \"no device"), std::string::npos)
+      << out;
 }

@@ -43,12 +43,19 @@ bool nextStatus(McuClient& c, ps::StatusMsg& s, double timeout_s = 10.0) {
 
 }  // namespace
 
-TEST(QemuFirmware, HandshakeReportsVersionsAndTheProbeCallsTheLinkHealthy) {
+// QEMU has no MPU-9250: the image reports imu_missing in FAULTS, and the
+// probe calls the link unhealthy (exit 7) naming it, with every field of a
+// working link all the same.
+TEST(QemuFirmware, HandshakeReportsVersionsAndTheProbeNamesTheMissingImu) {
   QemuFirmware qemu;
   int rc = -1;
   const std::string json =
       runCommand(std::string(OMNI_CLI_PATH) + " probe --json --seconds 2 --port " + qemu.pty(), rc);
-  ASSERT_EQ(rc, 0) << json;
+  ASSERT_EQ(rc, 7) << json;
+  EXPECT_NE(json.find("\"healthy\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"imu_missing\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"PLANT_FAULT\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"mcu_counters\": {\"rx_frames_ok\""), std::string::npos) << json;
   EXPECT_EQ(jsonNumber(json, "protocol_version"), 1) << json;
   EXPECT_NE(json.find("\"firmware_version\": \"1.0\""), std::string::npos) << json;
   EXPECT_GT(jsonNumber(json, "boot_id"), 0) << json;

@@ -37,6 +37,7 @@ struct Counters {
   std::uint32_t setpoints_applied = 0;  ///< SET_SPEEDS (or direct commands) taken
   std::uint32_t setpoints_clamped = 0;  ///< of those, how many had a wheel clamped
   std::uint32_t gain_changes = 0;       ///< SET_GAINS accepted
+  std::uint32_t tick_overruns = 0;      ///< 1 kHz ticks the board's loop missed (noteMissedTicks)
 };
 
 /// Execution figures of tick() (Hal::microseconds()).
@@ -89,6 +90,14 @@ class Firmware {
   std::uint32_t telemetryCount() const { return telemetry_count_; }
   /// Current flags (protocol Flags bits; IMU_NEW refers to the next telemetry).
   std::uint16_t flags() const;
+  /// The fault word of FAULTS (omni_protocol/faults.hpp): the board's bits
+  /// (Hal::boardFaults()), IMU missing, tick overruns, configuration error,
+  /// runaway wheels.
+  std::uint32_t faultWord() const;
+  /// Bit i set when wheel i's runaway fault is latched (since boot).
+  std::uint8_t runawayWheels() const { return runaway_wheels_; }
+  /// The host's kHello asked for FAULTS (HelloCapability kCapFaults).
+  bool hostWantsFaults() const { return host_wants_faults_; }
   std::uint64_t ticks() const { return ticks_; }
   std::uint32_t mcuTimeUs() const {
     return static_cast<std::uint32_t>(ticks_ * config_.tick_period_us);
@@ -120,6 +129,7 @@ class Firmware {
   void runLoops();
   void packTelemetry();
   void sendStatus();
+  void sendFaults();
   void blinkLed();
   void handle(const omni::protocol::Frame& frame);
   void onHello(const omni::protocol::Frame& frame);
@@ -172,6 +182,8 @@ class Firmware {
   ImuRaw imu_{};
   bool imu_new_ = false;
   bool imu_fault_ = false;
+  std::uint8_t runaway_wheels_ = 0;  // bit i: wheel i's runaway fault (latched)
+  bool host_wants_faults_ = false;   // the session's kHello set kCapFaults
 
   // Session and schedule.
   std::uint64_t ticks_ = 0;

@@ -87,6 +87,11 @@ class Hal {
   virtual void kickWatchdog() = 0;
   /// Status LED (the core blinks it: 1 Hz in a session, 4 Hz without, solid on a fault).
   virtual void setStatusLed(bool on) = 0;
+  /// The board's latched fault bits since boot (omni_protocol/faults.hpp
+  /// bits 0..9, the STM32 board's `BoardFault`: crystal, PLL, watchdog set-up
+  /// and reset, UART/SPI time-outs, ...; 0 on the simulated board unless a
+  /// test injects some). The core reports them in FAULTS.
+  virtual std::uint32_t boardFaults() = 0;
 
  protected:
   // Not virtual: the core never deletes a Hal (no heap on the target, and a

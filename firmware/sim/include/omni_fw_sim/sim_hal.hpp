@@ -49,6 +49,9 @@ class SimHal final : public Hal {
   }
   /// The IMU stops answering (true) or answers again (false).
   void setImuFault(bool fault) { imu_fault_ = fault; }
+  /// Board fault bits to report (omni_protocol/faults.hpp bits 0..9), for
+  /// tests and `omni mcu-emulator --board-faults`; 0 by default.
+  void injectBoardFaults(std::uint32_t bits) { board_faults_ = bits; }
   void setMicroseconds(std::uint32_t us) { now_us_ = us; }
   /// H-bridge output of wheel i as a voltage [V] for a supply of `supply_v`.
   double motorVoltage(int wheel, double supply_v) const;
@@ -82,6 +85,7 @@ class SimHal final : public Hal {
   }
   void kickWatchdog() override { ++kicks_; }
   void setStatusLed(bool on) override { led_ = on; }
+  std::uint32_t boardFaults() override { return board_faults_; }
 
  private:
   std::array<std::uint32_t, kNumMotors> motor_{};
@@ -95,6 +99,7 @@ class SimHal final : public Hal {
   UartSink* sink_ = nullptr;
   std::uint64_t kicks_ = 0;
   bool led_ = false;
+  std::uint32_t board_faults_ = 0;
 };
 
 }  // namespace omni_fw
