@@ -199,7 +199,7 @@ std::vector<std::string> problems(const ProbeResult& r, double seconds) {
     out.emplace_back(b);
   }
   if (r.have_faults && r.faults.faults != 0)
-    out.push_back("the microcontroller reports: " + host::mcuFaultSentences(r.faults.faults));
+    out.push_back(host::mcuFaultSentences(r.faults.faults));
   else if (probeFlags(r) & ps::kFlagPlantFault)
     out.emplace_back("the microcontroller reports PLANT_FAULT (its firmware names no fault)");
   return out;

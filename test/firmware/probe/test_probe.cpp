@@ -52,10 +52,11 @@ TEST(OmniProbe, AHealthyLinkReportsEveryFieldAndExitsZero) {
   EXPECT_NEAR(jsonNumber(json, "telemetry_hz"), 100.0, 2.0)
       << json;  // on the MCU's (emulated) clock
   EXPECT_EQ(jsonNumber(json, "crc_errors"), 0);
-  // Health and the MCU's own view: no fault, no flag, nothing lost.
+  // Health and the MCU's own view: no fault, nothing lost; WATCHDOG_STOP only
+  // (the probe sends no set point, so the MCU's watchdog holds the wheels).
   EXPECT_NE(json.find("\"healthy\": true, \"problems\": []"), std::string::npos) << json;
   EXPECT_NE(json.find("\"faults\": []"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"flags\": []"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"flags\": [\"WATCHDOG_STOP\"]"), std::string::npos) << json;
   EXPECT_EQ(jsonNumber(json, "fault_word"), 0) << json;
   EXPECT_EQ(jsonNumber(json, "samples_lost"), 0) << json;
   EXPECT_EQ(jsonNumber(json, "telemetry_loss"), 0) << json;
