@@ -23,8 +23,8 @@ constexpr ExitCodeRow kTable[] = {
     {kExitNoAnswer, "omni probe: no answer to HELLO within 3 s"},
     {kExitWrongVersion, "omni probe: protocol version mismatch"},
     {kExitUnhealthy,
-     "omni probe: unhealthy: no telemetry or no heartbeat echo after the handshake, more "
-     "than 5 % of the telemetry lost, or the microcontroller reports a fault"},
+     "omni probe: unhealthy: no telemetry or no heartbeat echo, > 5 % of the telemetry lost, "
+     "or an MCU fault"},
     {kExitSigint, "stopped by SIGINT (Ctrl-C): wheels stopped"},
     {kExitSigterm, "stopped by SIGTERM: wheels stopped"},
 };
