@@ -191,11 +191,12 @@ std::vector<std::string> problems(const ProbeResult& r, double seconds) {
   }
   const double loss = telemetryLoss(r);
   if (loss > kMaxTelemetryLoss) {
+    const std::uint64_t expected = r.telemetry_samples + r.samples_lost;
     char b[160];
-    std::snprintf(b, sizeof b, "%.1f %% of the telemetry lost (%llu of %llu samples; at most %.0f %%)",
+    std::snprintf(b, sizeof b,
+                  "%.1f %% of the telemetry lost (%llu of %llu samples; at most %.0f %%)",
                   loss * 100.0, static_cast<unsigned long long>(r.samples_lost),
-                  static_cast<unsigned long long>(r.telemetry_samples + r.samples_lost),
-                  kMaxTelemetryLoss * 100.0);
+                  static_cast<unsigned long long>(expected), kMaxTelemetryLoss * 100.0);
     out.emplace_back(b);
   }
   if (r.have_faults && r.faults.faults != 0)
@@ -395,7 +396,8 @@ void printJson(std::ostream& os, const ProbeResult& r, const std::vector<std::st
   };
   os << "{\"version\": " << jsonString(config::versionString())
      << ", \"healthy\": " << (problems.empty() ? "true" : "false")
-     << ", \"problems\": " << jsonNames(problems) << ", \"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
+     << ", \"problems\": " << jsonNames(problems)
+     << ", \"protocol_version\": " << int(r.info.version) << ", \"firmware_version\": \""
      << int(r.info.firmware_major) << "." << int(r.info.firmware_minor)
      << "\", \"boot_id\": " << r.info.boot_id << ", \"telemetry_hz\": " << num(r.telemetry_hz)
      << ", \"heartbeat_rtt_ms_p50\": " << num(r.rtt_p50_ms)
@@ -405,8 +407,8 @@ void printJson(std::ostream& os, const ProbeResult& r, const std::vector<std::st
      << ", \"samples_received\": " << r.telemetry_samples
      << ", \"samples_lost\": " << r.samples_lost
      << ", \"telemetry_loss\": " << num(telemetryLoss(r))
-     << ", \"flags\": " << jsonNames(flagNames(probeFlags(r)))
-     << ", \"faults\": " << jsonFaults(r) << ", \"fault_word\": "
+     << ", \"flags\": " << jsonNames(flagNames(probeFlags(r))) << ", \"faults\": " << jsonFaults(r)
+     << ", \"fault_word\": "
      << (r.have_faults ? std::to_string(r.faults.faults) : std::string("null"))
      << ", \"tick_overruns\": "
      << (r.have_faults ? std::to_string(r.faults.tick_overruns) : std::string("null"))

@@ -53,8 +53,8 @@ constexpr const char* kUsage =
     "  --unplug-at S       close the pty at plant time S [s] (the device disappears) ...\n"
     "  --unplug-ms N       ... and create a new one after N ms [ms]\n"
     "  --no-imu            the board's MPU-9250 does not answer (FAULTS imu_missing)\n"
-    "  --board-faults N    the board reports these fault bits, 0..1023 (omni_protocol/\n"
-    "                      faults.hpp bits 0..9: 1 hse_timeout, 2 pll_timeout, 128 iwdg_reset, ...)\n"
+    "  --board-faults N    the board reports these fault bits, 0..1023 (bits 0..9 of\n"
+    "                      omni_protocol/faults.hpp: 1 hse_timeout, 128 iwdg_reset, ...)\n"
     "  --link PATH         keep a symlink PATH pointing at the current pty\n"
     "  --truth-out FILE    ground-truth trace (evaluation only): 10 Hz 'T' lines, final 'F' line\n"
     "  --duration S        exit after S plant seconds [s] (default: until SIGINT/SIGTERM)\n"
@@ -65,8 +65,7 @@ const std::set<std::string> kFlags = {"help", "silence-rx", "verbose", "no-imu"}
 const std::set<std::string> kOptions = {
     "robot",     "plant",       "noise",     "seed",    "start",     "baud",       "speed",
     "period-ms", "watchdog-ms", "drop",      "corrupt", "fault-dir", "silence-at", "silence-ms",
-    "reset-at",  "unplug-at",   "unplug-ms", "link",    "truth-out", "duration",
-    "board-faults"};
+    "reset-at",  "unplug-at",   "unplug-ms", "link",    "truth-out", "duration",   "board-faults"};
 
 /// --start X,Y[,YAW_DEG]: two or three finite numbers.
 void parseStart(const std::string& text, EmulatorOptions& o) {

@@ -112,7 +112,7 @@ DriveSupervisor::DriveSupervisor(const HostConfig& host, RobotIO& io,
   state_ = calibrated_ ? DriveState::kIdle : DriveState::kCalibrating;
   step_.state = state_;
   step_.base = &base_.state();
-  DriveEvents not_yet;  // announced with the first sample (DriveEvents::mcu_fault)
+  DriveEvents not_yet;      // announced with the first sample (DriveEvents::mcu_fault)
   checkMcuFaults(not_yet);  // a command before the first sample is refused too
   refusal_announced_ = false;
 }

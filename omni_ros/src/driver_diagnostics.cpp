@@ -116,11 +116,11 @@ void DriverDiagnostics::imu(DiagnosticStatusWrapper& stat) {
   const bool imu_missing = (d.link.mcu_faults & protocol::kFaultImuMissing) != 0;
   if (imu_missing) {
     const protocol::FaultInfo* f = protocol::faultInfo(protocol::kFaultImuMissing);
-    stat.summary(DiagnosticStatus::ERROR,
-                 std::string(f->message) + (d.without_imu
-                                                ? ": driving on the follower odometry alone "
-                                                  "(allow_no_imu)"
-                                                : ": refusing to drive"));
+    stat.summary(
+        DiagnosticStatus::ERROR,
+        std::string(f->message) + (d.without_imu ? ": driving on the follower odometry alone "
+                                                   "(allow_no_imu)"
+                                                 : ": refusing to drive"));
   } else if (!s.imu_valid) {
     stat.summary(DiagnosticStatus::WARN, "no IMU reading yet");
   } else if (!gyro.known()) {

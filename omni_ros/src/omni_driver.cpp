@@ -282,8 +282,9 @@ void OmniDriver::logEventsLocked(const host::DriveStep& step) {
   if (e.mcu_fault)
     ROS_ERROR("omni_driver: %s; the wheels are held at zero", sup_->mcuFaultRefusal().c_str());
   if (e.calibration_done && sup_->drivingWithoutImu())
-    ROS_WARN("omni_driver: no IMU (allow_no_imu): commands accepted, odometry from the followers "
-             "alone");
+    ROS_WARN(
+        "omni_driver: no IMU (allow_no_imu): commands accepted, odometry from the followers "
+        "alone");
   else if (e.calibration_done)
     ROS_INFO("omni_driver: gyro bias learnt; commands accepted");
   if (e.calibration_overdue) {

@@ -138,7 +138,9 @@ LinkStatus SimRobot::status() const {
 
 void SimRobot::setImuAbsent(bool absent) { impl_->sitl.board().setImuFault(absent); }
 
-void SimRobot::injectBoardFaults(std::uint32_t bits) { impl_->sitl.board().injectBoardFaults(bits); }
+void SimRobot::injectBoardFaults(std::uint32_t bits) {
+  impl_->sitl.board().injectBoardFaults(bits);
+}
 
 void SimRobot::setPacing(bool realtime) {
   impl_->realtime = realtime;

@@ -74,7 +74,8 @@ TEST(McuFaults, WithoutTheImuTheDriveLoopRefusesNamingIt) {
   loop.who = "omni run";
   try {
     int n = 0;
-    omni::host::runUntil(sup, robot, cfg, [&] { return ++n > 1000; }, loop);
+    omni::host::runUntil(
+        sup, robot, cfg, [&] { return ++n > 1000; }, loop);
     FAIL() << "ran with the IMU missing";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();

@@ -57,7 +57,8 @@ TEST(FaultsMsg, LayoutIsLittleEndianSixteenBytes) {
   WireFrame w;
   ASSERT_TRUE(encodeMessage(m, 3, w));
   FrameParser parser;
-  const std::vector<Frame> f = parse(std::vector<std::uint8_t>(w.bytes.begin(), w.bytes.begin() + w.size), parser);
+  const std::vector<Frame> f =
+      parse(std::vector<std::uint8_t>(w.bytes.begin(), w.bytes.begin() + w.size), parser);
   ASSERT_EQ(f.size(), 1u);
   FaultsMsg d;
   ASSERT_TRUE(unpack(f[0], d));
@@ -88,8 +89,8 @@ TEST(FaultsMsg, AnOldFormatStatusIsStillAccepted) {
   const std::vector<std::uint8_t> payload = {0x07, 0xB0, 0x00, 0x00,  // boot_id 0xB007
                                              0x20, 0xA1, 0x07, 0x00,  // mcu_time_us 500000
                                              0x08, 0x00,              // flags PLANT_FAULT
-                                             0x05, 0x00, 0x01, 0x00, 0x02, 0x00,
-                                             0x03, 0x00, 0x04, 0x00};
+                                             0x05, 0x00, 0x01, 0x00, 0x02,
+                                             0x00, 0x03, 0x00, 0x04, 0x00};
   FrameParser parser;
   const std::vector<Frame> f = parse(rawFrame(0x43, 9, payload), parser);
   ASSERT_EQ(f.size(), 1u);

@@ -19,10 +19,10 @@ namespace omni {
 namespace host {
 
 struct McuFaultVerdict {
-  bool refuse = false;        ///< do not drive: set points held at zero, commands refused
-  bool imu_missing = false;   ///< the IMU bit is set (allowed or not)
-  bool without_imu = false;   ///< allowed: drive on the followers, no gyro bias to wait for
-  std::string message;        ///< why it refuses (empty when it does not)
+  bool refuse = false;       ///< do not drive: set points held at zero, commands refused
+  bool imu_missing = false;  ///< the IMU bit is set (allowed or not)
+  bool without_imu = false;  ///< allowed: drive on the followers, no gyro bias to wait for
+  std::string message;       ///< why it refuses (empty when it does not)
 };
 
 /// The names of the set bits, ", "-separated ("imu_missing, tick_overrun");

@@ -141,12 +141,12 @@ struct StatusMsg {  // 20 bytes
 /// The MCU's fault word (omni_protocol/faults.hpp names every bit). Sent
 /// right after kInfo and after every kStatus to a host whose kHello set
 /// kCapFaults.
-struct FaultsMsg {                   // 16 bytes
-  std::uint32_t boot_id = 0;         ///< as kStatus: the word belongs to this boot
-  std::uint32_t faults = 0;          ///< FaultBit bits, latched since boot
-  std::uint32_t tick_overruns = 0;   ///< 1 kHz ticks the MCU missed since boot, cumulative
-  std::uint8_t config_error = 0;     ///< the firmware's ConfigError code (0 = none)
-  std::uint8_t runaway_wheels = 0;   ///< bit i: wheel i's runaway fault (also in `faults`)
+struct FaultsMsg {                  // 16 bytes
+  std::uint32_t boot_id = 0;        ///< as kStatus: the word belongs to this boot
+  std::uint32_t faults = 0;         ///< FaultBit bits, latched since boot
+  std::uint32_t tick_overruns = 0;  ///< 1 kHz ticks the MCU missed since boot, cumulative
+  std::uint8_t config_error = 0;    ///< the firmware's ConfigError code (0 = none)
+  std::uint8_t runaway_wheels = 0;  ///< bit i: wheel i's runaway fault (also in `faults`)
   std::uint16_t reserved = 0;
 };
 

@@ -125,7 +125,8 @@ TEST(OmniProbe, AMissingImuIsExitSevenNamingIt) {
   EXPECT_EQ(jsonNumber(json, "fault_word"), 64) << json;
   EXPECT_NE(json.find("\"PLANT_FAULT\""), std::string::npos) << json;
   EXPECT_NE(json.find("no IMU (MPU-9250 did not answer)"), std::string::npos) << json;
-  const omni_test::PtyProcess emu2 = emulator({"--board-faults", "129"});  // hse_timeout, iwdg_reset
+  const omni_test::PtyProcess emu2 =
+      emulator({"--board-faults", "129"});  // hse_timeout, iwdg_reset
   const std::string out = run("--json --seconds 1 --port " + emu2.pty(), rc);
   EXPECT_EQ(rc, 7) << out;
   EXPECT_NE(out.find("\"faults\": [\"hse_timeout\", \"iwdg_reset\"]"), std::string::npos) << out;
@@ -148,6 +149,7 @@ TEST(OmniProbe, AFailurePrintsJsonToo) {
   int rc = -1;
   const std::string out = run("--json --port /dev/omni-probe-test-no-such-port", rc);
   EXPECT_EQ(rc, 4) << out;
-  EXPECT_NE(out.find("\"healthy\": false, \"exit_code\": 4, \"error\": \"no device"), std::string::npos)
+  EXPECT_NE(out.find("\"healthy\": false, \"exit_code\": 4, \"error\": \"no device"),
+            std::string::npos)
       << out;
 }
