@@ -17,6 +17,7 @@
 #include "omni_fw/hal.hpp"
 #include "omni_protocol/parser.hpp"
 #include "omni_protocol/protocol.hpp"
+#include "wait.hpp"
 
 // Not in the release image: the board HAL (board_hal.hpp) reads the real
 // timers, SPI IMU and drives TIM8.
@@ -51,8 +52,8 @@ class PilBoardHal final : public Hal {
   std::size_t uartWrite(const std::uint8_t* data, std::size_t size) override;
   void kickWatchdog() override {}  // QEMU has no IWDG (and the image runs only there)
   void setStatusLed(bool on) override;
-  // With Hal::boardFaults() (added on another branch): return g_board_faults
-  // (stm32/wait.hpp), as the board HAL does.
+  /// The board's latched faults (stm32/wait.hpp), as the board HAL reports them.
+  std::uint32_t boardFaults() override { return g_board_faults; }
 
  private:
   // The counter registers: 0 at reset, as the board's timers; the plant

@@ -91,6 +91,8 @@ void checkPilOptions(const EmulatorOptions& o) {
   refuse(o.reset_at_s != d.reset_at_s, "--reset-at");
   refuse(o.unplug_at_s != d.unplug_at_s || o.unplug_ms != d.unplug_ms, "--unplug-*");
   refuse(!o.link.empty(), "--link");
+  refuse(o.no_imu, "--no-imu");
+  refuse(o.board_faults != d.board_faults, "--board-faults");
   if (!refused.empty())
     throw std::runtime_error(
         "--firmware: " + refused +
