@@ -15,6 +15,8 @@ target_include_directories(omni_serial PUBLIC
   $<INSTALL_INTERFACE:include>)
 find_package(Threads REQUIRED)
 target_link_libraries(omni_serial PUBLIC omni_io omni_core omni_protocol PRIVATE Threads::Threads)
+# The firmware's gain check (omni_fw/wheel_loop_check.hpp, header-only).
+target_include_directories(omni_serial PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/firmware/core/include>)
 set_target_properties(omni_serial PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 install(TARGETS omni_serial

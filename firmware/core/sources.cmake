@@ -11,7 +11,8 @@ get_filename_component(_omni_fw_root "${CMAKE_CURRENT_LIST_DIR}/../.." ABSOLUTE)
 # its own target); OMNI_FW_CORE_SOURCES is both, for a build from scratch.
 set(OMNI_FW_CORE_OWN_SOURCES
   ${_omni_fw_root}/firmware/core/src/config.cpp
-  ${_omni_fw_root}/firmware/core/src/firmware.cpp)
+  ${_omni_fw_root}/firmware/core/src/firmware.cpp
+  ${_omni_fw_root}/firmware/core/src/runaway_detector.cpp)
 include(${_omni_fw_root}/omni_protocol/sources.cmake)
 set(OMNI_FW_CORE_SOURCES ${OMNI_FW_CORE_OWN_SOURCES} ${OMNI_PROTOCOL_SOURCES})
 set(OMNI_FW_CORE_INCLUDE_DIRS

@@ -13,6 +13,7 @@
 
 #include "omni_config/schema.hpp"
 #include "omni_fw/config.hpp"
+#include "omni_fw/wheel_loop_check.hpp"
 
 namespace omni {
 namespace config {
@@ -166,6 +167,41 @@ void motorKeys(K& k, MotorSpec& m) {
                  " rad/s lies in the firmware's (0, " +
                  formatNumber(static_cast<double>(omni_fw::kMaxWheelSpeedLimitRadS)) + "] rad/s");
   }
+}
+
+/// "values with which ... (kp in [lo, hi] for these ti_s, td_s)".
+std::string wheelGainRangeText(double ti_s, double td_s, const omni_fw::WheelLoopModel& m) {
+  std::string text =
+      "gains whose wheel loop is stable with gain margin " +
+      formatNumber(omni_fw::kWheelLoopGainMargin) + " and decays within " +
+      formatNumber(omni_fw::kWheelLoopMaxTimeConstantS) +
+      " s on this motor (docs/firmware.md, wheel PID gain bounds): with ti_s = " +
+      formatNumber(ti_s) + ", td_s = " + formatNumber(td_s) + ", ";
+  double lo = 0.0, hi = 0.0;
+  if (!omni_fw::acceptedKpRange(ti_s, td_s, m, lo, hi)) return text + "no kp_v_per_rad_s passes";
+  return text + "kp_v_per_rad_s in [" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
+}
+
+/// The firmware's gain check (omni_fw/wheel_loop_check.hpp) on this robot's
+/// wheel loop: the one check SET_GAINS, SerialRobot and `omni tune` apply.
+template <class K>
+void wheelGainBounds(K& k, const RobotSpec& s) {
+  const WheelPidSpec& p = s.wheel_pid;
+  const WheelLoopPlant plant = wheelLoopPlant(s);
+  omni_fw::WheelLoopModel m;
+  m.accel_per_volt_rad_s2 = plant.accel_per_volt_rad_s2;
+  m.damping_per_s = plant.damping_per_s;
+  m.tick_s = 1.0 / s.simulation.control_rate_hz;
+  m.speed_window_ticks =
+      static_cast<std::uint32_t>(std::lround(p.speed_window_s * s.simulation.control_rate_hz));
+  m.derivative_filter_tau_s = p.derivative_filter_tau_s;
+  // The firmware holds the gains in single precision: check what it gets.
+  const auto f = [](double v) { return static_cast<double>(static_cast<omni_fw::Real>(v)); };
+  if (omni_fw::checkWheelGains(f(p.kp_v_per_rad_s), f(p.ti_s), f(p.td_s), m) ==
+      omni_fw::WheelGainCheck::kOk)
+    return;
+  k.reject("wheel_pid.kp_v_per_rad_s", formatNumber(p.kp_v_per_rad_s),
+           wheelGainRangeText(p.ti_s, p.td_s, m));
 }
 
 template <class K>
@@ -332,6 +368,7 @@ void robotKeys(K& k, RobotSpec& s) {
   k.section("followers", [&](auto& r) { followersKeys(r, s.followers); });
   k.section("imu", [&](auto& r) { imuKeys(r, s.imu, s.simulation.physics_rate_hz); });
   k.optionalSection("drawn", s.drawn, [&](auto& r, DrawnSpec& d) { drawnKeys(r, d, s.followers); });
+  wheelGainBounds(k, s);
 }
 
 RobotSpec readKeys(Section root) {
@@ -343,6 +380,21 @@ RobotSpec readKeys(Section root) {
 }
 
 }  // namespace
+
+WheelLoopPlant wheelLoopPlant(const RobotSpec& s) {
+  const MotorSpec& m = s.motor;
+  const double r = s.wheels.radius_m, d = s.wheels.distance_m;
+  WheelLoopPlant p;
+  p.inertia_kg_m2 = 0.5 * s.wheels.mass_kg * r * r +
+                    m.gear_ratio * m.gear_ratio * m.rotor_inertia_kg_m2 +
+                    s.chassis.inertia_kg_m2[2] * r * r / (4.0 * d * d);
+  const double torque_per_volt_nm =
+      m.gear_efficiency * m.gear_ratio * m.torque_constant_nm_per_a / m.winding_resistance_ohm;
+  p.accel_per_volt_rad_s2 = torque_per_volt_nm / p.inertia_kg_m2;
+  p.damping_per_s =
+      torque_per_volt_nm * m.back_emf_v_s_per_rad * m.gear_ratio / p.inertia_kg_m2;
+  return p;
+}
 
 FollowerLayout followerLayout(const FollowersSpec& followers) {
   FollowerLayout layout;

@@ -136,18 +136,32 @@ void McuEmulator::listen(Clock::duration wait) {
 }
 
 void McuEmulator::stopWheels() {
-  sitl_.firmware().stopAndResetLoops();
-  const int max_ticks = static_cast<int>(std::lround(2.0 / sitl_.tickS()));
-  for (int k = 0; k < max_ticks; ++k) {
-    sitl_.tick();
+  // The bridges are cut (duty 0 until a SET_SPEEDS, which no longer comes):
+  // the stop does not rest on the loops, whatever their gains. The plant runs
+  // on until it is seen at rest, for at most kStopTimeoutS of plant time.
+  sitl_.firmware().stopAndCutBridges();
+  const auto fastest_wheel = [this] {
+    double w_max = 0.0;
+    for (double w : sitl_.plant().truth().wheel_speed_rad_s) w_max = std::max(w_max, std::abs(w));
+    return w_max;
+  };
+  const auto still = [&] {
     const GroundTruth g = sitl_.plant().truth();
-    bool still = std::abs(g.twist_world.wz_rad_s) < 1e-3 &&
-                 std::hypot(g.twist_world.vx_m_s, g.twist_world.vy_m_s) < 1e-3;
-    for (double w : g.wheel_speed_rad_s) still = still && std::abs(w) < 0.01;
-    if (still) break;
-  }
+    return std::abs(g.twist_world.wz_rad_s) < 1e-3 &&
+           std::hypot(g.twist_world.vx_m_s, g.twist_world.vy_m_s) < 1e-3 &&
+           fastest_wheel() < kRestWheelRadS;
+  };
+  const double start_s = static_cast<double>(sitl_.plant().steps()) * sitl_.plant().stepS();
+  const int max_ticks = static_cast<int>(std::lround(kStopTimeoutS / sitl_.tickS()));
+  for (int k = 0; k < max_ticks && !still(); ++k) sitl_.tick();
   plant_t_ = static_cast<double>(sitl_.plant().steps()) * sitl_.plant().stepS();
-  log("stopped: wheels at rest");
+  if (still()) {
+    log("stopped: wheels at rest (below %.2g rad/s) %.3f s after the stop", kRestWheelRadS,
+        plant_t_ - start_s);
+  } else {
+    log("stopped: wheels still turning at %.3g rad/s %.1f s after the stop (bridges cut)",
+        fastest_wheel(), kStopTimeoutS);
+  }
 }
 
 std::uint32_t McuEmulator::bootId(std::uint64_t boot) const {

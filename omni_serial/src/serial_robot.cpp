@@ -10,9 +10,11 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -33,6 +35,26 @@ Clock::duration seconds(double s) {
 double nowS() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 std::string errnoText(int e) { return std::string(std::strerror(e)); }
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+/// Why the gains are refused, with the kp range the check accepts for these
+/// ti_s and td_s (omni_fw/wheel_loop_check.hpp; docs/firmware.md).
+std::string gainRefusal(double kp, double ti_s, double td_s, const omni_fw::WheelLoopModel& m) {
+  std::string text = "refused: gains kp " + number(kp) + " V/(rad/s), ti " + number(ti_s) +
+                     " s, td " + number(td_s) +
+                     " s; allowed: gains whose wheel loop is stable with gain margin " +
+                     number(omni_fw::kWheelLoopGainMargin) + " and decays within " +
+                     number(omni_fw::kWheelLoopMaxTimeConstantS) +
+                     " s (docs/firmware.md, wheel PID gain bounds): with this ti and td, ";
+  double lo = 0.0, hi = 0.0;
+  if (!omni_fw::acceptedKpRange(ti_s, td_s, m, lo, hi)) return text + "no kp";
+  return text + "kp in [" + number(lo) + ", " + number(hi) + "] V/(rad/s)";
+}
 
 LinkSessionOptions sessionOptions(const SerialOptions& o) {
   LinkSessionOptions s;
@@ -293,8 +315,11 @@ bool SerialRobot::setWheelPidGains(double kp, double ti_s, double td_s, double t
     if (error) *error = e;
     return false;
   };
-  if (!std::isfinite(kp) || !(kp > 0) || !(ti_s > 0) || !std::isfinite(td_s) || td_s < 0)
-    return fail("gains must be finite with kp > 0, ti > 0 (inf allowed), td >= 0");
+  // The firmware's own check, on the float values it would receive.
+  const auto f32 = [](double v) { return static_cast<double>(static_cast<float>(v)); };
+  if (omni_fw::checkWheelGains(f32(kp), f32(ti_s), f32(td_s), d.opt.wheel_loop) !=
+      omni_fw::WheelGainCheck::kOk)
+    return fail(gainRefusal(kp, ti_s, td_s, d.opt.wheel_loop));
   std::unique_lock<std::mutex> lk(d.m);
   protocol::SetGainsMsg g;
   g.kp = static_cast<float>(kp);

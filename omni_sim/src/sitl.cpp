@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -30,6 +31,13 @@ omni_fw::Config firmwareConfig(const SimConfig& c, std::uint16_t watchdog_ms,
   f.kp_v_per_rad_s = static_cast<Real>(c.wheel_pid.kp_v_per_rad_s);
   f.ti_s = static_cast<Real>(c.wheel_pid.ti_s);
   f.td_s = static_cast<Real>(c.wheel_pid.td_s);
+  if (c.ultimate_gain_bench_kp_v_per_rad_s > 0.0) {
+    // Ziegler-Nichols' experiment drives the P loop to sustained oscillation.
+    f.kp_v_per_rad_s = static_cast<Real>(c.ultimate_gain_bench_kp_v_per_rad_s);
+    f.ti_s = std::numeric_limits<Real>::infinity();
+    f.td_s = Real(0);
+    f.check_boot_gains = false;
+  }
   f.derivative_filter_tau_s = static_cast<Real>(c.wheel_pid.derivative_filter_tau_s);
   f.speed_window_ticks = ticks(c.wheel_pid.speed_window_s, tick_s);
   f.supply_voltage_v = static_cast<Real>(c.motor.supply_voltage_v);
@@ -43,6 +51,10 @@ omni_fw::Config firmwareConfig(const SimConfig& c, std::uint16_t watchdog_ms,
       static_cast<std::uint32_t>(std::lround(c.followers.followers[0].counts_per_rev));
   f.motor_counter_bits = static_cast<std::uint8_t>(c.motor.counter_bits);
   f.follower_counter_bits = static_cast<std::uint8_t>(c.followers.counter_bits);
+  // The wheel model of the gain check (docs/firmware.md, wheel PID gain bounds).
+  const config::WheelLoopPlant plant = config::wheelLoopPlant(robotSpecOf(c));
+  f.wheel_accel_per_volt_rad_s2 = static_cast<Real>(plant.accel_per_volt_rad_s2);
+  f.wheel_damping_per_s = static_cast<Real>(plant.damping_per_s);
   // Only the board's own settings (watchdog_ms, boot_id) can fail here.
   const omni_fw::ConfigError e = omni_fw::validate(f);
   if (e != omni_fw::ConfigError::kNone)
@@ -65,9 +77,11 @@ Sitl::Sitl(const SimConfig& config, std::uint64_t seed, const omni_fw::Config& f
 }
 
 void Sitl::latchSensors() {
-  for (int i = 0; i < kNumWheels; ++i)
-    hal_.setMotorCounter(
-        i, static_cast<std::uint32_t>(static_cast<std::uint64_t>(plant_.motorCount(i))));
+  for (int i = 0; i < kNumWheels; ++i) {
+    std::int64_t count = plant_.motorCount(i);
+    if (encoder_flipped_[i]) count = 2 * flip_count_[i] - count;
+    hal_.setMotorCounter(i, static_cast<std::uint32_t>(static_cast<std::uint64_t>(count)));
+  }
   for (int k = 0; k < kNumFollowers; ++k)
     hal_.setFollowerCounter(
         k, static_cast<std::uint32_t>(static_cast<std::uint64_t>(plant_.followerCount(k))));
@@ -79,7 +93,8 @@ void Sitl::latchSensors() {
 
 void Sitl::stepPhysics() {
   std::array<double, kNumWheels> v{};
-  for (int i = 0; i < kNumWheels; ++i) v[i] = hal_.motorVoltage(i, supply_v_);
+  for (int i = 0; i < kNumWheels; ++i)
+    v[i] = motor_reversed_[i] ? -hal_.motorVoltage(i, supply_v_) : hal_.motorVoltage(i, supply_v_);
   plant_.step(v);
   if (++steps_in_tick_ < steps_per_tick_) return;
   steps_in_tick_ = 0;
@@ -98,6 +113,14 @@ void Sitl::resetPose(const Pose2& world_pose) {
   latchSensors();
   fw_.stopAndResetLoops();
 }
+
+void Sitl::flipEncoderSign(int wheel) {
+  const auto i = static_cast<std::size_t>(wheel);
+  flip_count_[i] = plant_.motorCount(wheel);
+  encoder_flipped_[i] = true;
+}
+
+void Sitl::reverseMotor(int wheel) { motor_reversed_[static_cast<std::size_t>(wheel)] = true; }
 
 void Sitl::rebootMcu(std::uint32_t boot_id) {
   hal_.clearReceive();

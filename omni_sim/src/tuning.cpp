@@ -17,9 +17,8 @@ namespace sim {
 std::vector<double> pOnlyResponse(const SimConfig& config, double kp_v_per_rad_s,
                                   double setpoint_rad_s, double duration_s) {
   SimConfig c = config;
-  c.wheel_pid.kp_v_per_rad_s = kp_v_per_rad_s;
-  c.wheel_pid.ti_s = std::numeric_limits<double>::infinity();
-  c.wheel_pid.td_s = 0.0;
+  // P only, past the gain check: the experiment looks for the stability limit.
+  c.ultimate_gain_bench_kp_v_per_rad_s = kp_v_per_rad_s;
   SimRobot robot(c, 0);
   const int n = config::toIntChecked("duration_s * physics_rate_hz",
                                      duration_s * c.simulation.physics_rate_hz);

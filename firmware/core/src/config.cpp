@@ -23,6 +23,14 @@ ConfigError validate(const Config& c) {
     return ConfigError::kDerivativeFilter;
   if (c.speed_window_ticks < 1 || c.speed_window_ticks > kMaxSpeedWindowTicks)
     return ConfigError::kSpeedWindow;
+  if (!positive(c.wheel_accel_per_volt_rad_s2) || !(c.wheel_damping_per_s >= Real(0)) ||
+      !std::isfinite(c.wheel_damping_per_s))
+    return ConfigError::kWheelModel;
+  // The boot gains pass the check SET_GAINS applies (wheel_loop_check.hpp).
+  if (c.check_boot_gains &&
+      checkWheelGains(static_cast<double>(c.kp_v_per_rad_s), static_cast<double>(c.ti_s),
+                      static_cast<double>(c.td_s), wheelLoopModel(c)) != WheelGainCheck::kOk)
+    return ConfigError::kGains;
   if (!positive(c.supply_voltage_v)) return ConfigError::kSupplyVoltage;
   if (!positive(c.voltage_limit_v) || c.voltage_limit_v > c.supply_voltage_v)
     return ConfigError::kVoltageLimit;
@@ -54,7 +62,8 @@ const char* describe(ConfigError e) {
     case ConfigError::kWatchdog:
       return "watchdog_ms in [1, 60000]";
     case ConfigError::kGains:
-      return "kp_v_per_rad_s finite and > 0, ti_s in (0, inf], td_s in [0, inf)";
+      return "kp_v_per_rad_s, ti_s, td_s: a wheel loop stable with margin "
+             "(omni_fw/wheel_loop_check.hpp; docs/firmware.md, wheel PID gain bounds)";
     case ConfigError::kDerivativeFilter:
       return "derivative_filter_tau_s in [0, inf)";
     case ConfigError::kSpeedWindow:
@@ -75,6 +84,8 @@ const char* describe(ConfigError e) {
       return "motor_counter_bits in [8, 32]";
     case ConfigError::kFollowerCounterBits:
       return "follower_counter_bits in [8, 16] (the protocol carries 16)";
+    case ConfigError::kWheelModel:
+      return "wheel_accel_per_volt_rad_s2 in (0, inf), wheel_damping_per_s in [0, inf)";
   }
   return "unknown";
 }

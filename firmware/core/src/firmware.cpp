@@ -54,6 +54,7 @@ Firmware::Firmware(Hal& hal, const Config& config)
         (static_cast<std::uint64_t>(config_.watchdog_ms) * 1000u + config_.tick_period_us - 1u) /
         config_.tick_period_us;
     led_half_period_ticks_ = std::max<std::uint32_t>(1u, 125000u / config_.tick_period_us);
+    runaway_.configure(config_);
   }
   bootState();
 }
@@ -83,6 +84,9 @@ void Firmware::bootState() {
   led_phase_ = true;
   imu_new_ = false;
   imu_fault_ = false;
+  runaway_.reset();  // a latched runaway clears only here: at boot or reboot
+  runaway_wheels_ = 0;
+  stop_hold_ = false;
   // The counters read 0 at boot, whatever the timers hold (a reset without
   // power loss keeps them counting).
   for (int i = 0; i < kNumMotors; ++i) motor_base_[i] = hal_.motorCounter(i);
@@ -109,6 +113,11 @@ void Firmware::stopAndResetLoops() {
   for (int i = 0; i < kNumMotors; ++i)
     motor_counts_[i] = (hal_.motorCounter(i) - motor_base_[i]) & motor_mask_;
   restartLoops();
+}
+
+void Firmware::stopAndCutBridges() {
+  stopAndResetLoops();
+  stop_hold_ = true;
 }
 
 void Firmware::tick() {
@@ -169,7 +178,15 @@ void Firmware::runWatchdog() {
     setpoint_raw_ = {};
     ++counters_.watchdog_trips;
   }
+  // From here to the next SET_SPEEDS the bridges are cut (runLoops): the
+  // stop must not rest on the loops, whose gains or sensors may be wrong.
   watchdog_stop_ = true;
+}
+
+void Firmware::cutBridge(int wheel) {
+  pids_[wheel].reset();
+  output_v_[wheel] = Real(0);
+  hal_.setMotor(wheel, MotorCommand{});
 }
 
 void Firmware::runLoops() {
@@ -183,6 +200,14 @@ void Firmware::runLoops() {
     const std::int32_t delta =
         signedDelta(motor_counts_[i], count_ring_[i][oldest], config_.motor_counter_bits);
     speed_rad_s_[i] = static_cast<Real>(delta) * counts_to_rad_s_;
+    runaway_wheels_ = runaway_.update(i, static_cast<Real>(setpoint_raw_[i]) * kSpeedLsb,
+                                      speed_rad_s_[i], !bridgeCut());
+  }
+  for (int i = 0; i < kNumMotors; ++i) {
+    if (bridgeCut()) {
+      cutBridge(i);
+      continue;
+    }
     const Real u =
         pids_[i].update(static_cast<Real>(setpoint_raw_[i]) * kSpeedLsb, speed_rad_s_[i], dt_s_);
     output_v_[i] = u;
@@ -203,6 +228,7 @@ std::uint16_t Firmware::flags() const {
   if (watchdog_stop_) f |= proto::kFlagWatchdogStop;
   if (clamped_) f |= proto::kFlagSetpointClamped;
   if (imu_fault_ || config_error_ != ConfigError::kNone) f |= proto::kFlagPlantFault;
+  if (runaway_wheels_ != 0) f |= proto::kFlagPlantFault;
   return f;
 }
 
@@ -270,6 +296,7 @@ bool Firmware::commandSpeeds(const std::array<std::int16_t, kNumMotors>& speed_r
   setpoint_seq_ = seq;
   last_setpoint_tick_ = ticks_;
   watchdog_stop_ = false;
+  stop_hold_ = false;
   ++counters_.setpoints_applied;
   if (clamped) ++counters_.setpoints_clamped;
   return clamped;
@@ -285,7 +312,11 @@ bool Firmware::atRest() const {
 
 proto::AckResult Firmware::setGains(Real kp, Real ti_s, Real td_s) {
   const Pid::Gains gains{kp, ti_s, td_s};
-  if (omni::checkPidGains(gains) != omni::PidParam::kNone || !(kp > Real(0)))
+  // The one gain check (wheel_loop_check.hpp): the same the host applies.
+  if (checkWheelGains(static_cast<double>(kp), static_cast<double>(ti_s),
+                      static_cast<double>(td_s),
+                      wheelLoopModel(config_)) != WheelGainCheck::kOk ||
+      omni::checkPidGains(gains) != omni::PidParam::kNone)
     return proto::AckResult::kBadValue;
   if (config_error_ != ConfigError::kNone || !atRest()) return proto::AckResult::kBusy;
   for (Pid& pid : pids_) pid.setGains(gains);  // cannot fail: checked above

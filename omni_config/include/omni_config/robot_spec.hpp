@@ -149,6 +149,19 @@ struct RobotSpec {
 FollowerLayout followerLayout(const FollowersSpec& followers);
 
 /// Reads and checks robot.yaml. Throws ConfigError "FILE:LINE:COL: ...".
+/// The linear model of one wheel speed loop that the firmware's gain check
+/// runs on (omni_fw/wheel_loop_check.hpp; docs/firmware.md, "Wheel PID gain
+/// bounds"): dw/dt = -damping w + accel V, the motor referred to the wheel,
+/// loaded by the wheel, the rotor through the gear and a quarter of the
+/// chassis yaw inertia (the robot spinning in place: its lightest load on the
+/// floor, so the largest loop gain).
+struct WheelLoopPlant {
+  double inertia_kg_m2 = 0.0;          ///< J at the wheel [kg m^2]
+  double accel_per_volt_rad_s2 = 0.0;  ///< eta N Kt / (R J) [rad/s^2 per V]
+  double damping_per_s = 0.0;          ///< eta N^2 Kt Ke / (R J) [1/s]
+};
+WheelLoopPlant wheelLoopPlant(const RobotSpec& spec);
+
 RobotSpec readRobotSpec(const std::string& path);
 /// The same for its text (`name` stands for the file in messages).
 RobotSpec parseRobotSpec(const std::string& text, const std::string& name);

@@ -43,11 +43,14 @@ class McuEmulator {
   const std::string& ptyPath() const { return pty_.path(); }
   /// Runs until `stop` becomes true or --duration elapses. Returns 0.
   int run(const std::atomic<bool>& stop);
-  /// Stops the wheels (set points 0, as the watchdog would, without waiting
-  /// for it) and lets the plant come to rest (wheels below 0.01 rad/s, chassis
-  /// below 1 mm/s and 1 mrad/s; at most 2 s of plant time), so that the final
-  /// truth line is a robot standing still.
+  /// Stops the wheels (set points 0 and the bridges cut at duty 0, without
+  /// waiting for the watchdog) and runs the plant until it is seen at rest
+  /// (wheels below kRestWheelRadS, chassis below 1 mm/s and 1 mrad/s; at most
+  /// kStopTimeoutS of plant time), so that the final truth line is a robot
+  /// standing still; logs which it was (still turning: at how many rad/s).
   void stopWheels();
+  static constexpr double kStopTimeoutS = 2.0;     ///< plant time [s]
+  static constexpr double kRestWheelRadS = 0.01;  ///< true wheel speed [rad/s]
 
  private:
   using Clock = std::chrono::steady_clock;

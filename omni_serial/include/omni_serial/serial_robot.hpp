@@ -31,6 +31,7 @@
 
 #include "omni_io/robot_io.hpp"
 #include "omni_serial/link_session.hpp"
+#include "omni_fw/wheel_loop_check.hpp"
 
 namespace omni {
 namespace serial {
@@ -49,6 +50,11 @@ struct SerialOptions {
   std::size_t queue_capacity = 512;  ///< samples buffered for a slow caller (oldest dropped beyond)
   bool low_latency =
       true;  ///< set ASYNC_LOW_LATENCY (FTDI latency timer 1 ms) if the driver allows
+  /// The robot's wheel loop (omni_config::wheelLoopPlant of robot.yaml, the
+  /// firmware's tick, window and D filter): setWheelPidGains refuses gains
+  /// the firmware's check would (omni_fw/wheel_loop_check.hpp). Default: the
+  /// default robot, as the firmware's own default config.
+  omni_fw::WheelLoopModel wheel_loop{};
 };
 
 class SerialRobot : public RobotIO {

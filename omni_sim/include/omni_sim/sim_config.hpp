@@ -84,6 +84,10 @@ struct SimConfig {
   /// draws only the run's noise. Empty: the seed draws them from the noise
   /// profile (drawSystematicTerms, plant.hpp).
   std::optional<config::DrawnSpec> drawn{};
+  /// The ultimate-gain bench only (tuning.hpp, pOnlyResponse): > 0 boots the
+  /// firmware with this P-only gain [V per rad/s] instead of wheel_pid's,
+  /// past the gain check on purpose (omni_fw::Config::check_boot_gains).
+  double ultimate_gain_bench_kp_v_per_rad_s = 0.0;
 };
 
 /// Loads robot.yaml and a noise profile. `noise_profile_or_path` is either a

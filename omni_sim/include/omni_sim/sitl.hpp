@@ -8,6 +8,7 @@
 ///        emulator through its UART: both backends run the same code.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "omni_fw/firmware.hpp"
@@ -44,6 +45,13 @@ class Sitl {
   /// An MCU reset: the firmware reboots, the plant goes on.
   void rebootMcu(std::uint32_t boot_id);
 
+  /// Wiring faults of the simulated board, from now on (the injection lives
+  /// here, never in the firmware core): wheel i's encoder counts backwards
+  /// (its register mirrors the count at the onset), or its motor leads are
+  /// swapped (the bridge voltage reaches the motor negated).
+  void flipEncoderSign(int wheel);
+  void reverseMotor(int wheel);
+
   omni_fw::Firmware& firmware() { return fw_; }
   const omni_fw::Firmware& firmware() const { return fw_; }
   omni_fw::SimHal& board() { return hal_; }
@@ -58,6 +66,9 @@ class Sitl {
   int steps_per_tick_ = 1;
   int steps_in_tick_ = 0;  // physics steps done since the last firmware tick
   double supply_v_ = 24.0;
+  std::array<bool, kNumWheels> encoder_flipped_{};
+  std::array<std::int64_t, kNumWheels> flip_count_{};  // plant count at the flip
+  std::array<bool, kNumWheels> motor_reversed_{};
   omni_fw::Firmware fw_;  // last: boots on the board's registers
 };
 

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "omni_fw/wheel_loop_check.hpp"
+
 namespace omni_fw {
 
 /// Scalar of the wheel loops: float on the MCU (the Cortex-M4F's FPU is single
@@ -59,6 +61,16 @@ struct Config {
       Real(32.9);  ///< set points beyond +-this are clamped (flag SETPOINT_CLAMPED), (0, 65.5]
   Real at_rest_rad_s =
       Real(0.05);  ///< SET_GAINS accepted only with every |measured speed| <= this, > 0
+  // The wheel's linear model the gain check runs on (wheel_loop_check.hpp,
+  // docs/firmware.md "Wheel PID gain bounds"); defaults: config/robot.yaml's
+  // motor spinning the robot in place.
+  Real wheel_accel_per_volt_rad_s2 = Real(44.28);  ///< eta N Kt / (R J) [rad/s^2 per V], > 0
+  Real wheel_damping_per_s = Real(32.31);          ///< eta N^2 Kt Ke / (R J) [1/s], >= 0
+  /// false only on the simulator's ultimate-gain bench (omni_sim tuning, `omni
+  /// tune`), which boots a P loop past its stability limit on purpose to
+  /// measure Ku: validate() then skips the margin check of the boot gains.
+  /// SET_GAINS checks always; the STM32 board never clears it.
+  bool check_boot_gains = true;
 
   // Encoders.
   std::uint32_t motor_counts_per_rev = 38400;    ///< counts per wheel revolution, > 0
@@ -87,7 +99,20 @@ enum class ConfigError : std::uint8_t {
   kFollowerCountsPerRev,
   kMotorCounterBits,
   kFollowerCounterBits,
+  kWheelModel,
 };
+
+/// The gain check's model of one wheel loop with this config's plant, tick,
+/// speed window and D filter.
+inline WheelLoopModel wheelLoopModel(const Config& c) {
+  WheelLoopModel m;
+  m.accel_per_volt_rad_s2 = static_cast<double>(c.wheel_accel_per_volt_rad_s2);
+  m.damping_per_s = static_cast<double>(c.wheel_damping_per_s);
+  m.tick_s = static_cast<double>(c.tick_period_us) * 1e-6;
+  m.speed_window_ticks = c.speed_window_ticks;
+  m.derivative_filter_tau_s = static_cast<double>(c.derivative_filter_tau_s);
+  return m;
+}
 
 /// Checks every setting against the range its comment states.
 ConfigError validate(const Config& config);

@@ -22,6 +22,7 @@
 #include "omni_core/basic_pid.hpp"
 #include "omni_fw/config.hpp"
 #include "omni_fw/hal.hpp"
+#include "omni_fw/runaway_detector.hpp"
 #include "omni_protocol/parser.hpp"
 #include "omni_protocol/protocol.hpp"
 
@@ -74,13 +75,19 @@ class Firmware {
   /// in TELEMETRY.setpoint_seq. Returns true if any wheel was clamped.
   bool commandSpeeds(const std::array<std::int16_t, kNumMotors>& speed_raw, std::uint16_t seq);
   /// New gains for all four loops, kept across the loops' state (nothing is
-  /// rebuilt). kBadValue for kp not finite or <= 0, ti not > 0, td not finite
-  /// or < 0; kBusy unless every set point is 0 and every wheel is at rest.
+  /// rebuilt). kBadValue unless checkWheelGains accepts them on this config's
+  /// wheel model (a loop stable with margin: omni_fw/wheel_loop_check.hpp);
+  /// kBusy unless every set point is 0 and every wheel is at rest.
   omni::protocol::AckResult setGains(Real kp_v_per_rad_s, Real ti_s, Real td_s);
   /// Stops the wheels at once and clears the loops (set points 0, integrators
   /// and speed windows reset at the current counts); counters keep counting.
-  /// The simulator calls it when it moves the robot (SimRobot::resetPose).
+  /// The simulator calls it when it moves the robot (SimRobot::resetPose: the
+  /// robot is put down at rest and the loops hold it there).
   void stopAndResetLoops();
+  /// The stop: stopAndResetLoops(), and the bridges stay at duty 0 until the
+  /// next SET_SPEEDS (the loops do not brake: a stop must not rest on their
+  /// gains). The emulator's stop (SIGTERM, end of --duration) uses it.
+  void stopAndCutBridges();
 
   // --- state -------------------------------------------------------------------
   /// The last TELEMETRY packed (every telemetry_period_ticks, in a session or
@@ -106,6 +113,13 @@ class Firmware {
   /// Last loop output, wheel i [V] (signed; the Hal got duty and direction).
   Real outputV(int wheel) const { return output_v_[static_cast<std::size_t>(wheel)]; }
 
+  /// Wheels whose runaway fault is latched (bit i: wheel i; RunawayDetector).
+  /// Non-zero: all four bridges at duty 0 and PLANT_FAULT until reboot.
+  std::uint8_t runawayWheels() const { return runaway_wheels_; }
+  /// True while the bridges are cut whatever the loops say: the watchdog has
+  /// tripped (until the next SET_SPEEDS) or a runaway is latched.
+  bool bridgeCut() const { return watchdog_stop_ || stop_hold_ || runaway_wheels_ != 0; }
+
   /// Bytes waiting in the TX buffer for the UART.
   std::size_t txQueued() const { return tx_size_; }
 
@@ -128,6 +142,7 @@ class Firmware {
   void flushTx();
   void updateRxCounters();
   void restartLoops();
+  void cutBridge(int wheel);
   bool atRest() const;
   /// Schedule periods; a configuration fault keeps STATUS (and a telemetry
   /// for a direct reader) going at the defaults.
@@ -163,6 +178,9 @@ class Firmware {
   static constexpr std::size_t kMaxWindow = 64;
   std::array<std::array<std::uint32_t, kMaxWindow + 1>, kNumMotors> count_ring_{};
   std::size_t ring_head_ = 0;
+  RunawayDetector runaway_{};
+  std::uint8_t runaway_wheels_ = 0;
+  bool stop_hold_ = false;  // stopAndCutBridges() until the next SET_SPEEDS
 
   // Sensors (masked to their widths; counted from the values at boot).
   std::array<std::uint32_t, kNumMotors> motor_base_{};
