@@ -494,7 +494,7 @@ TEST(FirmwareFaults, InvalidConfigKeepsTheMotorsOffAndSaysWhich) {
   runTicks(fw, hal, 20);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(hal.command[i].duty, 0.0f);
   EXPECT_NE(fw.flags() & proto::kFlagPlantFault, 0);
-  EXPECT_EQ(fw.setGains(1, 1, 0), proto::AckResult::kBusy);
+  EXPECT_EQ(fw.setGains(3, 0.02f, 0.003f), proto::AckResult::kBusy);
 }
 
 // The LED: 4 Hz blink (8 changes per second) without a session, 1 Hz (2 per

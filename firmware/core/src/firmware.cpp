@@ -195,13 +195,17 @@ void Firmware::runLoops() {
   const std::size_t window = config_.speed_window_ticks;
   ring_head_ = (ring_head_ + 1) % (window + 1);
   const std::size_t oldest = (ring_head_ + 1) % (window + 1);
+  // The robot is told to stop: every set point zero, or the bridges cut.
+  bool stop = true;
+  for (const std::int16_t v : setpoint_raw_) stop = stop && v == 0;
+  stop = stop || bridgeCut();
   for (int i = 0; i < kNumMotors; ++i) {
     count_ring_[i][ring_head_] = motor_counts_[i];
     const std::int32_t delta =
         signedDelta(motor_counts_[i], count_ring_[i][oldest], config_.motor_counter_bits);
     speed_rad_s_[i] = static_cast<Real>(delta) * counts_to_rad_s_;
     runaway_wheels_ = runaway_.update(i, static_cast<Real>(setpoint_raw_[i]) * kSpeedLsb,
-                                      speed_rad_s_[i], !bridgeCut());
+                                      speed_rad_s_[i], stop);
   }
   for (int i = 0; i < kNumMotors; ++i) {
     if (bridgeCut()) {
