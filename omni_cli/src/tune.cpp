@@ -2,6 +2,7 @@
 // feedback on the same motor model.
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "omni_cli/report.hpp"
@@ -73,6 +74,13 @@ void printTuningText(const Tuning& r, const sim::SimConfig& cfg, double sp_rpm, 
               cfg.wheel_pid.kp_v_per_rad_s, cfg.wheel_pid.ti_s, cfg.wheel_pid.td_s);
   std::printf("  paper (units not stated)                              %8.3f      %8.4f  %8.4f\n",
               5.0, 2.8, 0.6);
+  // The firmware's gain check on each suggestion (docs/firmware.md, gain bounds).
+  const auto verdict = [&](const char* name, const PidIdealGains& g) {
+    const std::string why = sim::wheelGainRefusal(cfg, g);
+    std::printf("  gain check, %s: %s\n", name, why.empty() ? "accepted" : why.c_str());
+  };
+  verdict("Ziegler-Nichols", r.zn);
+  verdict("relay feedback", r.relay_zn);
 }
 
 }  // namespace

@@ -179,7 +179,8 @@ std::string wheelGainRangeText(double ti_s, double td_s, const omni_fw::WheelLoo
       formatNumber(ti_s) + ", td_s = " + formatNumber(td_s) + ", ";
   double lo = 0.0, hi = 0.0;
   if (!omni_fw::acceptedKpRange(ti_s, td_s, m, lo, hi)) return text + "no kp_v_per_rad_s passes";
-  return text + "kp_v_per_rad_s in [" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
+  return text + "kp_v_per_rad_s in " + (lo > 0.0 ? "[" + formatNumber(lo) : std::string("(0")) +
+         ", " + formatNumber(hi) + "]";
 }
 
 /// The firmware's gain check (omni_fw/wheel_loop_check.hpp) on this robot's

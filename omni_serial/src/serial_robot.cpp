@@ -53,7 +53,8 @@ std::string gainRefusal(double kp, double ti_s, double td_s, const omni_fw::Whee
                      " s (docs/firmware.md, wheel PID gain bounds): with this ti and td, ";
   double lo = 0.0, hi = 0.0;
   if (!omni_fw::acceptedKpRange(ti_s, td_s, m, lo, hi)) return text + "no kp";
-  return text + "kp in [" + number(lo) + ", " + number(hi) + "] V/(rad/s)";
+  return text + "kp in " + (lo > 0.0 ? "[" + number(lo) : std::string("(0")) + ", " + number(hi) +
+         "] V/(rad/s)";
 }
 
 LinkSessionOptions sessionOptions(const SerialOptions& o) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "omni_config/config_error.hpp"
 #include "omni_config/yaml_file.hpp"
 #include "omni_core/angles.hpp"
 #include "omni_sim/dc_motor.hpp"
@@ -98,6 +99,19 @@ UltimateGain findUltimateGain(const SimConfig& config, double setpoint_rad_s, do
   if (!(u.pu_s > 0.0))
     throw std::runtime_error("omni_sim: no oscillation period measured below Ku");
   return u;
+}
+
+std::string wheelGainRefusal(const SimConfig& config, const PidIdealGains& gains) {
+  SimConfig c = config;
+  c.wheel_pid.kp_v_per_rad_s = gains.kp;
+  c.wheel_pid.ti_s = gains.ti_s;
+  c.wheel_pid.td_s = gains.td_s;
+  try {
+    validateSimConfig(c);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 RelayAutotuneResult relayFeedbackExperiment(const SimConfig& c, double setpoint_rad_s,

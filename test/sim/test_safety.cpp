@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <string>
 
+#include "omni_config/config_error.hpp"
 #include "omni_fw/wheel_loop_check.hpp"
 #include "omni_sim/sitl.hpp"
 #include "sim_test_util.hpp"
@@ -266,4 +268,27 @@ TEST(SitlSafety, DetectorQuietOnReversals) {
     }
   }
   EXPECT_EQ(s.firmware().runawayWheels(), 0u);
+}
+
+// robot.yaml's schema applies the same check: a hostile set in wheel_pid is
+// refused naming the key, the value and the kp range for the file's ti, td.
+TEST(SitlSafety, SchemaRefusesGainsOutsideTheBound) {
+  SimConfig cfg = test::load("ideal");
+  validateSimConfig(cfg);  // the shipped gains pass
+  cfg.wheel_pid.td_s = 0.0;  // robot.yaml's gains without D: kp <= 2.76
+  try {
+    validateSimConfig(cfg);
+    FAIL() << "accepted";
+  } catch (const config::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("wheel_pid.kp_v_per_rad_s"), std::string::npos) << m;
+    EXPECT_NE(m.find("4.56"), std::string::npos) << m;
+    EXPECT_NE(m.find("kp_v_per_rad_s in [0.039"), std::string::npos) << m;
+  }
+  cfg = test::load("ideal");
+  cfg.wheel_pid.kp_v_per_rad_s = 100.0;
+  cfg.wheel_pid.ti_s = 1e-4;
+  cfg.wheel_pid.td_s = 1.0;
+  EXPECT_THROW(validateSimConfig(cfg), config::ConfigError);
+  EXPECT_THROW(firmwareConfig(cfg, kWatchdogMs, 1), config::ConfigError);
 }

@@ -15,6 +15,7 @@
 /// of the largest stable gain, where the swing is still linear.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "omni_core/pid.hpp"
@@ -66,6 +67,12 @@ inline PidIdealGains zieglerNicholsPid(const UltimateGain& u) {
 /// Bullet: DcMotor driving the inertia one wheel sees when the robot spins in
 /// place, measured as the wheel loops measure it (encoder counts differenced
 /// over wheel_pid.speed_window_s). Ends after 20000 control steps at most.
+/// Whether the firmware would accept `gains` on this robot: robot.yaml's
+/// schema with them in wheel_pid (the one gain check, omni_fw/
+/// wheel_loop_check.hpp). Empty if accepted, else the refusal naming the
+/// allowed kp range.
+std::string wheelGainRefusal(const SimConfig& config, const PidIdealGains& gains);
+
 RelayAutotuneResult relayFeedbackExperiment(const SimConfig& config, double setpoint_rad_s,
                                             double amplitude_v);
 

@@ -182,7 +182,8 @@ inline WheelGainCheck checkWheelGains(double kp, double ti_s, double td_s,
 }
 
 /// The range of kp the check accepts with this ti_s and td_s, for messages:
-/// [lo, hi] by bisection to 0.1 %; false if no kp in (0, 1e4] passes.
+/// [lo, hi] by bisection to 0.1 % (lo = 0: every kp down to 0, exclusive);
+/// false if no kp in (0, 1e4] passes.
 inline bool acceptedKpRange(double ti_s, double td_s, const WheelLoopModel& m, double& lo,
                             double& hi) {
   // Scan for one accepted kp (log grid), then bisect both edges.
@@ -201,7 +202,7 @@ inline bool acceptedKpRange(double ti_s, double td_s, const WheelLoopModel& m, d
     }
     return in;
   };
-  lo = edge(found, found / 1.25 < 1e-3 ? 0.0 : found / 1.25);
+  lo = found <= 1e-3 ? 0.0 : edge(found, found / 1.25);
   double out_hi = found;
   while (out_hi <= kWheelKpCapVPerRadS &&
          checkWheelGains(out_hi, ti_s, td_s, m) == WheelGainCheck::kOk)
