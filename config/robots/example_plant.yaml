@@ -70,9 +70,7 @@ wheel_pid:                    # omni::Pid, ideal form, output in volts, one loop
   # Classic ZN PID: Kp = 0.6 Ku, Ti = Pu/2, Td = Pu/8.
   #   -> Kp = 4.56 V/(rad/s), Ti = 7.6 ms, Td = 1.9 ms (paper: Kp 5, Ti 2.8, Td 0.6,
   #      units unstated; see docs/simulator.md for the comparison).
-  # Checked against the firmware's gain bound on this motor (gain margin 1.8, slowest
-  # mode 0.1 s; docs/firmware.md): with this ti_s, td_s and D filter, kp in [0.039, 5.41].
-  kp_v_per_rad_s: 4.56        # [V per rad/s of speed error]
+  kp_v_per_rad_s: 4.56        # [V per rad/s of speed error]; the firmware's gain bound (docs/firmware.md) allows [0.039, 5.41] with this ti_s, td_s, D filter
   ti_s: 0.0076                # integral time [s]
   td_s: 0.0019                # derivative time [s]
   derivative_filter_tau_s: 0.001  # low-pass on the measurement for the D term [s]

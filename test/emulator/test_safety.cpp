@@ -45,19 +45,19 @@ TEST(EmulatorSafety, SerialRobotRefusesHostileGainsWithTheAllowedRange) {
   EXPECT_NE(err.find("no kp"), std::string::npos) << err;
   err.clear();
   EXPECT_FALSE(robot.setWheelPidGains(100.0, 1e-4, 1.0, 2.0, &err));
-  EXPECT_NE(err.find("kp in [0.00047"), std::string::npos) << err;
+  EXPECT_NE(err.find("kp in (0, 0.0037"), std::string::npos) << err;
   err.clear();
   EXPECT_FALSE(robot.setWheelPidGains(3e38, 1e-38, 3e38, 2.0, &err));
   EXPECT_NE(err.find("allowed"), std::string::npos) << err;
   err.clear();
   EXPECT_FALSE(robot.setWheelPidGains(4.56, 0.0076, 0.0, 2.0, &err));  // no D: kp <= 2.76
-  EXPECT_NE(err.find("kp in [0.039"), std::string::npos) << err;
+  EXPECT_NE(err.find("kp in [0.03899"), std::string::npos) << err;
   err.clear();
   EXPECT_TRUE(robot.setWheelPidGains(4.56, 0.0076, 0.0019, 2.0, &err)) << err;
 }
 
 TEST(EmulatorSafety, StopReportsRestOnlyAfterSeeingIt) {
   std::string err;
-  EXPECT_EQ(EmulatorProcess::runToExit({"--duration", "0.2", "--speed", "10"}, &err), 0);
+  EXPECT_EQ(EmulatorProcess::runToExit({"--duration", "0.2", "--speed", "10", "--verbose"}, &err), 0);
   EXPECT_NE(err.find("stopped: wheels at rest (below 0.01 rad/s)"), std::string::npos) << err;
 }

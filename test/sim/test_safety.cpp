@@ -283,7 +283,7 @@ TEST(SitlSafety, SchemaRefusesGainsOutsideTheBound) {
     const std::string m = e.what();
     EXPECT_NE(m.find("wheel_pid.kp_v_per_rad_s"), std::string::npos) << m;
     EXPECT_NE(m.find("4.56"), std::string::npos) << m;
-    EXPECT_NE(m.find("kp_v_per_rad_s in [0.039"), std::string::npos) << m;
+    EXPECT_NE(m.find("kp_v_per_rad_s in [0.03899"), std::string::npos) << m;
   }
   cfg = test::load("ideal");
   cfg.wheel_pid.kp_v_per_rad_s = 100.0;
