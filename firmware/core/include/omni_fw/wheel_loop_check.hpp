@@ -52,78 +52,61 @@ enum class WheelGainCheck : std::uint8_t {
 
 namespace wheel_loop_detail {
 
-inline constexpr int kMaxDegree = 64 + 4;  // speed window + plant, PID, filter
+inline constexpr int kMaxDegree = 64 + 3;  // speed window + plant, PID, filter
 
-/// Polynomial in z^-1, coefficient i of z^-i.
+/// Polynomial in z^-1, coefficient i of z^-i. The MCU runs this on its 4 KiB
+/// stack: at most three of these (1.6 KiB) are alive at once.
 struct Poly {
-  double c[kMaxDegree + 1] = {};
-  int degree = 0;
+  double c[kMaxDegree + 1];
+  int degree;
 };
-
-inline Poly mul(const Poly& a, const Poly& b) {
-  Poly r;
-  r.degree = a.degree + b.degree;
-  for (int i = 0; i <= a.degree; ++i)
-    for (int j = 0; j <= b.degree; ++j) r.c[i + j] += a.c[i] * b.c[j];
-  return r;
-}
-inline Poly add(const Poly& a, const Poly& b) {
-  Poly r;
-  r.degree = a.degree > b.degree ? a.degree : b.degree;
-  for (int i = 0; i <= r.degree; ++i)
-    r.c[i] = (i <= a.degree ? a.c[i] : 0.0) + (i <= b.degree ? b.c[i] : 0.0);
-  return r;
-}
-inline Poly scale(Poly a, double k) {
-  for (int i = 0; i <= a.degree; ++i) a.c[i] *= k;
-  return a;
-}
-inline Poly poly2(double c0, double c1) {
-  Poly p;
-  p.degree = 1;
-  p.c[0] = c0;
-  p.c[1] = c1;
-  return p;
-}
 
 /// 1 + C(z) S(z) P(z) = 0 as a polynomial in z^-1: P the ZOH motor from
 /// volts to the angle increment per tick, S the window average (the
 /// position difference over W ticks / (W T), the integrator cancelled), C
 /// the firmware's PID (forward-Euler integral, derivative on the measurement
-/// through a backward-Euler filter; the loop sees -(whole C) on y).
-inline Poly characteristic(double kp, double ti_s, double td_s, const WheelLoopModel& m) {
+/// through a backward-Euler filter; the loop sees -(whole C) on y):
+///   den_C (1 - e z^-1) + num_C num_P (sum_{j<W} z^-j) / (W T) = 0.
+inline void characteristic(double kp, double ti_s, double td_s, const WheelLoopModel& m,
+                           Poly& out) {
   const double T = m.tick_s, a = m.damping_per_s, g = m.accel_per_volt_rad_s2;
   // Exact ZOH of dw/dt = -a w + g V (a -> 0: the integrator's limit).
   const double e = std::exp(-a * T);
-  const double w_gain = a > 1e-12 ? g / a * (1.0 - e) : g * T;      // w[k+1] = e w + w_gain V
-  const double th_w = a > 1e-12 ? (1.0 - e) / a : T;                // angle step from w
+  const double w_gain = a > 1e-12 ? g / a * (1.0 - e) : g * T;         // w[k+1] = e w + w_gain V
+  const double th_w = a > 1e-12 ? (1.0 - e) / a : T;                   // angle step from w
   const double th_v = a > 1e-12 ? g / a * (T - th_w) : g * T * T / 2;  // angle step from V
-  // angle step / V = z^-1 (th_v + (th_w w_gain - th_v e) z^-1) / (1 - e z^-1)
-  Poly num_p;
-  num_p.degree = 2;
-  num_p.c[1] = th_v;
-  num_p.c[2] = th_w * w_gain - th_v * e;
-  const Poly den_p = poly2(1.0, -e);
-  Poly window;
-  window.degree = static_cast<int>(m.speed_window_ticks) - 1;
-  for (int i = 0; i <= window.degree; ++i)
-    window.c[i] = 1.0 / (static_cast<double>(m.speed_window_ticks) * T);
-  const Poly num_y = mul(window, num_p);
+  // angle step / V = (th_v z^-1 + (th_w w_gain - th_v e) z^-2) / (1 - e z^-1)
+  const double num_p[3] = {0.0, th_v, th_w * w_gain - th_v * e};
   const double alpha = m.derivative_filter_tau_s / (m.derivative_filter_tau_s + T);
   const double ki = std::isfinite(ti_s) ? kp * T / ti_s : 0.0;
   const double kd = kp * td_s * (1.0 - alpha) / T;
-  Poly den_c, num_c;
-  if (ki == 0.0) {
-    den_c = poly2(1.0, -alpha);
-    num_c = add(scale(den_c, kp), scale(poly2(1.0, -1.0), kd));
-  } else {
-    den_c = mul(poly2(1.0, -1.0), poly2(1.0, -alpha));
-    Poly integ = mul(poly2(0.0, 1.0), poly2(1.0, -alpha));
-    integ.degree = 2;
-    num_c = add(add(scale(den_c, kp), scale(integ, ki)),
-                scale(mul(poly2(1.0, -1.0), poly2(1.0, -1.0)), kd));
+  // PID = num_c / den_c, degree <= 2.
+  double den_c[3] = {1.0, -alpha, 0.0};
+  double num_c[3] = {kp + kd, -kp * alpha - kd, 0.0};
+  if (ki != 0.0) {  // times (1 - z^-1), plus ki z^-1 (1 - alpha z^-1)
+    den_c[0] = 1.0;
+    den_c[1] = -1.0 - alpha;
+    den_c[2] = alpha;
+    num_c[0] = kp + kd;
+    num_c[1] = -kp * (1.0 + alpha) + ki - 2.0 * kd;
+    num_c[2] = kp * alpha - ki * alpha + kd;
   }
-  return add(mul(den_c, den_p), mul(num_c, num_y));
+  // q = num_c num_p (degree <= 4), r = den_c (1 - e z^-1) (degree <= 3).
+  double q[5] = {}, r[4] = {};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) q[i + j] += num_c[i] * num_p[j];
+    r[i] += den_c[i];
+    r[i + 1] -= e * den_c[i];
+  }
+  const int w = static_cast<int>(m.speed_window_ticks);
+  const double w0 = 1.0 / (static_cast<double>(w) * T);
+  out.degree = w + 3;
+  for (int i = 0; i <= out.degree; ++i) {
+    double sum = 0.0;  // (q * window)[i]
+    for (int j = 0; j < 5; ++j)
+      if (i - j >= 0 && i - j < w) sum += q[j];
+    out.c[i] = w0 * sum + (i < 4 ? r[i] : 0.0);
+  }
 }
 
 /// Every root z of the z^-1 polynomial p has |z| < radius (Schur-Cohn
@@ -132,22 +115,29 @@ inline Poly characteristic(double kp, double ti_s, double td_s, const WheelLoopM
 inline bool rootsInside(const Poly& p, double radius) {
   int n = p.degree;
   while (n > 0 && p.c[n] == 0.0) --n;  // trailing z^-k: roots at z = 0
-  double a[kMaxDegree + 1];
-  // a[i]: coefficient of z^i of z^n p(z^-1), evaluated at radius * z.
+  Poly a, b;
+  // a.c[i]: coefficient of z^i of z^n p(z^-1), evaluated at radius * z.
   double r_pow = 1.0;
   for (int i = 0; i <= n; ++i) {
-    a[i] = p.c[n - i] * r_pow;
+    a.c[i] = p.c[n - i] * r_pow;
     r_pow *= radius;
   }
   for (int deg = n; deg >= 1; --deg) {
-    if (!std::isfinite(a[deg]) || a[deg] == 0.0) return false;
-    const double k = a[0] / a[deg];
+    if (!std::isfinite(a.c[deg]) || a.c[deg] == 0.0) return false;
+    const double k = a.c[0] / a.c[deg];
     if (!(std::abs(k) < 1.0)) return false;
-    double b[kMaxDegree + 1];
-    for (int i = 0; i < deg; ++i) b[i] = a[i + 1] - k * a[deg - 1 - i];
-    for (int i = 0; i < deg; ++i) a[i] = b[i];
+    for (int i = 0; i < deg; ++i) b.c[i] = a.c[i + 1] - k * a.c[deg - 1 - i];
+    for (int i = 0; i < deg; ++i) a.c[i] = b.c[i];
   }
   return true;
+}
+
+/// The characteristic polynomial of these gains has every root inside radius.
+inline bool loopRootsInside(double kp, double ti_s, double td_s, const WheelLoopModel& m,
+                            double radius) {
+  Poly p;
+  characteristic(kp, ti_s, td_s, m, p);
+  return rootsInside(p, radius);
 }
 
 inline bool modelValid(const WheelLoopModel& m) {
@@ -172,12 +162,12 @@ inline WheelGainCheck checkWheelGains(double kp, double ti_s, double td_s,
   // the nominal loop: if both are stable, so is every loop gain between for
   // this plant (its root locus crosses the unit circle once; the property
   // test in test/firmware checks gains inside the bound on the SITL plant).
-  if (!d::rootsInside(d::characteristic(kp * margin, ti_s, td_s, m), 1.0) ||
-      !d::rootsInside(d::characteristic(kp, ti_s, td_s, m), 1.0)) {
+  if (!d::loopRootsInside(kp * margin, ti_s, td_s, m, 1.0) ||
+      !d::loopRootsInside(kp, ti_s, td_s, m, 1.0)) {
     return WheelGainCheck::kUnstable;
   }
   const double radius = std::exp(-m.tick_s / kWheelLoopMaxTimeConstantS);
-  if (!d::rootsInside(d::characteristic(kp, ti_s, td_s, m), radius)) return WheelGainCheck::kSlow;
+  if (!d::loopRootsInside(kp, ti_s, td_s, m, radius)) return WheelGainCheck::kSlow;
   return WheelGainCheck::kOk;
 }
 
@@ -188,7 +178,8 @@ inline bool acceptedKpRange(double ti_s, double td_s, const WheelLoopModel& m, d
                             double& hi) {
   // Scan for one accepted kp (log grid), then bisect both edges.
   double found = 0.0;
-  for (double kp = 1e-3; kp <= kWheelKpCapVPerRadS; kp *= 1.25) {
+  double kp = 1e-3;
+  for (int i = 0; i < 80 && kp <= kWheelKpCapVPerRadS; ++i, kp *= 1.25) {  // 1e-3 .. 1e4
     if (checkWheelGains(kp, ti_s, td_s, m) == WheelGainCheck::kOk) {
       found = kp;
       break;
