@@ -178,8 +178,8 @@ inline bool acceptedKpRange(double ti_s, double td_s, const WheelLoopModel& m, d
                             double& hi) {
   // Scan for one accepted kp (log grid), then bisect both edges.
   double found = 0.0;
-  double kp = 1e-3;
-  for (int i = 0; i < 80 && kp <= kWheelKpCapVPerRadS; ++i, kp *= 1.25) {  // 1e-3 .. 1e4
+  for (int i = 0; i <= 72; ++i) {  // kp = 1e-3 x 1.25^i: 1e-3 .. 1e4
+    const double kp = 1e-3 * std::pow(1.25, i);
     if (checkWheelGains(kp, ti_s, td_s, m) == WheelGainCheck::kOk) {
       found = kp;
       break;
