@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "omni_config/robot_spec.hpp"
 #include "omni_host/paced_robot_io.hpp"
 
 #ifdef OMNI_HOST_HAVE_SERIAL
@@ -115,6 +116,9 @@ Backend openBackend(const BackendOptions& o) {
     serial::SerialOptions so;
     so.port = o.port;
     so.baud = o.baud;
+    // SerialRobot refuses gains the MCU would, on this robot's wheel loop.
+    if (!o.robot_yaml.empty())
+      so.wheel_loop = config::wheelLoopModel(config::readRobotSpec(o.robot_yaml));
     b.io = std::make_unique<serial::SerialRobot>(so);
     return b;
 #else

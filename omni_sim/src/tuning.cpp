@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "omni_config/config_error.hpp"
 #include "omni_config/yaml_file.hpp"
 #include "omni_core/angles.hpp"
 #include "omni_sim/dc_motor.hpp"
@@ -17,9 +18,8 @@ namespace sim {
 std::vector<double> pOnlyResponse(const SimConfig& config, double kp_v_per_rad_s,
                                   double setpoint_rad_s, double duration_s) {
   SimConfig c = config;
-  c.wheel_pid.kp_v_per_rad_s = kp_v_per_rad_s;
-  c.wheel_pid.ti_s = std::numeric_limits<double>::infinity();
-  c.wheel_pid.td_s = 0.0;
+  // P only, past the gain check: the experiment looks for the stability limit.
+  c.ultimate_gain_bench_kp_v_per_rad_s = kp_v_per_rad_s;
   SimRobot robot(c, 0);
   const int n = config::toIntChecked("duration_s * physics_rate_hz",
                                      duration_s * c.simulation.physics_rate_hz);
@@ -99,6 +99,19 @@ UltimateGain findUltimateGain(const SimConfig& config, double setpoint_rad_s, do
   if (!(u.pu_s > 0.0))
     throw std::runtime_error("omni_sim: no oscillation period measured below Ku");
   return u;
+}
+
+std::string wheelGainRefusal(const SimConfig& config, const PidIdealGains& gains) {
+  SimConfig c = config;
+  c.wheel_pid.kp_v_per_rad_s = gains.kp;
+  c.wheel_pid.ti_s = gains.ti_s;
+  c.wheel_pid.td_s = gains.td_s;
+  try {
+    validateSimConfig(c);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 RelayAutotuneResult relayFeedbackExperiment(const SimConfig& c, double setpoint_rad_s,

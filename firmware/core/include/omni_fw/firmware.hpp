@@ -23,6 +23,7 @@
 #include "omni_core/basic_pid.hpp"
 #include "omni_fw/config.hpp"
 #include "omni_fw/hal.hpp"
+#include "omni_fw/runaway_detector.hpp"
 #include "omni_protocol/parser.hpp"
 #include "omni_protocol/protocol.hpp"
 
@@ -90,13 +91,19 @@ class Firmware {
   /// in TELEMETRY.setpoint_seq. Returns true if any wheel was clamped.
   bool commandSpeeds(const std::array<std::int16_t, kNumMotors>& speed_raw, std::uint16_t seq);
   /// New gains for all four loops, kept across the loops' state (nothing is
-  /// rebuilt). kBadValue for kp not finite or <= 0, ti not > 0, td not finite
-  /// or < 0; kBusy unless every set point is 0 and every wheel is at rest.
+  /// rebuilt). kBadValue unless checkWheelGains accepts them on this config's
+  /// wheel model (a loop stable with margin: omni_fw/wheel_loop_check.hpp);
+  /// kBusy unless every set point is 0 and every wheel is at rest.
   omni::protocol::AckResult setGains(Real kp_v_per_rad_s, Real ti_s, Real td_s);
   /// Stops the wheels at once and clears the loops (set points 0, integrators
   /// and speed windows reset at the current counts); counters keep counting.
-  /// The simulator calls it when it moves the robot (SimRobot::resetPose).
+  /// The simulator calls it when it moves the robot (SimRobot::resetPose: the
+  /// robot is put down at rest and the loops hold it there).
   void stopAndResetLoops();
+  /// The stop: stopAndResetLoops(), and the bridges stay at duty 0 until the
+  /// next SET_SPEEDS (the loops do not brake: a stop must not rest on their
+  /// gains). The emulator's stop (SIGTERM, end of --duration) uses it.
+  void stopAndCutBridges();
 
   // --- state -------------------------------------------------------------------
   /// The last TELEMETRY packed (every telemetry_period_ticks, in a session or
@@ -109,8 +116,6 @@ class Firmware {
   /// (Hal::boardFaults()), IMU missing, tick overruns, configuration error,
   /// runaway wheels.
   std::uint32_t faultWord() const;
-  /// Bit i set when wheel i's runaway fault is latched (since boot).
-  std::uint8_t runawayWheels() const { return runaway_wheels_; }
   /// The host's kHello asked for FAULTS (HelloCapability kCapFaults).
   bool hostWantsFaults() const { return host_wants_faults_; }
   std::uint64_t ticks() const { return ticks_; }
@@ -129,6 +134,13 @@ class Firmware {
   Real measuredRadS(int wheel) const { return speed_rad_s_[static_cast<std::size_t>(wheel)]; }
   /// Last loop output, wheel i [V] (signed; the Hal got duty and direction).
   Real outputV(int wheel) const { return output_v_[static_cast<std::size_t>(wheel)]; }
+
+  /// Wheels whose runaway fault is latched (bit i: wheel i; RunawayDetector).
+  /// Non-zero: all four bridges at duty 0 and PLANT_FAULT until reboot.
+  std::uint8_t runawayWheels() const { return runaway_wheels_; }
+  /// True while the bridges are cut whatever the loops say: the watchdog has
+  /// tripped (until the next SET_SPEEDS) or a runaway is latched.
+  bool bridgeCut() const { return watchdog_stop_ || stop_hold_ || runaway_wheels_ != 0; }
 
   /// Bytes waiting in the TX buffer for the UART.
   std::size_t txQueued() const { return tx_size_; }
@@ -153,6 +165,7 @@ class Firmware {
   void flushTx();
   void updateRxCounters();
   void restartLoops();
+  void cutBridge(int wheel);
   bool atRest() const;
   /// Schedule periods; a configuration fault keeps STATUS (and a telemetry
   /// for a direct reader) going at the defaults.
@@ -188,6 +201,9 @@ class Firmware {
   static constexpr std::size_t kMaxWindow = 64;
   std::array<std::array<std::uint32_t, kMaxWindow + 1>, kNumMotors> count_ring_{};
   std::size_t ring_head_ = 0;
+  RunawayDetector runaway_{};
+  std::uint8_t runaway_wheels_ = 0;
+  bool stop_hold_ = false;  // stopAndCutBridges() until the next SET_SPEEDS
 
   // Sensors (masked to their widths; counted from the values at boot).
   std::array<std::uint32_t, kNumMotors> motor_base_{};
@@ -197,7 +213,6 @@ class Firmware {
   ImuRaw imu_{};
   bool imu_new_ = false;
   bool imu_fault_ = false;
-  std::uint8_t runaway_wheels_ = 0;  // bit i: wheel i's runaway fault (latched)
   bool host_wants_faults_ = false;   // the session's kHello set kCapFaults
 
   // Session and schedule.
