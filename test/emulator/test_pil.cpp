@@ -118,6 +118,10 @@ TEST(Pil, SquareReachesEveryWaypointAndAgreesWithSitl) {
     const std::string out = runSquare(emu.pty(), rc);
     ASSERT_EQ(rc, 0) << out;
     EXPECT_EQ(jsonNumber(out, "waypoints_reached"), 4.0) << out;
+    // The image kept every 1 ms tick through the run (FAULTS tick_overruns).
+    std::string probe;
+    shell(q(OMNI_CLI_EXE) + " probe --json --seconds 0.5 --port " + q(emu.pty()), probe);
+    EXPECT_EQ(jsonNumber(probe, "tick_overruns"), 0.0) << probe;
     EXPECT_EQ(emu.stop(), 143);
     pil = readTruth(dir.file("pil.txt"));
   }

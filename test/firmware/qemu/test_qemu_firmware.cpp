@@ -63,6 +63,7 @@ TEST(QemuFirmware, HandshakeReportsVersionsAndTheProbeNamesTheMissingImu) {
   EXPECT_EQ(jsonNumber(json, "watchdog_ms"), 500) << json;
   EXPECT_EQ(jsonNumber(json, "crc_errors"), 0) << json;
   EXPECT_EQ(jsonNumber(json, "frames_lost"), 0) << json;
+  EXPECT_EQ(jsonNumber(json, "tick_overruns"), 0) << json;  // the main loop kept every tick
   EXPECT_GT(jsonNumber(json, "frames_ok"), 10)
       << json;  // ~200 in 2 s at full speed; QEMU may run slower
   EXPECT_GE(jsonNumber(json, "heartbeat_rtt_ms_p99"), jsonNumber(json, "heartbeat_rtt_ms_p50"))
