@@ -84,6 +84,8 @@ McuEmulator::McuEmulator(const EmulatorOptions& o)
   sitl_.board().setUartSink(&line_);
   sitl_.board().setImuFault(o.no_imu);
   sitl_.board().injectBoardFaults(o.board_faults);
+  if (o.miswire == EmulatorOptions::Miswire::kEncoder) sitl_.flipEncoderSign(o.miswired_wheel);
+  if (o.miswire == EmulatorOptions::Miswire::kMotor) sitl_.reverseMotor(o.miswired_wheel);
   if (!o.truth_out.empty()) truth_ = std::make_unique<TruthWriter>(o.truth_out);
 }
 

@@ -59,6 +59,8 @@ constexpr const char* kUsage =
     "  --truth-out FILE    ground-truth trace (evaluation only): 10 Hz 'T' lines, final 'F' line\n"
     "  --duration S        exit after S plant seconds [s] (default: until SIGINT/SIGTERM)\n"
     "  --verbose           events on stderr\n"
+    "  --miswire KIND:N    wheel N (1..4, paper order) wired wrong from boot: 'encoder' counts\n"
+    "                      backwards, 'motor' turns backwards (the runaway detector's test)\n"
     "  --firmware ELF      processor in the loop: boot ELF (firmware/build/omni_firmware_pil.elf)\n"
     "                      in qemu-system-arm; its USART1 is the pty, its plant link (USART2)\n"
     "                      the Bullet plant, in lock-step per 1 ms tick; not with the line and\n"
@@ -71,7 +73,7 @@ const std::set<std::string> kOptions = {
     "robot",     "plant",       "noise",     "seed",    "start",     "baud",       "speed",
     "period-ms", "watchdog-ms", "drop",      "corrupt", "fault-dir", "silence-at", "silence-ms",
     "reset-at",  "unplug-at",   "unplug-ms", "link",    "truth-out", "duration",   "board-faults",
-    "firmware"};
+    "firmware",  "miswire"};
 
 /// --start X,Y[,YAW_DEG]: two or three finite numbers.
 void parseStart(const std::string& text, EmulatorOptions& o) {
@@ -123,6 +125,20 @@ void readRobotAndLine(const Args& a, EmulatorOptions& o) {
   o.firmware = a.value("firmware", o.firmware);
 }
 
+/// --miswire encoder:N | motor:N, N the paper's wheel number 1..4.
+void parseMiswire(const std::string& text, EmulatorOptions& o) {
+  const std::size_t colon = text.find(':');
+  const std::string kind = text.substr(0, colon);
+  const std::string wheel = colon == std::string::npos ? "" : text.substr(colon + 1);
+  if (kind == "encoder") o.miswire = EmulatorOptions::Miswire::kEncoder;
+  else if (kind == "motor") o.miswire = EmulatorOptions::Miswire::kMotor;
+  else
+    throw UsageError("--miswire: expected encoder:WHEEL or motor:WHEEL, got '" + text + "'");
+  if (wheel.size() != 1 || wheel[0] < '1' || wheel[0] > '4')
+    throw UsageError("--miswire: the wheel is 1, 2, 3 or 4 (paper order), got '" + wheel + "'");
+  o.miswired_wheel = wheel[0] - '1';
+}
+
 /// The faults to inject.
 void readFaults(const Args& a, EmulatorOptions& o) {
   if (a.has("drop")) o.drop_rate = Args::numberIn("--drop", a.value("drop", ""), 0.0, 1.0);
@@ -140,6 +156,7 @@ void readFaults(const Args& a, EmulatorOptions& o) {
   if (a.flag("no-imu")) o.no_imu = true;
   if (a.has("board-faults"))
     o.board_faults = static_cast<std::uint32_t>(whole(a, "board-faults", 0, 1023));
+  if (a.has("miswire")) parseMiswire(a.value("miswire", ""), o);
 }
 
 }  // namespace

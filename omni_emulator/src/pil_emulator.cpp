@@ -195,6 +195,8 @@ void PilEmulator::stepPlant(const std::array<float, 4>& duty) {
     c.reverse = duty[static_cast<std::size_t>(i)] < 0.f;
     v[static_cast<std::size_t>(i)] =
         (c.reverse ? -1.0 : 1.0) * static_cast<double>(c.duty) * supply_v;
+    if (o_.miswire == EmulatorOptions::Miswire::kMotor && i == o_.miswired_wheel)
+      v[static_cast<std::size_t>(i)] = -v[static_cast<std::size_t>(i)];  // wired backwards
   }
   for (int s = 0; s < steps_per_tick_; ++s) plant_.step(v);
   ++tick_;
@@ -214,8 +216,10 @@ void PilEmulator::sendSensors() {
     s.tick_low = low;
     for (int i = 0; i < 4; ++i) {
       const std::int64_t c = plant_.motorCount(i);
-      s.motor_delta[static_cast<std::size_t>(i)] =
-          narrowDelta<std::int16_t>(c - motor_sent_[i], 32767);
+      std::int16_t delta = narrowDelta<std::int16_t>(c - motor_sent_[i], 32767);
+      if (o_.miswire == EmulatorOptions::Miswire::kEncoder && i == o_.miswired_wheel)
+        delta = static_cast<std::int16_t>(-delta);  // the encoder counts backwards
+      s.motor_delta[static_cast<std::size_t>(i)] = delta;
       motor_sent_[static_cast<std::size_t>(i)] = c;
     }
     for (int k = 0; k < 3; ++k) {

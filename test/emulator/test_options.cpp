@@ -131,10 +131,25 @@ TEST(EmulatorOptions, BadValuesAreUsageErrors) {
                                              {"--start", "nan,0"},
                                              {"--start", "1e999,0"},
                                              {"--duration", "-1"},
+                                             {"--miswire", "wheel:1"},
+                                             {"--miswire", "motor:5"},
+                                             {"--miswire", "motor:0"},
+                                             {"--miswire", "encoder"},
+                                             {"--miswire", "encoder:12"},
                                              {"--verbose=1"}}) {
     EmulatorOptions o;
     EXPECT_EQ(parse(bad, o), 2) << bad[0];
   }
+}
+
+TEST(EmulatorOptions, MiswireNamesTheKindAndThePaperWheel) {
+  EmulatorOptions o;
+  ASSERT_EQ(parse({"--miswire", "motor:3"}, o), 0);
+  EXPECT_EQ(o.miswire, EmulatorOptions::Miswire::kMotor);
+  EXPECT_EQ(o.miswired_wheel, 2);  // paper wheel 3 (RL) is index 2
+  ASSERT_EQ(parse({"--miswire", "encoder:1"}, o), 0);
+  EXPECT_EQ(o.miswire, EmulatorOptions::Miswire::kEncoder);
+  EXPECT_EQ(o.miswired_wheel, 0);
 }
 
 TEST(EmulatorOptions, HelpIsOne) {

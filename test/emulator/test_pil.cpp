@@ -10,12 +10,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "omni_emulator/options.hpp"
+#include "omni_protocol/faults.hpp"
 #include "omni_protocol/protocol.hpp"
 #include "omni_serial/serial_robot.hpp"
 #include "omni_test/emulator_process.hpp"
@@ -98,6 +100,42 @@ double maxGapM(const std::vector<TruthLine>& a, const std::vector<TruthLine>& b,
     gap = std::max(gap, std::hypot(xa - xb, ya - yb));
   }
   return gap;
+}
+
+/// Drives all four wheels at 5 rad/s on an emulator whose wheel 1 is miswired
+/// (`--miswire KIND:1`) and checks the runaway detector: the fault latched for
+/// wheel 1 in FAULTS with PLANT_FAULT, every wheel cut to rest while the host
+/// keeps commanding, the plant's truth standing still. Returns the MCU time
+/// from the first set point to the latch [s].
+double runawayLatchS(std::vector<std::string> emulator_args, const std::string& truth_file) {
+  emulator_args.insert(emulator_args.end(), {"--truth-out", truth_file});
+  PtyProcess emu = omniEmulator(emulator_args);
+  omni::serial::SerialOptions o;
+  o.port = emu.pty();
+  o.connect_timeout_s = 20.0;
+  o.stale_timeout_s = 5.0;  // QEMU may stall on a busy machine: no host-side stop here
+  omni::serial::SerialRobot robot(o);
+  omni::SensorSample s;
+  robot.setWheelSpeeds({5, 5, 5, 5});
+  EXPECT_TRUE(robot.waitForSample(s, 10.0));
+  const double start_s = s.stamp_s;
+  double latched_s = -1.0;
+  while (s.stamp_s < start_s + 1.5) {
+    robot.setWheelSpeeds({5, 5, 5, 5});  // the host keeps asking: the MCU must not obey
+    if (!robot.waitForSample(s, 10.0)) break;
+    const std::uint32_t bit = omni::protocol::runawayFaultBit(0);
+    if (latched_s < 0.0 && (robot.status().mcu_faults & bit) != 0) latched_s = s.stamp_s - start_s;
+  }
+  EXPECT_GE(latched_s, 0.0) << "no runaway_wheel_1 in FAULTS";
+  EXPECT_TRUE(robot.stats().mcu_flags & omni::protocol::kFlagPlantFault);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(s.wheel_speed_rad_s[i], 0.0, 0.2) << "wheel " << i + 1;
+  const auto truth = readTruth(truth_file);
+  EXPECT_FALSE(truth.empty());
+  if (!truth.empty()) {
+    EXPECT_LT(std::abs(truth.back().wz), 0.05);
+    EXPECT_LT(std::hypot(truth.back().vx, truth.back().vy), 0.01);
+  }
+  return latched_s;
 }
 
 }  // namespace
@@ -206,4 +244,26 @@ TEST(Pil, OptionsThatCannotApplyAreRefusedWithTheReason) {
   EXPECT_EQ(
       shell(q(OMNI_CLI_EXE) + " mcu-emulator --firmware /nonexistent.elf --duration 0.1", out), 2);
   EXPECT_NE(out.find("/nonexistent.elf: no such image"), std::string::npos) << out;
+}
+
+// The runaway detector on a miswired wheel: in SITL for both faults, on the
+// real image for a motor wired backwards. The latch comes 50 ms after the
+// wheel leaves its envelope (docs/firmware.md, "Runaway detector"); FAULTS
+// reaches the host within a STATUS period (0.5 s) of it.
+TEST(Pil, RunawayDetectorCutsAMiswiredWheelInSitlAndOnTheImage) {
+  TempDir dir;
+  for (const char* kind : {"encoder:1", "motor:1"}) {
+    SCOPED_TRACE(std::string("SITL --miswire ") + kind);
+    const double latched_s = runawayLatchS({"--miswire", kind}, dir.file("sitl.txt"));
+    std::printf("[ figures ] SITL %s: runaway_wheel_1 at the host %.3f s after the first set point\n",
+                kind, latched_s);
+    EXPECT_LT(latched_s, 0.7);
+  }
+  SKIP_WITHOUT_QEMU();
+  SCOPED_TRACE("PIL --miswire motor:1");
+  const double latched_s =
+      runawayLatchS({"--firmware", kElf, "--miswire", "motor:1"}, dir.file("pil.txt"));
+  std::printf("[ figures ] PIL motor:1: runaway_wheel_1 at the host %.3f s after the first set point\n",
+              latched_s);
+  EXPECT_LT(latched_s, 0.7);
 }

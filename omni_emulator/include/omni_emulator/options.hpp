@@ -40,6 +40,12 @@ struct EmulatorOptions {
   int unplug_ms = 0;               ///< and re-created after this long
   bool no_imu = false;             ///< the board's IMU does not answer (FAULTS imu_missing)
   std::uint32_t board_faults = 0;  ///< board fault bits reported (omni_protocol/faults.hpp 0..9)
+  /// A wiring fault from boot (the runaway detector's test): wheel
+  /// `miswired_wheel` (0..3, paper order; -1 = none) has its encoder counting
+  /// backwards (kEncoder) or its motor wired backwards (kMotor).
+  enum class Miswire : std::uint8_t { kNone, kEncoder, kMotor };
+  Miswire miswire = Miswire::kNone;
+  int miswired_wheel = -1;
   std::string link;                ///< symlink kept pointing at the current pty (for reconnects)
   std::string truth_out;           ///< ground-truth trace file (evaluation only)
   double duration_s = 0.0;         ///< exit after this plant time; 0 = until SIGINT/SIGTERM
