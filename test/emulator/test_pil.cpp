@@ -249,7 +249,8 @@ TEST(Pil, OptionsThatCannotApplyAreRefusedWithTheReason) {
 // The runaway detector on a miswired wheel: in SITL for both faults, on the
 // real image for a motor wired backwards. The latch comes 50 ms after the
 // wheel leaves its envelope (docs/firmware.md, "Runaway detector"); FAULTS
-// reaches the host within a STATUS period (0.5 s) of it.
+// goes out with the next TELEMETRY (10 ms): the host knows within 0.2 s of
+// its first set point (measured 0.06-0.07 s).
 TEST(Pil, RunawayDetectorCutsAMiswiredWheelInSitlAndOnTheImage) {
   TempDir dir;
   for (const char* kind : {"encoder:1", "motor:1"}) {
@@ -257,7 +258,7 @@ TEST(Pil, RunawayDetectorCutsAMiswiredWheelInSitlAndOnTheImage) {
     const double latched_s = runawayLatchS({"--miswire", kind}, dir.file("sitl.txt"));
     std::printf("[ figures ] SITL %s: runaway_wheel_1 at the host %.3f s after the first set point\n",
                 kind, latched_s);
-    EXPECT_LT(latched_s, 0.7);
+    EXPECT_LT(latched_s, 0.2);
   }
   SKIP_WITHOUT_QEMU();
   SCOPED_TRACE("PIL --miswire motor:1");
@@ -265,5 +266,5 @@ TEST(Pil, RunawayDetectorCutsAMiswiredWheelInSitlAndOnTheImage) {
       runawayLatchS({"--firmware", kElf, "--miswire", "motor:1"}, dir.file("pil.txt"));
   std::printf("[ figures ] PIL motor:1: runaway_wheel_1 at the host %.3f s after the first set point\n",
               latched_s);
-  EXPECT_LT(latched_s, 0.7);
+  EXPECT_LT(latched_s, 0.2);
 }

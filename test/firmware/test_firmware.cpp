@@ -625,9 +625,16 @@ TEST(FirmwareFaultWord, BoardBitsAndTheMissingImuReachTheHost) {
   EXPECT_EQ(f.faults, 0x81u);
   EXPECT_EQ(f.config_error, 0);
   hal.imu_status = omni_fw::ImuStatus::kFault;
-  runTicks(fw, hal, 1000);
+  // The change goes out with the next TELEMETRY (10 ticks), before any STATUS.
+  runTicks(fw, hal, 10);
+  const auto at_once = hal.framesSent();
+  EXPECT_TRUE(ofType(at_once, proto::MsgType::kStatus).empty());
+  ASSERT_EQ(ofType(at_once, proto::MsgType::kFaults).size(), 1u);
+  EXPECT_EQ(lastFaults(at_once).faults, 0x81u | proto::kFaultImuMissing);  // 0xC1
+  runTicks(fw, hal, 990);
   const auto frames = hal.framesSent();
-  EXPECT_EQ(ofType(frames, proto::MsgType::kFaults).size(), 2u);  // with the two STATUS
+  // Then only with the two STATUS: the word did not change again.
+  EXPECT_EQ(ofType(frames, proto::MsgType::kFaults).size(), 2u);
   f = lastFaults(frames);
   EXPECT_EQ(f.faults, 0x81u | proto::kFaultImuMissing);  // 0xC1
   EXPECT_EQ(fw.faultWord(), 0xC1u);

@@ -91,6 +91,7 @@ void Firmware::bootState() {
   runaway_wheels_ = 0;
   stop_hold_ = false;
   host_wants_faults_ = false;
+  faults_sent_ = 0;
   // The counters read 0 at boot, whatever the timers hold (a reset without
   // power loss keeps them counting).
   for (int i = 0; i < kNumMotors; ++i) motor_base_[i] = hal_.motorCounter(i);
@@ -275,6 +276,9 @@ void Firmware::sendPending() {
   if (telemetry_due_) {
     telemetry_due_ = false;
     send(telemetry_);
+    // A new fault goes out with the next TELEMETRY (10 ms), not only with
+    // the 2 Hz STATUS: a runaway or a lost IMU reaches the host at once.
+    if (host_wants_faults_ && faultWord() != faults_sent_) sendFaults();
   }
   if (status_due_) {
     status_due_ = false;
@@ -309,6 +313,7 @@ void Firmware::sendFaults() {
   m.tick_overruns = counters_.tick_overruns;
   m.config_error = static_cast<std::uint8_t>(config_error_);
   m.runaway_wheels = runaway_wheels_;
+  faults_sent_ = m.faults;
   send(m);
 }
 

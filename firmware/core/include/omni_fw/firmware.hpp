@@ -214,6 +214,7 @@ class Firmware {
   bool imu_new_ = false;
   bool imu_fault_ = false;
   bool host_wants_faults_ = false;   // the session's kHello set kCapFaults
+  std::uint32_t faults_sent_ = 0;    // the fault word of the last FAULTS sent
 
   // Session and schedule.
   std::uint64_t ticks_ = 0;
