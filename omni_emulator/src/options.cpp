@@ -130,10 +130,13 @@ void parseMiswire(const std::string& text, EmulatorOptions& o) {
   const std::size_t colon = text.find(':');
   const std::string kind = text.substr(0, colon);
   const std::string wheel = colon == std::string::npos ? "" : text.substr(colon + 1);
-  if (kind == "encoder") o.miswire = EmulatorOptions::Miswire::kEncoder;
-  else if (kind == "motor") o.miswire = EmulatorOptions::Miswire::kMotor;
-  else
+  if (kind == "encoder") {
+    o.miswire = EmulatorOptions::Miswire::kEncoder;
+  } else if (kind == "motor") {
+    o.miswire = EmulatorOptions::Miswire::kMotor;
+  } else {
     throw UsageError("--miswire: expected encoder:WHEEL or motor:WHEEL, got '" + text + "'");
+  }
   if (wheel.size() != 1 || wheel[0] < '1' || wheel[0] > '4')
     throw UsageError("--miswire: the wheel is 1, 2, 3 or 4 (paper order), got '" + wheel + "'");
   o.miswired_wheel = wheel[0] - '1';
