@@ -24,8 +24,13 @@ Clocks startClocks() {
   Clocks c;
   RccRegs& r = rcc();
   if (r.CR == 0 && r.CFGR == 0) {
+    // QEMU's netduinoplus2 models no RCC: its clock is 168 MHz from reset and
+    // no crystal will ever report ready. Starting one would only latch a
+    // crystal fault that no board has (and make every probe of the image
+    // unhealthy); a real F405 reads HSION | HSIRDY here.
     c.emulator = true;
     c.sysclk_hz = c.pclk1_hz = c.pclk2_hz = kQemuSysclkHz;
+    return c;
   }
 
   r.CR = r.CR | kCrHseOn;
