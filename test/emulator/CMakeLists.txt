@@ -20,4 +20,8 @@ if(TARGET emulator_test_pil)
     OMNI_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     OMNI_CLI_EXE="$<TARGET_FILE:omni>")
   add_dependencies(emulator_test_pil omni)
+  # Lock-step makes its results independent of QEMU's pace, not its run time:
+  # about 75 s on an idle machine, 215 s for the square alone beside a
+  # two-job compile (real-time factor 0.1). A hang still ends here.
+  set_tests_properties(_ctest_omni_robot_gtest_emulator_test_pil PROPERTIES TIMEOUT 900)
 endif()
