@@ -4,6 +4,9 @@
 file(GLOB OMNI_EMULATOR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${OMNI_EMULATOR_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
+  if(name STREQUAL "test_pil" AND NOT TARGET omni)
+    continue()  # drives `omni run` and `omni probe`: needs the omni command
+  endif()
   catkin_add_gtest(emulator_${name} ${source})
   # catkin_add_gtest() ignores a TIMEOUT argument; set it on catkin's ctest entry.
   set_tests_properties(_ctest_omni_robot_gtest_emulator_${name} PROPERTIES TIMEOUT 240)
