@@ -9,6 +9,7 @@ add_library(omni_emulator
   src/fault_injection.cpp
   src/uart_line.cpp
   src/truth_writer.cpp
+  src/boot.cpp
   src/emulator.cpp
   src/signals.cpp
   src/mcu_emulator.cpp

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "omni_config/config_dir.hpp"
+#include "omni_emulator/boot.hpp"
 #include "omni_core/arena.hpp"
 #include "omni_fw/firmware.hpp"
 
@@ -25,33 +26,6 @@ SimConfig loadConfig(const EmulatorOptions& o) {
   SimConfig c = loadPlantConfig(o.plant_yaml.empty() ? robot : o.plant_yaml, robot, o.noise);
   if (o.period_ms > 0) c.simulation.sample_period_s = o.period_ms * 1e-3;
   return c;
-}
-
-/// --start must put the whole robot inside the arena (its footprint radius
-/// from the walls), else the plant would start inside a wall.
-void checkStart(const EmulatorOptions& o, const ArenaBounds& bounds, double footprint_m) {
-  const Arena arena{bounds.half_x_m, bounds.half_y_m};
-  const ArenaRoom room = arenaRoom(arena, footprint_m);
-  if (!footprintFits(arena, footprint_m, o.start_x_m, o.start_y_m) ||
-      !std::isfinite(o.start_yaw_rad)) {
-    char msg[320];
-    std::snprintf(
-        msg, sizeof msg,
-        "--start %g,%g: the robot (footprint radius %.3f m) does not fit the arena there; "
-        "allowed x in [%.3f, %.3f] m, y in [%.3f, %.3f] m",
-        o.start_x_m, o.start_y_m, footprint_m, -room.half_x_m, room.half_x_m, -room.half_y_m,
-        room.half_y_m);
-    throw std::runtime_error(msg);
-  }
-}
-
-std::uint32_t mix32(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  x ^= x >> 31;
-  const auto v = static_cast<std::uint32_t>(x ^ (x >> 32));
-  return v == 0 ? 1u : v;
 }
 
 template <class Duration>
@@ -169,7 +143,7 @@ void McuEmulator::stopWheels() {
 }
 
 std::uint32_t McuEmulator::bootId(std::uint64_t boot) const {
-  return mix32(o_.seed * 1000003ull + boot);
+  return emulatorBootId(o_.seed, boot);
 }
 
 /// One telemetry period of the MCU: fault schedule, then the firmware's

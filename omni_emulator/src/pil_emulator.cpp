@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "omni_config/config_dir.hpp"
+#include "omni_emulator/boot.hpp"
 #include "omni_core/arena.hpp"
 #include "omni_fw/config.hpp"
 #include "omni_fw_sim/sim_hal.hpp"
@@ -58,15 +59,6 @@ void checkImageMatches(const SimConfig& c) {
         static_cast<double>(image.voltage_limit_v));
 }
 
-std::uint32_t mix32(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  x ^= x >> 31;
-  const auto v = static_cast<std::uint32_t>(x ^ (x >> 32));
-  return v == 0 ? 1u : v;
-}
-
 template <class T>
 T narrowDelta(std::int64_t d, std::int64_t limit) {
   return static_cast<T>(std::clamp<std::int64_t>(d, -limit, limit));
@@ -112,19 +104,7 @@ PilEmulator::PilEmulator(const EmulatorOptions& o)
   config_.max_wheel_speed_rad_s = static_cast<float>(fw.max_wheel_speed_rad_s);
   steps_per_tick_ = static_cast<int>(
       std::lround(cfg_.simulation.physics_rate_hz / cfg_.simulation.control_rate_hz));
-  const Arena arena{plant_.arena().half_x_m, plant_.arena().half_y_m};
-  const double footprint_m = footprintRadiusM(cfg_);
-  if (!footprintFits(arena, footprint_m, o.start_x_m, o.start_y_m) ||
-      !std::isfinite(o.start_yaw_rad)) {
-    const ArenaRoom room = arenaRoom(arena, footprint_m);
-    char msg[320];
-    std::snprintf(msg, sizeof msg,
-                  "--start %g,%g: the robot (footprint radius %.3f m) does not fit the arena "
-                  "there; allowed x in [%.3f, %.3f] m, y in [%.3f, %.3f] m",
-                  o.start_x_m, o.start_y_m, footprint_m, -room.half_x_m, room.half_x_m,
-                  -room.half_y_m, room.half_y_m);
-    throw std::runtime_error(msg);
-  }
+  checkStart(o, plant_.arena(), footprintRadiusM(cfg_));
   // The same calls on the plant as the SITL board's (omni_sim/sitl.cpp):
   // a reading latched at boot and at the pose reset.
   imu_pending_ = plant_.takeImu(imu_);
@@ -133,7 +113,7 @@ PilEmulator::PilEmulator(const EmulatorOptions& o)
   for (int i = 0; i < 4; ++i) motor_sent_[i] = plant_.motorCount(i);
   for (int k = 0; k < 3; ++k) follower_sent_[k] = plant_.followerCount(k);
   if (!o.truth_out.empty()) truth_ = std::make_unique<TruthWriter>(o.truth_out);
-  qemu_ = std::make_unique<QemuProcess>(o.firmware, mix32(o.seed * 1000003ull + 1));
+  qemu_ = std::make_unique<QemuProcess>(o.firmware, emulatorBootId(o.seed, 1));
   fd_ = ::open(qemu_->plantPty().c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0 || !serial::setRawMode(fd_, 0))
     throw std::runtime_error("--firmware: cannot open the plant link " + qemu_->plantPty());
